@@ -1,0 +1,144 @@
+"""The Plan result and its JSON file (format ``drina-plan/1``, see docs/formats.md)."""
+
+from __future__ import annotations
+
+import json
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from drina.costs import module_travel, paper_g
+from drina.errors import InputError
+from drina.kinematics import module_corners
+from drina.robot import Robot
+
+PLAN_FORMAT = "drina-plan/1"
+
+
+@dataclass
+class Plan:
+    """A planner's answer: status, states from start to last goal, costs and statistics.
+
+    ``xs``, ``ys`` have shape ``(T,)`` and ``qs`` ``(T, n)``; ``segments`` holds
+    ``(goal index, first state, last state)`` for each goal reached.  The costs
+    are always recomputed from the states, never carried over from a search.
+    """
+
+    scenario: str
+    status: str
+    robot: Robot
+    xs: NDArray[np.float64]
+    ys: NDArray[np.float64]
+    qs: NDArray[np.float64]
+    segments: list[tuple[int, int, int]] = field(default_factory=list)
+    message: str = ""
+    stats: dict[str, Any] = field(default_factory=dict)
+    problem: Any = field(default=None, repr=False, compare=False)
+
+    @property
+    def solved(self) -> bool:
+        return self.status == "solved"
+
+    def __len__(self) -> int:
+        return int(len(self.xs))
+
+    @property
+    def cost(self) -> dict[str, float]:
+        if not len(self.xs):
+            return {"module_travel": 0.0, "paper_g": 0.0}
+        return {
+            "module_travel": module_travel(self.robot, self.xs, self.ys, self.qs),
+            "paper_g": paper_g(self.robot, self.xs, self.ys, self.qs),
+        }
+
+    def corners(self) -> NDArray[np.float64]:
+        """Every state's module squares: shape ``(T, n, 4, 2)``."""
+        return module_corners(self.robot, self.xs, self.ys, self.qs)
+
+    # -- JSON ------------------------------------------------------------------
+    def to_dict(self) -> dict[str, Any]:
+        corners = self.corners() if len(self.xs) else np.zeros((0, self.robot.modules, 4, 2))
+        states = [
+            {
+                "x": _num(x),
+                "y": _num(y),
+                "q": [_num(v) for v in q],
+                "modules": np.round(c, 6).tolist(),
+            }
+            for x, y, q, c in zip(self.xs, self.ys, self.qs, corners, strict=True)
+        ]
+        cost = {k: round(v, 6) for k, v in self.cost.items()}
+        return {
+            "format": PLAN_FORMAT,
+            "scenario": self.scenario,
+            "status": self.status,
+            "message": self.message,
+            "robot": self.robot.describe(),
+            "cost": cost,
+            "stats": self.stats,
+            "segments": [{"goal": g, "first_state": a, "last_state": b} for g, a, b in self.segments],
+            "states": states,
+        }
+
+    def to_json(self) -> str:
+        return json.dumps(self.to_dict(), separators=(",", ":"))
+
+    def save(self, path: str | Path) -> Path:
+        path = Path(path)
+        path.write_text(self.to_json() + "\n")
+        return path
+
+    @classmethod
+    def from_dict(cls, data: dict[str, Any], *, file: str = "") -> Plan:
+        try:
+            if data.get("format") != PLAN_FORMAT:
+                raise InputError(f"expected format {PLAN_FORMAT!r}, got {data.get('format')!r}", field="format", file=file)
+            r = data["robot"]
+            robot = Robot(int(r["modules"]), float(r["side"]), tuple(r.get("hinges") or ()))
+            states = data.get("states", [])
+            xs = np.array([s["x"] for s in states], dtype=float)
+            ys = np.array([s["y"] for s in states], dtype=float)
+            qs = np.array([s["q"] for s in states], dtype=float).reshape(len(states), robot.modules)
+            segments = [(int(s["goal"]), int(s["first_state"]), int(s["last_state"])) for s in data.get("segments", [])]
+        except KeyError as exc:
+            raise InputError(f"missing field {exc.args[0]!r}", file=file) from None
+        except (TypeError, ValueError) as exc:
+            raise InputError(f"malformed plan: {exc}", file=file) from None
+        except InputError as exc:
+            raise exc.located(file=file) from None
+        return cls(
+            scenario=str(data.get("scenario", "")),
+            status=str(data.get("status", "")),
+            robot=robot,
+            xs=xs,
+            ys=ys,
+            qs=qs,
+            segments=segments,
+            message=str(data.get("message", "")),
+            stats=dict(data.get("stats", {})),
+        )
+
+    @classmethod
+    def load(cls, path: str | Path) -> Plan:
+        path = Path(path)
+        try:
+            data = json.loads(path.read_text())
+        except OSError as exc:
+            raise InputError(f"cannot read plan: {exc.strerror}", file=str(path)) from None
+        except json.JSONDecodeError as exc:
+            raise InputError(f"not valid JSON ({exc.msg}, line {exc.lineno})", file=str(path)) from None
+        if not isinstance(data, dict):
+            raise InputError("a plan file holds a JSON object", file=str(path))
+        return cls.from_dict(data, file=str(path))
+
+
+def _num(v: float) -> float | int:
+    v = float(v)
+    r = round(v, 9)
+    if math.isfinite(r) and r == int(r):
+        return int(r)
+    return r

@@ -1,0 +1,136 @@
+"""The facade: plan a whole mission (start, then each goal in order) with one engine."""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+from typing import Any, Protocol
+
+import numpy as np
+
+from drina.errors import InputError
+from drina.plan import Plan
+from drina.problem import Problem
+from drina.search.base import SOLVED, Budget, ProgressCallback, SegmentResult
+from drina.search.lattice import Lattice
+from drina.search.paper import PaperEngine
+from drina.world.collision import CollisionChecker, explain_state
+
+
+class Engine(Protocol):
+    name: str
+
+    def search(
+        self,
+        checker: CollisionChecker,
+        lattice: Lattice,
+        start: tuple[int, ...],
+        goal: tuple[int, ...],
+        budget: Budget,
+        segment: int = 0,
+    ) -> SegmentResult: ...
+
+
+#: Engines by name; each factory takes the engine's keyword options.
+ENGINES: dict[str, Callable[..., Engine]] = {"paper": PaperEngine}
+DEFAULT_ENGINE = "paper"
+
+
+def register_engine(name: str, factory: Callable[..., Engine]) -> None:
+    """Make an engine available to :func:`plan` and ``drina plan --engine``."""
+    ENGINES[name] = factory
+
+
+def check_problem(problem: Problem) -> tuple[CollisionChecker, Lattice, list[tuple[int, ...]]]:
+    """Validate start and goals against the map and the lattice; raise InputError if bad."""
+    checker = CollisionChecker(problem.robot, problem.world)
+    poses = [("start", problem.start)] + [(f"goals[{i}]", g) for i, g in enumerate(problem.goals)]
+    for fieldname, pose in poses:
+        why = explain_state(checker, pose.x, pose.y, pose.q)
+        if why:
+            raise InputError(f"the pose {why}", field=fieldname, file=problem.source)
+    try:
+        lattice = Lattice(problem.robot, problem.world, problem.start, problem.angle_step)
+        keys = [lattice.key_of(g, field=f"goals[{i}]") for i, g in enumerate(problem.goals)]
+    except InputError as exc:
+        raise exc.located(file=problem.source) from None
+    return checker, lattice, keys
+
+
+def plan(
+    problem: Problem,
+    engine: str | None = None,
+    *,
+    on_progress: ProgressCallback | None = None,
+    **options: Any,
+) -> Plan:
+    """Plan the mission of ``problem``; always returns a Plan (solved or not).
+
+    ``engine`` names an entry of :data:`ENGINES` (default: the scenario's
+    ``planner.engine``, else :data:`DEFAULT_ENGINE`); ``options`` go to the
+    engine (for example ``weight``).  The time and expansion limits apply to
+    the whole mission.
+    """
+    opts = dict(problem.options)
+    name = engine or opts.pop("engine", None) or DEFAULT_ENGINE
+    opts.pop("engine", None)
+    opts.update(options)
+    if name not in ENGINES:
+        raise InputError(f"unknown engine {name!r} (known: {', '.join(sorted(ENGINES))})", field="engine")
+    eng = ENGINES[name](**opts)
+    t0 = time.perf_counter()
+    checker, lattice, goal_keys = check_problem(problem)
+    budget = Budget.of(problem.limits.time_limit, problem.limits.max_expansions, on_progress)
+    start_key = lattice.key_of(problem.start, field="start")
+    paths: list[np.ndarray] = []
+    segments: list[tuple[int, int, int]] = []
+    expansions = generated = 0
+    status, message = SOLVED, ""
+    seg_stats = []
+    current = start_key
+    n_states = 0
+    for i, goal in enumerate(goal_keys):
+        res = eng.search(checker, lattice, current, goal, budget, segment=i)
+        expansions += res.expansions
+        generated += res.generated
+        seg_stats.append({"goal": i, "status": res.status, "expansions": res.expansions, **res.stats})
+        if res.status != SOLVED:
+            status = res.status
+            message = f"goal {i}: {res.message}" if len(goal_keys) > 1 else res.message
+            break
+        path = res.path if not paths else res.path[1:]
+        first = max(n_states - 1, 0)
+        paths.append(path)
+        n_states += len(path)
+        segments.append((i, first, n_states - 1))
+        current = goal
+    elapsed = time.perf_counter() - t0
+    stats: dict[str, Any] = {
+        "planner": "drina",
+        "engine": name,
+        "expansions": expansions,
+        "generated": generated,
+        "time_s": round(elapsed, 6),
+        "resolution": problem.world.resolution,
+        "angle_step": problem.angle_step,
+        "segments": seg_stats,
+    }
+    if status == SOLVED:
+        keys = np.concatenate(paths, axis=0)
+        xs, ys, qs = lattice.states(keys)
+    else:
+        xs = ys = np.zeros(0)
+        qs = np.zeros((0, problem.robot.modules))
+        segments = []
+    return Plan(
+        scenario=problem.name,
+        status=status,
+        robot=problem.robot,
+        xs=xs,
+        ys=ys,
+        qs=qs,
+        segments=segments,
+        message=message,
+        stats=stats,
+        problem=problem,
+    )

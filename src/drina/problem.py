@@ -1,0 +1,44 @@
+"""A planning problem: robot, map, start, goals (waypoints) and the search's settings."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field, replace
+
+from drina.robot import Robot
+from drina.world.map import Map
+
+
+@dataclass(frozen=True)
+class Pose:
+    """A robot state: module 1's centre ``(x, y)`` and all angles ``q`` (degrees)."""
+
+    x: float
+    y: float
+    q: tuple[float, ...]
+
+
+@dataclass(frozen=True)
+class Limits:
+    """When a search gives up: wall-clock seconds and node expansions (for the whole mission)."""
+
+    time_limit: float = 60.0
+    max_expansions: int = 2_000_000
+
+
+@dataclass(frozen=True)
+class Problem:
+    """Everything a planner needs. ``angle_step`` in degrees; the grid step is ``world.resolution``."""
+
+    robot: Robot
+    world: Map
+    start: Pose
+    goals: tuple[Pose, ...]
+    limits: Limits = field(default_factory=Limits)
+    angle_step: float = 5.0
+    name: str = ""
+    source: str = ""
+    options: dict = field(default_factory=dict)
+
+    def with_settings(self, **changes: object) -> Problem:
+        """A copy with some fields replaced (limits, angle_step, world, ...)."""
+        return replace(self, **changes)

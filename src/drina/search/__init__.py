@@ -1,0 +1,1 @@
+"""Search: the state lattice, successor sets, heuristics and the planning engines."""
