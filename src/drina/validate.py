@@ -1,0 +1,206 @@
+"""An independent validity check of a plan file against its scenario.
+
+It shares no geometry code with the planners: module squares are rebuilt from
+``(x, y, q)`` with complex numbers, compared with the squares the plan file
+lists, and tested with shapely against the *raw* map.  Steps are checked by
+dense sampling of the documented step execution model (translate, then turn
+the changed hinges one by one in chain order; see
+:mod:`drina.world.collision`), at most ``sample_mm`` apart for any corner.
+
+``validate_plan`` returns a list of problems; an empty list means valid.
+"""
+
+from __future__ import annotations
+
+import cmath
+import math
+from typing import Any
+
+import numpy as np
+import shapely
+from shapely.geometry import Polygon
+
+from drina.plan import Plan
+from drina.problem import Problem
+
+TOL = 1e-5
+
+
+def squares_of(modules: int, side: float, hinges: list[str], x: float, y: float, q: list[float]) -> list[list[complex]]:
+    """Module squares (4 complex corners each, counter-clockwise) by an independent construction.
+
+    Walk the chain: module 1 is the square of side ``side`` centred at
+    ``(x, y)`` turned by q1; each next module hangs from the corner that the
+    link type names, turned by its relative angle.
+    """
+    heading = math.radians(q[0])
+    d = cmath.exp(1j * heading)
+    centre = complex(x, y)
+    corner = centre - side / 2 * (d + d * 1j)
+    out = []
+    for i in range(modules):
+        kind = hinges[i] if i < modules - 1 else "adjacent"
+        if kind == "diagonal":
+            a = corner
+            c = corner + side * math.sqrt(2) * d
+            sq = [a, a + side * d * cmath.exp(-1j * math.pi / 4), c, a + side * d * cmath.exp(1j * math.pi / 4)]
+            nxt = c
+        else:
+            sq = [corner, corner + side * d, corner + side * d + side * d * 1j, corner + side * d * 1j]
+            nxt = corner + side * d
+        out.append(sq)
+        if i + 1 < modules:
+            d = d * cmath.exp(1j * math.radians(q[i + 1]))
+            corner = nxt
+    return out
+
+
+def _poly(sq: list[complex]) -> Polygon:
+    return Polygon([(c.real, c.imag) for c in sq])
+
+
+def _angles_equal(a: float, b: float, tol: float = 1e-6) -> bool:
+    return abs((a - b + 180.0) % 360.0 - 180.0) <= tol
+
+
+def validate_plan(plan: Plan | dict[str, Any], problem: Problem, *, sample_mm: float = 0.5) -> list[str]:
+    """Everything wrong with a solved plan, or ``[]``."""
+    data = plan.to_dict() if isinstance(plan, Plan) else plan
+    errors: list[str] = []
+    if data.get("status") != "solved":
+        return [f"status is {data.get('status')!r}, not 'solved'"]
+    states = data["states"]
+    if not states:
+        return ["a solved plan has no states"]
+    rob = data["robot"]
+    n, side = int(rob["modules"]), float(rob["side"])
+    hinges = list(rob.get("hinges") or problem.robot.hinges)
+    world = problem.world
+    res, step = world.resolution, problem.angle_step
+    infl = world.inflation
+    obstacles = shapely.union_all(list(world.obstacles)) if world.obstacles else None
+
+    def state_problems(k: int, sqs: list[list[complex]]) -> list[str]:
+        found = []
+        polys = [_poly(s) for s in sqs]
+        for i, p in enumerate(polys):
+            xs, ys = p.exterior.coords.xy
+            if min(xs) < infl - TOL or min(ys) < infl - TOL or max(xs) > world.width - infl + TOL or \
+                    max(ys) > world.height - infl + TOL:
+                found.append(f"state {k}: module {i + 1} leaves the map's inflated boundary")
+            if obstacles is not None and p.distance(obstacles) < infl - TOL:
+                found.append(f"state {k}: module {i + 1} is {p.distance(obstacles):.4f} from an obstacle (< {infl})")
+        for i in range(n):
+            for j in range(i + 1, n):
+                a = polys[i].intersection(polys[j]).area
+                if a > TOL * side:
+                    found.append(f"state {k}: modules {i + 1} and {j + 1} overlap (area {a:.2g})")
+        return found
+
+    prev = None
+    for k, s in enumerate(states):
+        sqs = squares_of(n, side, hinges, s["x"], s["y"], s["q"])
+        listed = s.get("modules")
+        if listed is None or len(listed) != n:
+            errors.append(f"state {k}: 'modules' does not list {n} squares")
+        else:
+            for i, (mine, theirs) in enumerate(zip(sqs, listed, strict=True)):
+                if len(theirs) != 4 or max(abs(c - complex(*t)) for c, t in zip(mine, theirs, strict=True)) > 1e-4:
+                    errors.append(f"state {k}: module {i + 1}'s listed corners do not match its (x, y, q)")
+                    break
+            for i in range(n - 1):
+                a = [complex(*t) for t in listed[i]]
+                b = [complex(*t) for t in listed[i + 1]]
+                if min(abs(u - v) for u in a for v in b) > 1e-4:
+                    errors.append(f"state {k}: modules {i + 1} and {i + 2} share no hinge corner")
+        for lo_hi, v, j in zip(problem.robot.joint_limits, s["q"][1:], range(2, n + 1), strict=True):
+            if not (lo_hi[0] - 1e-6 <= v <= lo_hi[1] + 1e-6):
+                errors.append(f"state {k}: q{j} = {v} is outside its joint range {list(lo_hi)}")
+        errors.extend(state_problems(k, sqs))
+        if prev is not None:
+            dx, dy = s["x"] - prev["x"], s["y"] - prev["y"]
+            dq = [(b - a + 180.0) % 360.0 - 180.0 if j == 0 else b - a for j, (a, b) in enumerate(zip(prev["q"], s["q"]))]
+            if abs(dx) + abs(dy) > res + 1e-6 or (abs(dx) > 1e-6 and abs(dy) > 1e-6):
+                errors.append(f"step {k - 1}->{k}: moves ({dx:g}, {dy:g}), more than one grid step")
+            if any(abs(v) > step + 1e-6 for v in dq):
+                errors.append(f"step {k - 1}->{k}: a hinge turns by more than the angle step {step:g}")
+            if abs(dx) + abs(dy) < 1e-9 and all(abs(v) < 1e-9 for v in dq):
+                errors.append(f"step {k - 1}->{k}: the robot does not move")
+            errors.extend(_step_problems(k, prev, s, dq, n, side, hinges, state_problems, sample_mm / 10.0))
+        prev = s
+        if len(errors) > 20:
+            errors.append("... (stopped after 20 problems)")
+            return errors
+
+    # start, goals, segments
+    st = problem.start
+    s0 = states[0]
+    if abs(s0["x"] - st.x) > 1e-6 or abs(s0["y"] - st.y) > 1e-6 or not all(
+        _angles_equal(a, b) for a, b in zip(s0["q"], st.q)
+    ):
+        errors.append("the first state is not the scenario's start")
+    segs = data.get("segments", [])
+    if len(segs) != len(problem.goals):
+        errors.append(f"{len(segs)} segments for {len(problem.goals)} goals")
+    for i, (seg, goal) in enumerate(zip(segs, problem.goals)):
+        last = seg["last_state"]
+        if not (0 <= last < len(states)):
+            errors.append(f"segment {i}: last_state {last} is out of range")
+            continue
+        g = states[last]
+        if abs(g["x"] - goal.x) > 1e-6 or abs(g["y"] - goal.y) > 1e-6 or not all(
+            _angles_equal(a, b) for a, b in zip(g["q"], goal.q)
+        ):
+            errors.append(f"segment {i}: state {last} is not goal {i}")
+        if i > 0 and seg["first_state"] != segs[i - 1]["last_state"]:
+            errors.append(f"segment {i}: first_state is not the previous segment's last_state")
+    if segs and (segs[0]["first_state"] != 0 or segs[-1]["last_state"] != len(states) - 1):
+        errors.append("the segments do not span the states from first to last")
+
+    # costs, recomputed from the listed squares and the states
+    centres = np.array([[np.mean(np.asarray(m), axis=0) for m in s["modules"]] for s in states])
+    travel = float(np.linalg.norm(np.diff(centres, axis=0), axis=-1).sum()) if len(states) > 1 else 0.0
+    pg = 0.0
+    for a, b in zip(states, states[1:]):
+        dq = [(qb - qa + 180.0) % 360.0 - 180.0 if j == 0 else qb - qa for j, (qa, qb) in enumerate(zip(a["q"], b["q"]))]
+        pg += abs(b["x"] - a["x"]) + abs(b["y"] - a["y"]) + side * sum(abs(math.radians(v)) for v in dq)
+    cost = data.get("cost", {})
+    if abs(cost.get("module_travel", math.nan) - travel) > 1e-4 * max(1.0, travel):
+        errors.append(f"reported module_travel {cost.get('module_travel')} != recomputed {travel:.6f}")
+    if abs(cost.get("paper_g", math.nan) - pg) > 1e-4 * max(1.0, pg):
+        errors.append(f"reported paper_g {cost.get('paper_g')} != recomputed {pg:.6f}")
+    return errors
+
+
+def _step_problems(k, a, b, dq, n, side, hinges, state_problems, sample) -> list[str]:  # noqa: ANN001
+    """Sample the step a -> b under the execution model; report the first bad sample."""
+    reach = side * (n + 1) * 1.5  # a generous bound on any corner's distance to a hinge
+    phases = []
+    dx, dy = b["x"] - a["x"], b["y"] - a["y"]
+    if abs(dx) + abs(dy) > 0:
+        m = max(1, math.ceil(math.hypot(dx, dy) / sample))
+        phases.append(("move", m))
+    for j in range(n):
+        if abs(dq[j]) > 0:
+            m = max(1, math.ceil(abs(math.radians(dq[j])) * reach / sample))
+            phases.append((j, m))
+    q = list(a["q"])
+    x, y = a["x"], a["y"]
+    for what, m in phases:
+        for t in range(1, m):
+            f = t / m
+            if what == "move":
+                xs, ys, qs = x + dx * f, y + dy * f, q
+            else:
+                xs, ys = x, y
+                qs = list(q)
+                qs[what] = q[what] + dq[what] * f
+            bad = state_problems(k, squares_of(n, side, hinges, xs, ys, qs))
+            if bad:
+                where = "its linear move" if what == "move" else f"the turn of hinge q{what + 1}"
+                return [f"step {k - 1}->{k}: collision during {where}: {bad[0].split(': ', 1)[1]}"]
+        if what == "move":
+            x, y = b["x"], b["y"]
+        else:
+            q[what] = q[what] + dq[what]
+    return []
