@@ -3,7 +3,8 @@
 # does not fit; a 10 cm wide straight I does.  The robot starts and ends as an
 # O, so it must reconfigure to pass and reconfigure back.  A coarse lattice
 # (5 cm grid, 45 degree hinge steps) keeps the paper-faithful planner to a few
-# seconds.
+# seconds, with the heuristic weighted by 3 (the paper notes that its outer A*
+# behaves almost like a greedy best-first search).
 format: drina-scenario/1
 name: narrow-gap
 robot: {modules: 4, side: 10}
@@ -17,4 +18,4 @@ map:
 start: {x: 30, y: 40, shape: O}
 goals:
   - {x: 130, y: 40, shape: O}
-planner: {angle_step: 45, time_limit: 60}
+planner: {angle_step: 45, time_limit: 60, weight: 3}
