@@ -29,8 +29,11 @@ def hinge_points(robot: Robot, x: ArrayLike, y: ArrayLike, q: ArrayLike) -> NDAr
     y = np.asarray(y, dtype=float)
     q = np.asarray(q, dtype=float)
     theta = np.radians(np.cumsum(q, axis=-1))
-    half = robot.side / 2.0
-    p1 = np.stack((x, y), axis=-1) - half * (_u(theta[..., 0]) + _u(theta[..., 0] + np.pi / 2))
+    centre = np.stack((x, y), axis=-1)
+    if robot.module_kinds()[0] == DIAGONAL:  # module 1's centre is the middle of its diagonal link
+        p1 = centre - (robot.side / _SQRT2) * _u(theta[..., 0])
+    else:
+        p1 = centre - (robot.side / 2.0) * (_u(theta[..., 0]) + _u(theta[..., 0] + np.pi / 2))
     pts = [p1]
     for i, length in enumerate(robot.link_lengths()):
         pts.append(pts[-1] + length * _u(theta[..., i]))

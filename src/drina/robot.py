@@ -119,11 +119,15 @@ class Robot:
         else:
             limits = geometric
         object.__setattr__(self, "joint_limits", limits)
-        shapes = dict(DEFAULT_SHAPES.get(self.modules, {})) if hinges == default_hinges(self.modules) else {}
+        shapes = {}
+        if hinges == default_hinges(self.modules):  # default shapes that the joint limits allow
+            for name, q in DEFAULT_SHAPES.get(self.modules, {}).items():
+                try:
+                    shapes[name] = self.check_angles(q)
+                except InputError:
+                    pass
         for name, q in dict(self.shapes).items():
-            shapes[str(name)] = tuple(float(v) for v in q)
-        for name, q in shapes.items():
-            self.check_angles(q, field=f"robot.shapes.{name}")
+            shapes[str(name)] = self.check_angles(tuple(float(v) for v in q), field=f"robot.shapes.{name}")
         object.__setattr__(self, "shapes", shapes)
 
     # -- geometry ----------------------------------------------------------

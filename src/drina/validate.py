@@ -36,7 +36,10 @@ def squares_of(modules: int, side: float, hinges: list[str], x: float, y: float,
     heading = math.radians(q[0])
     d = cmath.exp(1j * heading)
     centre = complex(x, y)
-    corner = centre - side / 2 * (d + d * 1j)
+    if modules > 1 and hinges[0] == "diagonal":  # module 1's centre halves its diagonal link
+        corner = centre - side / math.sqrt(2) * d
+    else:
+        corner = centre - side / 2 * (d + d * 1j)
     out = []
     for i in range(modules):
         kind = hinges[i] if i < modules - 1 else "adjacent"
@@ -88,7 +91,7 @@ def validate_plan(plan: Plan | dict[str, Any], problem: Problem, *, sample_mm: f
             if min(xs) < infl - TOL or min(ys) < infl - TOL or max(xs) > world.width - infl + TOL or \
                     max(ys) > world.height - infl + TOL:
                 found.append(f"state {k}: module {i + 1} leaves the map's inflated boundary")
-            if obstacles is not None and p.distance(obstacles) < infl - TOL:
+            if obstacles is not None and (p.distance(obstacles) < infl - TOL or p.intersection(obstacles).area > TOL * side):
                 found.append(f"state {k}: module {i + 1} is {p.distance(obstacles):.4f} from an obstacle (< {infl})")
         for i in range(n):
             for j in range(i + 1, n):

@@ -72,9 +72,23 @@ class CollisionChecker:
                 polys, predicate="dwithin", distance=self.map.inflation + max(horizon, 0.0) + EPS
             )
             if hit_poly.size:
-                d = shapely.distance(polys[hit_poly], self._obstacles[hit_obs]) - self.map.inflation
+                d = self._obstacle_distance(polys[hit_poly], hit_obs) - self.map.inflation
                 np.minimum.at(clear, hit_poly, d)
         return clear.reshape(shape)
+
+    def _obstacle_distance(self, geoms: NDArray, obstacle_index: NDArray[np.intp]) -> NDArray[np.float64]:
+        """Distance of each geometry to its paired raw obstacle; negative when their interiors overlap.
+
+        (A plain distance is 0 both for touching and for overlapping, which
+        matters when the inflation is 0.)
+        """
+        obs = self._obstacles[obstacle_index]
+        d = shapely.distance(geoms, obs)
+        zero = np.flatnonzero(d <= EPS)
+        if zero.size:
+            area = shapely.area(shapely.intersection(geoms[zero], obs[zero]))
+            d[zero[area > EPS * self.robot.side]] = -1.0
+        return d
 
     def self_separation(self, corners: NDArray[np.float64]) -> NDArray[np.float64]:
         """For each non-adjacent module pair: their distance, or minus their overlap depth.
@@ -174,7 +188,7 @@ class CollisionChecker:
             hulls = shapely.convex_hull(shapely.multipoints(p.reshape(-1, p.shape[-2], 2)))
             hit, obs = self.map.tree.query(hulls, predicate="dwithin", distance=m.inflation)
             if hit.size:
-                d = shapely.distance(hulls[hit], self._obstacles[obs])
+                d = self._obstacle_distance(hulls[hit], obs)
                 bad = np.unique(hit[d < m.inflation - EPS]) // p.shape[1]
                 ok[bad] = False
         return ok
