@@ -38,6 +38,13 @@ class Plan:
     message: str = ""
     stats: dict[str, Any] = field(default_factory=dict)
     problem: Any = field(default=None, repr=False, compare=False)
+    #: Where the scenario came from (an absolute file path), so that a reader of
+    #: the plan file can find the map again; filled from ``problem`` if empty.
+    source: str = ""
+
+    def __post_init__(self) -> None:
+        if not self.source and self.problem is not None and getattr(self.problem, "source", ""):
+            self.source = str(Path(self.problem.source).resolve())
 
     @property
     def solved(self) -> bool:
@@ -75,6 +82,7 @@ class Plan:
         return {
             "format": PLAN_FORMAT,
             "scenario": self.scenario,
+            **({"source": self.source} if self.source else {}),
             "status": self.status,
             "message": self.message,
             "robot": self.robot.describe(),
@@ -120,7 +128,27 @@ class Plan:
             segments=segments,
             message=str(data.get("message", "")),
             stats=dict(data.get("stats", {})),
+            source=str(data.get("source") or ""),
         )
+
+    # -- pictures (drina.viz, imported on first use) ----------------------------
+    def plot(self, path: str | Path, problem: Any = None, **options: Any) -> Path:
+        """Draw the plan over its map into a PNG, SVG or PDF file (see :func:`drina.viz.plot_plan`)."""
+        from drina.viz import plot_plan
+
+        return plot_plan(self, path, problem=problem, **options)
+
+    def animate(self, path: str | Path, problem: Any = None, **options: Any) -> Path:
+        """Write a GIF (or MP4) of the robot moving (see :func:`drina.viz.animate_plan`)."""
+        from drina.viz import animate_plan
+
+        return animate_plan(self, path, problem=problem, **options)
+
+    def write_viewer(self, path: str | Path, problem: Any = None, **options: Any) -> Path:
+        """Write the self-contained interactive HTML viewer (see :func:`drina.viz.write_viewer`)."""
+        from drina.viz import write_viewer
+
+        return write_viewer(self, path, problem=problem, **options)
 
     @classmethod
     def load(cls, path: str | Path) -> Plan:

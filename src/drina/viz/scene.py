@@ -1,0 +1,251 @@
+"""What every picture of a plan needs: the plan's states, the map it was planned in, and the poses asked for.
+
+A plan file does not hold the map.  :func:`find_problem` looks for the scenario
+in this order (the first that works wins):
+
+1. a scenario given explicitly (a file path or a shipped scenario's name, or a
+   :class:`~drina.problem.Problem` object);
+2. the problem a plan made in this process still carries (``plan.problem``);
+3. the plan file's ``source`` field (the scenario file's absolute path, written
+   by ``drina plan`` since this field was added), or a file of that name next to
+   the plan file;
+4. the plan's ``scenario`` name, if a shipped scenario has that name.
+
+If none is found (or the one found has another robot), the pictures still show
+the robot, without a map, and a :class:`VizWarning` says why.
+"""
+
+from __future__ import annotations
+
+import warnings
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from drina.costs import angle_deltas, step_module_travel
+from drina.errors import InputError
+from drina.kinematics import module_corners
+from drina.plan import Plan
+from drina.problem import Pose, Problem
+from drina.world.map import Map
+
+
+class VizWarning(UserWarning):
+    """Something a picture could not show as asked (for example: no map was found)."""
+
+
+#: Module colours (colour-blind friendly, after Okabe & Ito / Tol), one per module, cycled.
+MODULE_COLOURS = (
+    "#0072B2",  # blue
+    "#E69F00",  # orange
+    "#009E73",  # green
+    "#CC3311",  # red
+    "#9467BD",  # purple
+    "#56B4E9",  # sky
+    "#8C564B",  # brown
+    "#E377C2",  # pink
+    "#7F7F7F",  # grey
+    "#BCBD22",  # olive
+)
+OBSTACLE_COLOUR = "#4a4a4a"
+INFLATION_COLOUR = "#c9c9c9"
+FREE_COLOUR = "#ffffff"
+
+
+def module_colour(i: int) -> str:
+    """The colour of module ``i`` (0-based)."""
+    return MODULE_COLOURS[i % len(MODULE_COLOURS)]
+
+
+def find_problem(
+    plan: Plan, scenario: str | Path | Problem | None = None, *, plan_file: str | Path | None = None
+) -> tuple[Problem | None, str]:
+    """The problem (map, start, goals) a plan belongs to, and a note saying why there is none."""
+    from drina.scenario import load_scenario, shipped_scenarios
+
+    if isinstance(scenario, Problem):
+        return _checked(plan, scenario, "the given problem")
+    if scenario is not None:
+        problem = load_scenario(scenario)  # an explicit request: its errors are the user's to see
+        return _checked(plan, problem, f"scenario {scenario}")
+    if isinstance(plan.problem, Problem):
+        return _checked(plan, plan.problem, "the plan's problem")
+    tried: list[str] = []
+    if plan.source:
+        candidates = [Path(plan.source)]
+        if plan_file is not None:
+            candidates.append(Path(plan_file).parent / Path(plan.source).name)
+        for c in candidates:
+            if c.is_file():
+                try:
+                    return _checked(plan, load_scenario(c), f"scenario file {c}")
+                except InputError as exc:
+                    tried.append(f"{c} ({exc.problem})")
+            else:
+                tried.append(f"{c} (not found)")
+    if plan.scenario and plan.scenario in shipped_scenarios():
+        return _checked(plan, load_scenario(plan.scenario), f"shipped scenario {plan.scenario}")
+    what = f"the plan's source {', '.join(tried)}" if tried else "the plan file names no scenario file"
+    if plan.scenario:
+        what += f", and no shipped scenario is called {plan.scenario!r}"
+    return None, f"no map found ({what}); drawing the robot only: pass --scenario FILE_OR_NAME"
+
+
+def _checked(plan: Plan, problem: Problem, what: str) -> tuple[Problem | None, str]:
+    r, p = plan.robot, problem.robot
+    if r.modules != p.modules or abs(r.side - p.side) > 1e-9 or tuple(r.hinges) != tuple(p.hinges):
+        return None, (
+            f"{what} has another robot ({p.modules} modules of side {p.side:g}) than the plan "
+            f"({r.modules} modules of side {r.side:g}); drawing the robot only"
+        )
+    return problem, ""
+
+
+@dataclass
+class Scene:
+    """A plan ready to draw: states, module squares and centres, costs so far, the map and the poses asked for."""
+
+    plan: Plan
+    problem: Problem | None
+    note: str = ""
+    corners: NDArray[np.float64] = field(init=False, repr=False)
+    centres: NDArray[np.float64] = field(init=False, repr=False)
+    travel_so_far: NDArray[np.float64] = field(init=False, repr=False)
+    paper_g_so_far: NDArray[np.float64] = field(init=False, repr=False)
+
+    def __post_init__(self) -> None:
+        plan = self.plan
+        n = plan.robot.modules
+        if len(plan):
+            self.corners = plan.corners()
+            self.centres = self.corners.mean(axis=-2)
+            steps = step_module_travel(plan.robot, plan.xs, plan.ys, plan.qs)
+            lin = np.abs(np.diff(plan.xs)) + np.abs(np.diff(plan.ys))
+            ang = np.abs(np.radians(angle_deltas(plan.qs))).sum(axis=-1)
+            self.travel_so_far = np.concatenate(([0.0], np.cumsum(steps)))
+            self.paper_g_so_far = np.concatenate(([0.0], np.cumsum(lin + plan.robot.side * ang)))
+        else:
+            self.corners = np.zeros((0, n, 4, 2))
+            self.centres = np.zeros((0, n, 2))
+            self.travel_so_far = np.zeros(0)
+            self.paper_g_so_far = np.zeros(0)
+
+    @property
+    def world(self) -> Map | None:
+        return self.problem.world if self.problem is not None else None
+
+    @property
+    def n_states(self) -> int:
+        return len(self.plan)
+
+    def waypoint_states(self) -> list[int]:
+        """State indices of the start and of each goal reached."""
+        if not self.n_states:
+            return []
+        idx = [0] + [b for _, _, b in self.plan.segments]
+        if len(idx) == 1:
+            idx.append(self.n_states - 1)
+        return sorted(set(idx))
+
+    def segment_of(self, state: int) -> int:
+        """Which goal (0-based) the robot is heading for at ``state``."""
+        for g, a, b in self.plan.segments:
+            if a <= state < b or (state == b and g == self.plan.segments[-1][0]):
+                return g
+        return 0
+
+    def pose_corners(self, pose: Pose) -> NDArray[np.float64]:
+        return module_corners(self.plan.robot, pose.x, pose.y, np.asarray(pose.q, dtype=float))
+
+    def asked_poses(self) -> list[tuple[str, NDArray[np.float64]]]:
+        """The start and goal poses from the scenario (label, corners), or from the plan if there is no scenario."""
+        if self.problem is not None:
+            out = [("start", self.pose_corners(self.problem.start))]
+            many = len(self.problem.goals) > 1
+            for i, g in enumerate(self.problem.goals):
+                out.append((f"goal {i + 1}" if many else "goal", self.pose_corners(g)))
+            return out
+        wp = self.waypoint_states()
+        out = []
+        for k, s in enumerate(wp):
+            label = "start" if k == 0 else (f"goal {k}" if len(wp) > 2 else "goal")
+            out.append((label, self.corners[s]))
+        return out
+
+    def bounds(self, margin: float = 0.0) -> tuple[float, float, float, float]:
+        """``(xmin, xmax, ymin, ymax)`` of the map, else of everything drawn."""
+        if self.world is not None:
+            xmin, xmax, ymin, ymax = 0.0, self.world.width, 0.0, self.world.height
+        else:
+            pts = [self.corners.reshape(-1, 2)] + [c.reshape(-1, 2) for _, c in self.asked_poses()]
+            allp = np.concatenate(pts) if pts else np.zeros((0, 2))
+            if not len(allp):
+                return (-1.0, 1.0, -1.0, 1.0)
+            side = self.plan.robot.side
+            xmin, ymin = allp.min(axis=0) - side
+            xmax, ymax = allp.max(axis=0) + side
+        return (float(xmin - margin), float(xmax + margin), float(ymin - margin), float(ymax + margin))
+
+    def title(self) -> str:
+        """``name: status`` and, on a second line, cost, size and planning time."""
+        plan = self.plan
+        head = f"{plan.scenario or 'plan'}: {plan.status.replace('_', ' ') or 'unknown'}"
+        parts = []
+        if plan.solved:
+            c = plan.cost
+            parts.append(f"module travel {c['module_travel']:.1f} cm")
+            parts.append(f"paper g {c['paper_g']:.1f}")
+            parts.append(f"{len(plan)} states")
+        elif plan.message:
+            parts.append(plan.message)
+        s = plan.stats
+        if isinstance(s.get("time_s"), (int, float)):
+            t = float(s["time_s"])
+            parts.append(f"planned in {t:.2f} s" if t < 100 else f"planned in {t:.0f} s")
+        if s.get("engine"):
+            parts.append(f"engine {s['engine']}")
+        return head + ("\n" + ", ".join(parts) if parts else "")
+
+
+def make_scene(
+    plan: Plan,
+    problem: str | Path | Problem | None = None,
+    *,
+    plan_file: str | Path | None = None,
+    warn: bool = True,
+) -> Scene:
+    """Find the plan's map (see :func:`find_problem`) and prepare everything to draw."""
+    found, note = find_problem(plan, problem, plan_file=plan_file)
+    if note and warn:
+        warnings.warn(note, VizWarning, stacklevel=3)
+    return Scene(plan, found, note)
+
+
+def as_plan(plan: Plan | str | Path) -> tuple[Plan, Path | None]:
+    """A Plan object, loading it if given a file path (and that path)."""
+    if isinstance(plan, Plan):
+        return plan, None
+    return Plan.load(plan), Path(plan)
+
+
+def ensure_parent(path: str | Path) -> Path:
+    path = Path(path)
+    if path.parent and not path.parent.exists():
+        raise InputError("the output's folder does not exist", file=str(path))
+    return path
+
+
+def suffix_of(path: Path, allowed: tuple[str, ...], what: str) -> str:
+    ext = path.suffix.lower().lstrip(".")
+    if ext not in allowed:
+        raise InputError(f"cannot write a {what} as {ext or 'a file without suffix'!r}: use {', '.join(allowed)}",
+                         file=str(path))
+    return ext
+
+
+def states_summary(s: Scene) -> dict[str, Any]:
+    """Small facts about a plan (used in readouts)."""
+    return {"states": s.n_states, "status": s.plan.status, "scenario": s.plan.scenario}
