@@ -12,12 +12,12 @@ from matplotlib.collections import PolyCollection
 from matplotlib.patches import Patch, PathPatch, Rectangle
 from matplotlib.path import Path as MplPath
 from numpy.typing import NDArray
-from shapely.geometry import box
 
 from drina.viz.scene import (
     INFLATION_COLOUR,
     OBSTACLE_COLOUR,
     Scene,
+    inflated_region,
     module_colour,
 )
 from drina.world.map import Map
@@ -46,15 +46,6 @@ def geometry_path(geom: shapely.Geometry) -> MplPath | None:
     if not verts:
         return None
     return MplPath(np.concatenate(verts), np.concatenate(codes))
-
-
-def inflated_region(world: Map) -> shapely.Geometry:
-    """Where the robot may not be: the obstacles grown by the inflation, and the band along the walls."""
-    parts = [world.inflated_obstacles()]
-    if world.inflation > 0:
-        inner = box(world.inflation, world.inflation, world.width - world.inflation, world.height - world.inflation)
-        parts.append(world.bounds.difference(inner))
-    return shapely.union_all(parts).intersection(world.bounds)
 
 
 def draw_map(ax: Axes, world: Map, *, zorder: float = 0.0) -> None:

@@ -20,10 +20,11 @@ from __future__ import annotations
 import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
 
 import numpy as np
+import shapely
 from numpy.typing import NDArray
+from shapely.geometry import box
 
 from drina.costs import angle_deltas, step_module_travel
 from drina.errors import InputError
@@ -58,6 +59,15 @@ FREE_COLOUR = "#ffffff"
 def module_colour(i: int) -> str:
     """The colour of module ``i`` (0-based)."""
     return MODULE_COLOURS[i % len(MODULE_COLOURS)]
+
+
+def inflated_region(world: Map) -> shapely.Geometry:
+    """Where the robot may not be: the obstacles grown by the inflation, and the band along the walls."""
+    parts = [world.inflated_obstacles()]
+    if world.inflation > 0:
+        inner = box(world.inflation, world.inflation, world.width - world.inflation, world.height - world.inflation)
+        parts.append(world.bounds.difference(inner))
+    return shapely.union_all(parts).intersection(world.bounds)
 
 
 def find_problem(
@@ -244,8 +254,3 @@ def suffix_of(path: Path, allowed: tuple[str, ...], what: str) -> str:
         raise InputError(f"cannot write a {what} as {ext or 'a file without suffix'!r}: use {', '.join(allowed)}",
                          file=str(path))
     return ext
-
-
-def states_summary(s: Scene) -> dict[str, Any]:
-    """Small facts about a plan (used in readouts)."""
-    return {"states": s.n_states, "status": s.plan.status, "scenario": s.plan.scenario}

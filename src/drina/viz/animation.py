@@ -1,0 +1,218 @@
+"""Animations of a plan: the robot moving and reshaping step by step, as a GIF or an MP4.
+
+Frames: a plan of ``T`` states gives ``T`` frames when ``T <= max_frames``.
+A longer plan is subsampled: ``max_frames`` states evenly spaced from the first
+to the last, plus every waypoint (start and each goal reached), so the robot is
+shown at least at each goal; the readout always tells the true step number.
+The defaults are 300 frames at 25 frames/s for a GIF (at most 12 s, a few MB)
+and 1800 frames at 30 frames/s for an MP4 (at most a minute).  ``max_frames=0``
+draws every state.  The last frame is held for ``hold`` seconds.
+
+MP4 needs the ``video`` extra (``pip install 'drina[video]'``: imageio and
+imageio-ffmpeg, which bundles an ffmpeg binary).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Iterator
+from pathlib import Path
+
+import numpy as np
+from numpy.typing import NDArray
+
+from drina.errors import InputError
+from drina.plan import Plan
+from drina.problem import Problem
+from drina.viz import draw
+from drina.viz.scene import Scene, as_plan, ensure_parent, make_scene, suffix_of
+
+ANIMATION_FORMATS = ("gif", "mp4")
+DEFAULTS = {"gif": (300, 25.0), "mp4": (1800, 30.0)}
+
+
+def frame_states(scene: Scene, max_frames: int) -> NDArray[np.int64]:
+    """Which states become frames (see the module's doc)."""
+    t = scene.n_states
+    if t == 0:
+        return np.zeros(1, dtype=np.int64)  # one frame: the map with the poses asked for
+    if max_frames <= 0 or t <= max_frames:
+        return np.arange(t, dtype=np.int64)
+    even = np.round(np.linspace(0, t - 1, max(max_frames, 2))).astype(np.int64)
+    return np.unique(np.concatenate((even, np.asarray(scene.waypoint_states(), dtype=np.int64))))
+
+
+class _Renderer:
+    """Draws the static background once, then each frame by blitting only the moving artists."""
+
+    def __init__(self, scene: Scene, width_px: int, dpi: float = 100.0) -> None:
+        from matplotlib.backends.backend_agg import FigureCanvasAgg
+        from matplotlib.figure import Figure
+
+        self.scene = scene
+        # a fixed layout (inches): room for the axis labels, a two-line title and the readout
+        left, right, top, bottom = 0.62, 0.18, 0.52, 0.78
+        xmin, xmax, ymin, ymax = scene.bounds()
+        aspect = (ymax - ymin) / max(xmax - xmin, 1e-9)
+        w_in = width_px / dpi
+        ax_w = w_in - left - right
+        ax_h = min(max(ax_w * aspect, 1.5), 3.0 * ax_w)
+        if ax_h < ax_w * aspect:  # very tall maps: narrower axes
+            ax_w = ax_h / aspect
+        h_in = ax_h + top + bottom
+        # even pixel sizes (needed by the yuv420p video encoders)
+        w_px = int(round(w_in * dpi / 2) * 2)
+        h_px = int(round(h_in * dpi / 2) * 2)
+        w_in, h_in = w_px / dpi, h_px / dpi
+        self.fig = Figure(figsize=(w_in, h_in), dpi=dpi)
+        self.canvas = FigureCanvasAgg(self.fig)
+        ax = self.fig.add_axes((left / w_in, bottom / h_in, ax_w / w_in, ax_h / h_in))
+        self.ax = ax
+        draw.frame_axes(ax, scene)
+        if scene.world is not None:
+            draw.draw_map(ax, scene.world)
+        for label, corners in scene.asked_poses():
+            ax.add_collection(
+                draw.robot_collection(corners, alpha=0.0, edge="#333333", lw=0.9, linestyle=(0, (3, 2)), fill=False,
+                                      zorder=2.5)
+            )
+            draw.label_pose(ax, corners, label, fontsize=7)
+        if scene.n_states:
+            # the whole way, faint, so that one sees where the robot is going
+            draw.trace_lines(ax, scene.centres, lw=1.0, alpha=0.25, zorder=2.2, halo=False)
+        self.fig.suptitle(scene.title(), fontsize=9, y=1 - 0.06 / h_in, va="top")
+        self.readout = self.fig.text(0.5, 0.08 / h_in, "", ha="center", va="bottom", fontsize=9, family="monospace",
+                                     animated=True)
+        self.canvas.draw()
+        n = scene.plan.robot.modules
+        start = scene.corners[0] if scene.n_states else np.zeros((n, 4, 2))
+        self.robot = draw.robot_collection(start, alpha=0.85, edge="black", lw=0.9, zorder=6.0)
+        self.robot.set_animated(True)
+        ax.add_collection(self.robot)
+        self.traces = draw.trace_lines(ax, scene.centres[:1] if scene.n_states else np.zeros((0, n, 2)), lw=1.4, zorder=5.0)
+        for ln in self.traces:
+            ln.set_animated(True)
+        self.background = self.canvas.copy_from_bbox(self.fig.bbox)
+
+    def frame(self, state: int) -> NDArray[np.uint8]:
+        """The RGB pixels of the frame showing ``state``."""
+        s = self.scene
+        self.canvas.restore_region(self.background)
+        if s.n_states:
+            self.robot.set_verts(s.corners[state])
+            for i, ln in enumerate(self.traces):
+                ln.set_data(s.centres[: state + 1, i, 0], s.centres[: state + 1, i, 1])
+                self.ax.draw_artist(ln)
+            self.ax.draw_artist(self.robot)
+            goal = s.segment_of(state)
+            goals = len(s.plan.segments)
+            where = f"   to goal {goal + 1}/{goals}" if goals > 1 else ""
+            self.readout.set_text(
+                f"step {state:>{len(str(s.n_states - 1))}d}/{s.n_states - 1}"
+                f"   module travel {s.travel_so_far[state]:7.1f} cm   paper g {s.paper_g_so_far[state]:6.1f}{where}"
+            )
+        else:
+            self.readout.set_text(f"{s.plan.status.replace('_', ' ')}: no states to show")
+        self.fig.draw_artist(self.readout)
+        self.canvas.blit(self.fig.bbox)
+        buf = np.asarray(self.canvas.buffer_rgba())
+        return np.ascontiguousarray(buf[..., :3])
+
+
+def render_frames(scene: Scene, states: NDArray[np.int64], *, width_px: int = 800) -> Iterator[NDArray[np.uint8]]:
+    """RGB frames (``H x W x 3`` uint8), one per state index in ``states``."""
+    r = _Renderer(scene, width_px)
+    for s in states:
+        yield r.frame(int(s))
+
+
+def _write_gif(frames: Iterator[NDArray[np.uint8]], out: Path, fps: float, hold: float) -> int:
+    from PIL import Image
+
+    # one palette for all frames (made from the first, which shows the map and the whole robot), so that
+    # Pillow can store each later frame as the small rectangle that changed
+    images: list[Image.Image] = []
+    palette: Image.Image | None = None
+    for f in frames:
+        img = Image.fromarray(f)
+        if palette is None:
+            palette = img.quantize(colors=128, method=Image.Quantize.MEDIANCUT, dither=Image.Dither.NONE)
+            images.append(palette)
+        else:
+            images.append(img.quantize(palette=palette, dither=Image.Dither.NONE))
+    if not images:
+        raise InputError("nothing to animate", file=str(out))
+    ms = max(int(round(1000.0 / fps)), 20)  # GIF delays are in 10 ms units; browsers slow anything below 20 ms
+    durations = [ms] * len(images)
+    durations[-1] = max(ms, int(hold * 1000))
+    images[0].save(out, format="GIF", save_all=True, append_images=images[1:], duration=durations, loop=0,
+                   optimize=False, disposal=1)
+    return len(images)
+
+
+def video_writer_available() -> bool:
+    """True if imageio and imageio-ffmpeg are installed (the ``video`` extra)."""
+    try:
+        import imageio.v2  # noqa: F401
+        import imageio_ffmpeg  # noqa: F401
+    except ImportError:
+        return False
+    return True
+
+
+def _write_mp4(frames: Iterator[NDArray[np.uint8]], out: Path, fps: float, hold: float) -> int:
+    if not video_writer_available():
+        raise InputError("writing MP4 needs the video extra: pip install 'drina[video]' (imageio, imageio-ffmpeg)",
+                         file=str(out))
+    import imageio.v2 as imageio
+
+    count = 0
+    last = None
+    with imageio.get_writer(out, format="FFMPEG", mode="I", fps=fps, codec="libx264", pixelformat="yuv420p",
+                            quality=7, macro_block_size=2, ffmpeg_log_level="error") as w:
+        for f in frames:
+            w.append_data(f)
+            last = f
+            count += 1
+        for _ in range(int(round(hold * fps))):
+            if last is not None:
+                w.append_data(last)
+    return count
+
+
+def animate_plan(
+    plan: Plan | str | Path,
+    path: str | Path,
+    *,
+    problem: str | Path | Problem | None = None,
+    fps: float | None = None,
+    max_frames: int | None = None,
+    width: int = 800,
+    hold: float = 1.0,
+    on_frame: Callable[[int, int], None] | None = None,
+) -> Path:
+    """Write an animation of ``plan`` to ``path`` (``.gif``, or ``.mp4`` with the video extra).
+
+    ``fps`` frames per second and ``max_frames`` (0 for every state) default per
+    format (see the module's doc); ``width`` in pixels; ``hold`` seconds on the
+    last frame; ``on_frame(done, total)`` is called after each frame.
+    """
+    plan_obj, plan_file = as_plan(plan)
+    out = ensure_parent(path)
+    fmt = suffix_of(out, ANIMATION_FORMATS, "animation")
+    if fmt == "mp4" and not video_writer_available():
+        _write_mp4(iter(()), out, 1.0, 0.0)  # raises the one-line error
+    default_frames, default_fps = DEFAULTS[fmt]
+    fps = float(fps if fps is not None else default_fps)
+    if not fps > 0:
+        raise InputError(f"fps must be positive, got {fps}")
+    scene = make_scene(plan_obj, problem, plan_file=plan_file)
+    states = frame_states(scene, default_frames if max_frames is None else max_frames)
+
+    def frames() -> Iterator[NDArray[np.uint8]]:
+        for k, f in enumerate(render_frames(scene, states, width_px=width)):
+            yield f
+            if on_frame is not None:
+                on_frame(k + 1, len(states))
+
+    (_write_gif if fmt == "gif" else _write_mp4)(frames(), out, fps, hold)
+    return out
