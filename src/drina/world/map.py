@@ -53,7 +53,7 @@ class Map:
         if not np.all(np.isfinite(pts)):
             raise InputError("has a non-finite coordinate", field=field)
         poly = Polygon(pts)
-        if poly.area <= 0:
+        if np.linalg.matrix_rank(pts - pts[0], tol=1e-9) < 2:
             raise InputError("is not a polygon: its vertices enclose no area", field=field)
         if not poly.is_valid:
             raise InputError(f"is not a simple polygon ({shapely.is_valid_reason(poly)})", field=field)

@@ -1,0 +1,61 @@
+"""drina plan on the shipped scenarios, and its exit codes."""
+
+import json
+import subprocess
+import sys
+
+import pytest
+
+import drina
+from drina.cli import main
+from drina.validate import validate_plan
+
+
+def run(*args):
+    return subprocess.run([sys.executable, "-m", "drina.cli", *args], capture_output=True, text=True)
+
+
+@pytest.mark.parametrize("name,code", [("open-space", 0), ("narrow-gap", 0), ("no-path", 1)])
+def test_shipped_scenarios(tmp_path, name, code):
+    out = tmp_path / "plan.json"
+    r = run("plan", name, "-o", str(out))
+    assert r.returncode == code, r.stderr
+    d = json.loads(out.read_text())
+    assert d["format"] == "drina-plan/1" and d["scenario"] == name
+    if code == 0:
+        assert d["status"] == "solved"
+        assert validate_plan(d, drina.load_scenario(name)) == []
+    else:
+        assert d["status"] == "no_path"
+    assert r.stderr == ""  # not a terminal: no progress output
+
+
+def test_overrides(tmp_path):
+    out = tmp_path / "p.json"
+    assert main(["plan", "narrow-gap", "-o", str(out), "--max-expansions", "3", "--quiet"]) == 1
+    d = json.loads(out.read_text())
+    assert d["status"] == "limit_reached" and d["stats"]["expansions"] <= 3
+
+
+def test_resolution_and_angle_step_overrides(tmp_path):
+    out = tmp_path / "p.json"
+    code = main(["plan", "open-space", "-o", str(out), "--resolution", "2", "--angle-step", "15", "--quiet"])
+    assert code == 0
+    d = json.loads(out.read_text())
+    assert d["stats"]["resolution"] == 2 and d["stats"]["angle_step"] == 15
+    assert all(abs(b["x"] - a["x"]) in (0, 2) for a, b in zip(d["states"], d["states"][1:]))
+
+
+@pytest.mark.parametrize("args", [["plan", "open-space", "--time-limit", "0"], ["plan", "open-space", "--weight", "x"],
+                                  ["plan", "nowhere-such"], ["frobnicate"]])
+def test_bad_arguments_exit_2(tmp_path, args):
+    r = run(*args, "-o", str(tmp_path / "p.json")) if args[0] == "plan" else run(*args)
+    assert r.returncode == 2
+    assert len(r.stderr.strip().splitlines()) == 1 and "Traceback" not in r.stderr
+    assert not (tmp_path / "p.json").exists()
+
+
+def test_python_api_three_lines(tmp_path):
+    plan = drina.plan(drina.load_scenario("open-space"))
+    plan.save(tmp_path / "open-space.plan.json")
+    assert json.loads((tmp_path / "open-space.plan.json").read_text())["status"] == "solved"
