@@ -14,10 +14,10 @@ from drina.validate import validate_plan
 from drina.world.map import Map
 
 
-def small_problem(goals, obstacles=(), limits=Limits(30, 20000), size=(60.0, 40.0), resolution=2.0, step=45.0):
+def small_problem(goals, obstacles=(), limits=None, size=(60.0, 40.0), resolution=2.0, step=45.0):
     robot = Robot(2, 6.0)
     world = Map(size[0], size[1], tuple(obstacles), resolution=resolution, inflation=1.0)
-    return Problem(robot, world, Pose(14.0, 20.0, (0.0, 0.0)), tuple(goals), limits, step, "small")
+    return Problem(robot, world, Pose(14.0, 20.0, (0.0, 0.0)), tuple(goals), limits or Limits(30, 20000), step, "small")
 
 
 def test_paper_move_count():
