@@ -62,6 +62,7 @@ def plan(
     engine: str | None = None,
     *,
     on_progress: ProgressCallback | None = None,
+    progress_every: float = 0.5,
     **options: Any,
 ) -> Plan:
     """Plan the mission of ``problem``; always returns a Plan (solved or not).
@@ -81,6 +82,7 @@ def plan(
     t0 = time.perf_counter()
     checker, lattice, goal_keys = check_problem(problem)
     budget = Budget.of(problem.limits.time_limit, problem.limits.max_expansions, on_progress)
+    budget.progress_every = progress_every
     start_key = lattice.key_of(problem.start, field="start")
     paths: list[np.ndarray] = []
     segments: list[tuple[int, int, int]] = []

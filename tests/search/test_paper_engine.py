@@ -109,7 +109,8 @@ def test_progress_callback_is_called():
     problem = drina.load_scenario("narrow-gap").with_settings(limits=Limits(60, 60))
     from drina.planner import ENGINES
 
-    plan = drina.plan(problem, engine="paper", on_progress=seen.append)
+    plan = drina.plan(problem, engine="paper", on_progress=seen.append, progress_every=0.0)
     assert "paper" in ENGINES and plan.stats["expansions"] <= 60
-    # Reports come about every 0.5 s; 60 expansions take longer than that.
-    assert seen and seen[-1].expansions <= 60
+    assert len(seen) >= 30
+    assert [p.expansions for p in seen] == sorted(p.expansions for p in seen)
+    assert seen[-1].expansions <= 60 and seen[-1].elapsed > 0

@@ -170,10 +170,17 @@ class CollisionChecker:
                 sub = np.flatnonzero(clear)
                 ca = np.array([a for a, _ in cross])
                 cb = np.array([b for _, b in cross])
-                squares = shapely.polygons(c0[sub][:, ca])
-                hulls = shapely.convex_hull(shapely.multipoints(pts[sub][:, cb]))
-                area = shapely.area(shapely.intersection(squares, hulls))
-                clear[sub] &= np.all(area <= EPS * self.robot.side, axis=1)
+                sq = c0[sub][:, ca]  # (s, pairs, 4, 2): the modules that stay put
+                hp = pts[sub][:, cb]  # (s, pairs, 12, 2): the swept hull points of the others
+                # Only pairs whose bounding boxes overlap can overlap.
+                close = np.all((sq.min(axis=2) < hp.max(axis=2) - EPS) & (hp.min(axis=2) < sq.max(axis=2) - EPS), axis=-1)
+                if close.any():
+                    si, pi = np.nonzero(close)
+                    squares = shapely.polygons(sq[si, pi])
+                    hulls = shapely.convex_hull(shapely.multipoints(hp[si, pi]))
+                    area = shapely.area(shapely.intersection(squares, hulls))
+                    overlapping = np.unique(si[area > EPS * self.robot.side])
+                    clear[sub[overlapping]] = False
             ok[i] &= clear
         return ok
 
@@ -185,10 +192,15 @@ class CollisionChecker:
         wall = np.minimum(np.minimum(x, m.width - x), np.minimum(y, m.height - y)).min(axis=(1, 2))
         ok = wall >= m.inflation - EPS
         if len(self._obstacles) and ok.any():
-            hulls = shapely.convex_hull(shapely.multipoints(p.reshape(-1, p.shape[-2], 2)))
-            hit, obs = self.map.tree.query(hulls, predicate="dwithin", distance=m.inflation)
+            flat = p.reshape(-1, p.shape[-2], 2)
+            lo, hi = flat.min(axis=1), flat.max(axis=1)
+            # Bounding boxes first: only hulls whose box comes near an obstacle are built.
+            hit, obs = self.map.tree.query(shapely.box(lo[:, 0], lo[:, 1], hi[:, 0], hi[:, 1]),
+                                           predicate="dwithin", distance=m.inflation)
             if hit.size:
-                d = self._obstacle_distance(hulls[hit], obs)
+                near, inverse = np.unique(hit, return_inverse=True)
+                hulls = shapely.convex_hull(shapely.multipoints(flat[near]))
+                d = self._obstacle_distance(hulls[inverse], obs)
                 bad = np.unique(hit[d < m.inflation - EPS]) // p.shape[1]
                 ok[bad] = False
         return ok
