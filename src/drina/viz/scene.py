@@ -230,8 +230,19 @@ def make_scene(
     """Find the plan's map (see :func:`find_problem`) and prepare everything to draw."""
     found, note = find_problem(plan, problem, plan_file=plan_file)
     if note and warn:
-        warnings.warn(note, VizWarning, stacklevel=3)
+        warnings.warn(note, VizWarning, stacklevel=_caller_level())
     return Scene(plan, found, note)
+
+
+def _caller_level() -> int:
+    """The stack level of the first caller outside the drina package (for warnings)."""
+    import sys
+
+    root = str(Path(__file__).resolve().parents[1])
+    frame, level = sys._getframe(1), 1
+    while frame is not None and str(Path(frame.f_code.co_filename).resolve()).startswith(root):
+        frame, level = frame.f_back, level + 1
+    return level
 
 
 def as_plan(plan: Plan | str | Path) -> tuple[Plan, Path | None]:
