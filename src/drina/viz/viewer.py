@@ -122,7 +122,8 @@ def render_page(scene: Scene) -> str:
     from drina import __version__
 
     data = json.dumps(viewer_data(scene), separators=(",", ":"), allow_nan=False)
-    data = data.replace("</", "<\\/")  # never end the script element early
+    # no "<", ">" or "&" in the script element at all: the HTML parser cannot see a tag or comment in it
+    data = data.replace("<", "\\u003c").replace(">", "\\u003e").replace("&", "\\u0026")
     title = f"drina viewer: {scene.plan.scenario or 'plan'} ({scene.plan.status})"
     return (PAGE.replace("__TITLE__", html.escape(title)).replace("__VERSION__", html.escape(__version__))
             .replace("__DATA__", data))
