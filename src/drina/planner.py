@@ -31,9 +31,16 @@ class Engine(Protocol):
     ) -> SegmentResult: ...
 
 
+def _fast_engine(**options: Any) -> Engine:
+    """The compiled engine (imported on first use: it loads numba)."""
+    from drina.search.fast import FastEngine
+
+    return FastEngine(**options)
+
+
 #: Engines by name; each factory takes the engine's keyword options.
-ENGINES: dict[str, Callable[..., Engine]] = {"paper": PaperEngine}
-DEFAULT_ENGINE = "paper"
+ENGINES: dict[str, Callable[..., Engine]] = {"paper": PaperEngine, "fast": _fast_engine}
+DEFAULT_ENGINE = "fast"
 
 
 def register_engine(name: str, factory: Callable[..., Engine]) -> None:
@@ -92,6 +99,7 @@ def plan(
     current = start_key
     n_states = 0
     for i, goal in enumerate(goal_keys):
+        budget.segments_left = len(goal_keys) - i
         res = eng.search(checker, lattice, current, goal, budget, segment=i)
         expansions += res.expansions
         generated += res.generated

@@ -37,6 +37,9 @@ class Budget:
     started: float = field(default_factory=time.perf_counter)
     on_progress: ProgressCallback | None = None
     progress_every: float = 0.5
+    #: Segments of the mission still to plan, this one included (set by the planner; lets an
+    #: anytime engine leave time for the later segments).
+    segments_left: int = 1
 
     @classmethod
     def of(cls, time_limit: float, max_expansions: int, on_progress: ProgressCallback | None = None) -> Budget:

@@ -53,6 +53,21 @@ def single_joint_moves(modules: int) -> NDArray[np.int64]:
     return np.array(rows, dtype=np.int64)
 
 
+
+#: Successor sets by name (the fast engine's ``successors`` option).
+SUCCESSOR_SETS = {
+    "paper": paper_moves,
+    "single": single_joint_moves,
+}
+
+
+def successor_moves(name: str, modules: int) -> NDArray[np.int64]:
+    """The moves of a named successor set: rows ``(dix, diy, dk1, .., dkn)``."""
+    if name not in SUCCESSOR_SETS:
+        known = ", ".join(sorted(SUCCESSOR_SETS))
+        raise InputError(f"unknown successor set {name!r} (known: {known})", field="planner.successors")
+    return SUCCESSOR_SETS[name](modules)
+
 class Lattice:
     """Keys, states and bounds of the discretised search space."""
 

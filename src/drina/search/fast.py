@@ -1,0 +1,356 @@
+"""The fast engine: the paper's search space, compiled, with better heuristics and an anytime mode.
+
+Same robot, map, lattice, successors (by default the paper's), goal test and
+plan as :mod:`drina.search.paper`; what changes is how the work is done:
+
+* everything that depends only on the map and the goal is computed once per
+  segment: the heuristic's distance fields, the obstacle clearance field, the
+  bucketed obstacle edges, the angle tables of the kinematics;
+* the search loop, the collision tests and the heuristic run compiled
+  (numba, cached on disk), states are single ``int64`` keys in an
+  open-addressing hash table, and each state's validity and ``h`` are
+  computed once, when it is first generated;
+* a segment whose goal a single module cannot reach (the relaxation behind
+  the paper's inner A*) ends at once with ``no_path``.
+
+Options (all keyword arguments of :class:`FastEngine`, and fields of a
+scenario's ``planner:`` section; ``docs/engines.md`` has the details):
+
+``weight`` (default 5)
+    ``f = g + weight * h``.
+``heuristic`` (default ``modules``)
+    ``paper``: equation (8), module 1's 4-connected free-space distance to its
+    goal cell plus ``L * sum |dq|`` (radians).  ``modules``: the sum over all
+    modules of each centre's free-space distance to its goal centre (one
+    Dijkstra field per module) plus the same angle term.
+``cost`` (default ``paper``)
+    ``paper``: equation (6).  ``travel``: module travel, the distance moved by
+    all module centres.
+``successors`` (default ``paper``)
+    ``paper``: the 5 * 3^n - 1 moves; ``single``: 4 + 10 n moves that change at
+    most one hinge (see :mod:`drina.search.lattice`).
+``anytime`` (default False)
+    After the first solution, lower the weight and continue (ARA*) until the
+    time limit; each improvement is reported in the stats with the bound it
+    proves when the heuristic is admissible for the cost.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from drina.errors import InputError
+from drina.kinematics import module_centres
+from drina.search import fast_kernels as K
+from drina.search.base import LIMIT_REACHED, NO_PATH, SOLVED, Budget, Progress, SegmentResult
+from drina.search.heuristics import single_module_free
+from drina.search.lattice import Lattice, successor_moves
+from drina.world.collision import EPS, CollisionChecker
+from drina.world.fast_geometry import Geo, build_geo, make_work
+
+HEURISTICS = {"paper": K.H_PAPER, "modules": K.H_MODULES}
+COSTS = {"paper": K.COST_PAPER, "travel": K.COST_TRAVEL}
+
+#: (heuristic, cost) pairs whose heuristic is consistent (hence admissible) for that cost model.
+CONSISTENT = {("paper", "paper")}
+
+DEFAULTS: dict[str, Any] = {
+    "weight": 5.0,
+    "heuristic": "modules",
+    "cost": "paper",
+    "successors": "paper",
+    "anytime": False,
+}
+
+
+def admissible(heuristic: str, cost: str) -> bool:
+    """Whether ``heuristic`` never overestimates the remaining ``cost`` (and is consistent)."""
+    return (heuristic, cost) in CONSISTENT
+
+
+def next_weight(w: float) -> float:
+    """The anytime mode's weight schedule: halve the excess over 1, then 1."""
+    nxt = 1.0 + (w - 1.0) / 2.0
+    return 1.0 if nxt < 1.1 else nxt
+
+
+@dataclass
+class _Prepared:
+    geo: Geo
+    free1: NDArray[np.bool_]
+    relaxed: NDArray[np.bool_]
+
+
+class FastEngine:
+    """The compiled DRiNA* engine (see the module doc for the options)."""
+
+    name = "fast"
+
+    def __init__(
+        self,
+        weight: float = DEFAULTS["weight"],
+        heuristic: str = DEFAULTS["heuristic"],
+        cost: str = DEFAULTS["cost"],
+        successors: str = DEFAULTS["successors"],
+        anytime: bool = DEFAULTS["anytime"],
+        max_memory_gb: float = 1.5,
+    ) -> None:
+        if isinstance(weight, bool) or not isinstance(weight, (int, float)) or not math.isfinite(weight) or weight <= 0:
+            raise InputError(f"must be a positive number, got {weight!r}", field="planner.weight")
+        if heuristic not in HEURISTICS:
+            raise InputError(f"unknown heuristic {heuristic!r} (known: {', '.join(HEURISTICS)})", field="planner.heuristic")
+        if cost not in COSTS:
+            raise InputError(f"unknown cost {cost!r} (known: {', '.join(COSTS)})", field="planner.cost")
+        if not isinstance(anytime, bool):
+            raise InputError(f"must be true or false, got {anytime!r}", field="planner.anytime")
+        successor_moves(successors, 2)  # validates the name
+        self.weight = float(weight)
+        self.heuristic = heuristic
+        self.cost = cost
+        self.successors = successors
+        self.anytime = anytime
+        self.max_memory = float(max_memory_gb) * 1e9
+        self._prepared: dict[int, tuple[Lattice, _Prepared]] = {}
+
+    # -- preparation (once per lattice, then once per goal) --------------------------
+    def _prepare(self, lattice: Lattice) -> _Prepared:
+        hit = self._prepared.get(id(lattice))
+        if hit is not None and hit[0] is lattice:
+            return hit[1]
+        robot = lattice.robot
+        theta0 = np.cumsum(np.asarray(lattice.q0, dtype=float))
+        geo = build_geo(robot, lattice.world, theta0, lattice.angle_step, (lattice.origin.x, lattice.origin.y),
+                        lattice.resolution)
+        free1 = single_module_free(lattice)
+        gx, gy = lattice.grid_xy()
+        pts = np.stack(np.meshgrid(gx, gy, indexing="ij"), axis=-1)
+        # every module centre of a valid state lies within res/sqrt2 of a grid point of this mask
+        relaxed = lattice.world.point_clearance(pts) >= robot.side / 2.0 - lattice.resolution / math.sqrt(2.0) - EPS
+        prep = _Prepared(geo, free1, relaxed)
+        self._prepared = {id(lattice): (lattice, prep)}
+        return prep
+
+    def _spec(self, lattice: Lattice, prep: _Prepared, goal: tuple[int, ...]) -> tuple[K.Spec, NDArray[np.float64]]:
+        robot = lattice.robot
+        n = robot.modules
+        T = lattice.heading_steps
+        nx, ny = lattice.grid_shape
+        lo = np.array([lattice.ix_min, lattice.iy_min, 0, *lattice.k_min], dtype=np.int64)
+        size = np.array([nx, ny, T, *(lattice.k_max - lattice.k_min + 1)], dtype=np.int64)
+        if math.prod(int(s) for s in size) >= 2**62:
+            raise InputError(
+                "the lattice has too many states for 64-bit keys (use a coarser angle step or a smaller map)",
+                field="planner.angle_step",
+            )
+        stride = np.ones(len(size), dtype=np.int64)
+        for t in range(len(size) - 2, -1, -1):
+            stride[t] = stride[t + 1] * size[t + 1]
+        moves = successor_moves(self.successors, n)
+        res = lattice.resolution
+        step_rad = math.radians(lattice.angle_step)
+        move_cost = res * np.abs(moves[:, :2]).sum(axis=1) + robot.side * step_rad * np.abs(moves[:, 2:]).sum(axis=1)
+        move_lin = np.any(moves[:, :2] != 0, axis=1)
+        goal_c = np.asarray(goal, dtype=np.int64)
+        goal_key = int(((goal_c - lo) * stride).sum())
+        # module 1: 4-connected lattice distance over single-module free cells (equation (8)'s inner A*)
+        gi, gj = goal[0] - lattice.ix_min, goal[1] - lattice.iy_min
+        field4 = K.grid_dijkstra(prep.free1, np.array([gi]), np.array([gj]), np.array([0.0]), res, 4)
+        # every module: 16-connected distance to its goal centre over the relaxed mask
+        gx_, gy_, gq = lattice.states(goal_c[None, :])
+        centres = module_centres(robot, gx_[0], gy_[0], gq[0])
+        x0 = lattice.origin.x + lattice.ix_min * res
+        y0 = lattice.origin.y + lattice.iy_min * res
+        mfields = np.zeros((n, nx, ny))
+        for i, (cx, cy) in enumerate(centres):
+            fi, fj = (cx - x0) / res, (cy - y0) / res
+            si, sj, sd = [], [], []
+            for a in range(int(math.floor(fi)) - 1, int(math.floor(fi)) + 3):
+                for b in range(int(math.floor(fj)) - 1, int(math.floor(fj)) + 3):
+                    si.append(a)
+                    sj.append(b)
+                    sd.append(math.hypot(a - fi, b - fj) * res)
+            mfields[i] = K.grid_dijkstra(prep.relaxed, np.array(si), np.array(sj), np.array(sd), res, 16)
+        fparams = np.array([x0, y0, res, robot.side * step_rad])
+        spec = K.Spec(moves, move_lin, move_cost, lo, size, stride, goal_c, goal_key, HEURISTICS[self.heuristic],
+                      COSTS[self.cost], field4, mfields, fparams)
+        return spec, centres
+
+    # -- search ------------------------------------------------------------------------
+    def search(
+        self,
+        checker: CollisionChecker,
+        lattice: Lattice,
+        start: tuple[int, ...],
+        goal: tuple[int, ...],
+        budget: Budget,
+        segment: int = 0,
+    ) -> SegmentResult:
+        t0 = time.perf_counter()
+        robot = lattice.robot
+        n = robot.modules
+        prep = self._prepare(lattice)
+        spec, _ = self._spec(lattice, prep, goal)
+        geo = prep.geo
+        work = make_work(n)
+        stats: dict[str, Any] = {
+            "weight": self.weight,
+            "heuristic": self.heuristic,
+            "cost": self.cost,
+            "successors": self.successors,
+            "moves": int(len(spec.moves)),
+            "anytime": self.anytime,
+            "admissible": admissible(self.heuristic, self.cost),
+        }
+        start_c = np.asarray(start, dtype=np.int64)
+        sx, sy, sq = lattice.states(start_c[None, :])
+        s_centres = module_centres(robot, sx[0], sy[0], sq[0])
+        start_key = int(((start_c - spec.lo) * spec.stride).sum())
+        h0 = float(K.heuristic(spec, start_c, s_centres, lattice.heading_steps)) if start_key != spec.goal_key else 0.0
+        stats["h_start"] = h0
+        # a single module's relaxation: no path for it means no path for the robot
+        blocked = self._unreachable(lattice, spec, start_c, s_centres)
+        stats["prepare_s"] = round(time.perf_counter() - t0, 6)
+        empty = np.zeros((0, lattice.dims), dtype=np.int64)
+        if blocked:
+            return SegmentResult(NO_PATH, empty, 0, 0, f"a single module cannot reach the goal: {blocked}", stats)
+        nodes0 = 1 << 16
+        st = K.new_state(nodes0, 2 * nodes0, 4 * nodes0, self.weight)
+        K.add_start(st, spec, geo, work, start_key, h0)
+        limit = budget.expansions
+        chunk = 256
+        last_report = time.perf_counter()
+        improvements: list[dict[str, Any]] = []
+        weight = self.weight
+        best_path: NDArray[np.int64] | None = None
+        seg_deadline = budget.deadline
+        status, message = NO_PATH, "the search space was exhausted"
+        while True:
+            now = time.perf_counter()
+            if now >= seg_deadline:
+                status, message = LIMIT_REACHED, "time limit reached"
+                break
+            if st.ctr[K.C_EXP] >= limit:
+                status, message = LIMIT_REACHED, "expansion limit reached"
+                break
+            if budget.on_progress is not None and now - last_report >= budget.progress_every:
+                last_report = now
+                budget.on_progress(Progress(int(st.ctr[K.C_EXP]), int(st.ctr[K.C_GEN]), float(st.fv[K.V_BEST_H]),
+                                            now - budget.started, segment))
+            before = int(st.ctr[K.C_EXP])
+            code = K.run(st, spec, geo, work, min(limit, before + chunk), self.anytime)
+            took = time.perf_counter() - now
+            done = int(st.ctr[K.C_EXP]) - before
+            if done and took > 0:
+                chunk = int(min(max(64, done * 0.1 / took), 1 << 20))
+            if code == K.NEED_ROOM:
+                grown = _grow(st)
+                if grown is None or _nbytes(grown) > self.max_memory:
+                    status, message = LIMIT_REACHED, f"memory limit ({self.max_memory / 1e9:g} GB) reached"
+                    break
+                st = grown
+                continue
+            if code == K.EXHAUSTED:
+                break
+            if code == K.SOLVED:
+                cost = float(st.fv[K.V_GOAL_G])
+                best_path = K.path_nodes(st, int(st.ctr[K.C_GOAL]))
+                lb = float(K.lower_bound_open(st))
+                bound = None
+                if stats["admissible"]:
+                    bound = 1.0 if lb >= cost else min(weight, cost / lb) if lb > 0 else weight
+                improvements.append({
+                    "time_s": round(time.perf_counter() - t0, 6),
+                    "weight": weight,
+                    "cost": cost,
+                    "bound": bound,
+                    "expansions": int(st.ctr[K.C_EXP]),
+                })
+                status, message = SOLVED, ""
+                if not self.anytime or weight <= 1.0 or bound == 1.0:
+                    break
+                if len(improvements) == 1:
+                    # the improvement phase gets this segment's share of the remaining time
+                    left = max(1, int(getattr(budget, "segments_left", 1)))
+                    seg_deadline = now + (budget.deadline - now) / left
+                weight = next_weight(weight)
+                K.ara_restart(st, weight)
+        if status == LIMIT_REACHED and best_path is not None:
+            status, message = SOLVED, ""
+            stats["stopped"] = "time limit" if time.perf_counter() >= seg_deadline else "expansion limit"
+        expansions = int(st.ctr[K.C_EXP])
+        budget.expansions -= expansions
+        stats["nodes"] = int(st.ctr[K.C_NODES])
+        stats["memory_mb"] = round(_nbytes(st) / 1e6, 1)
+        stats["search_s"] = round(time.perf_counter() - t0, 6)
+        if improvements:
+            final = improvements[-1]
+            stats["final_weight"] = final["weight"]
+            stats["cost_value"] = final["cost"]
+            stats["bound"] = final["bound"]
+            stats["optimal"] = bool(stats["admissible"] and (final["weight"] <= 1.0 or final["bound"] == 1.0))
+            if self.anytime:
+                stats["improvements"] = improvements
+        else:
+            stats["optimal"] = False
+        if status != SOLVED or best_path is None:
+            return SegmentResult(status, empty, expansions, int(st.ctr[K.C_GEN]), message, stats)
+        keys = K.decode_many(spec, best_path)
+        return SegmentResult(SOLVED, keys, expansions, int(st.ctr[K.C_GEN]), "", stats)
+
+    def _unreachable(self, lattice: Lattice, spec: K.Spec, start_c: NDArray[np.int64], centres: NDArray[np.float64]) -> str:
+        """Which module (if any) cannot reach its goal even alone; '' when all can."""
+        i, j = start_c[0] - lattice.ix_min, start_c[1] - lattice.iy_min
+        if not math.isfinite(spec.field4[i, j]):
+            return "module 1"
+        res = lattice.resolution
+        x0, y0 = spec.fparams[K.P_X0], spec.fparams[K.P_Y0]
+        for m, (cx, cy) in enumerate(centres):
+            nx, ny = spec.mfields[m].shape
+            fi = min(max(int(round((cx - x0) / res)), 0), nx - 1)
+            fj = min(max(int(round((cy - y0) / res)), 0), ny - 1)
+            if not math.isfinite(spec.mfields[m][fi, fj]):
+                return f"module {m + 1}"
+        return ""
+
+
+def _nbytes(st: K.SearchState) -> int:
+    return sum(a.nbytes for a in st)
+
+
+def _grow(st: K.SearchState) -> K.SearchState | None:
+    """A copy of the search state with room for twice as many nodes and heap entries."""
+    nodes = int(st.ctr[K.C_NODES])
+    heap = int(st.ctr[K.C_HEAP])
+    N = len(st.nkey)
+    Q = len(st.heap_f)
+    H = len(st.htab)
+    newN = 2 * N if nodes > N // 2 else N
+    newQ = 2 * Q if heap > Q // 2 else Q
+    newH = H
+    while newH < 4 * newN:
+        newH *= 2
+    if newN == N and newQ == Q and newH == H:
+        newN, newQ, newH = 2 * N, 2 * Q, 2 * H
+
+    def ext(a: NDArray, size: int, fill: float | int) -> NDArray:
+        if size == len(a):
+            return a
+        out = np.full(size, fill, dtype=a.dtype)
+        out[: len(a)] = a
+        return out
+
+    htab = st.htab if newH == H else np.full(newH, -1, dtype=np.int64)
+    grown = K.SearchState(
+        ext(st.nkey, newN, 0), ext(st.ng, newN, np.inf), ext(st.nh, newN, 0.0), ext(st.npar, newN, -1),
+        ext(st.nflag, newN, 0), htab, ext(st.heap_f, newQ, 0.0), ext(st.heap_g, newQ, 0.0), ext(st.heap_n, newQ, 0),
+        ext(st.incons, newN, 0), st.ctr, st.fv,
+    )
+    if newH != H:
+        K.rehash(grown.htab, grown.nkey, nodes)
+    return grown

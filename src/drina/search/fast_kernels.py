@@ -1,0 +1,498 @@
+"""Compiled (numba) parts of the fast engine: the A* loop, its hash table and heap, heuristic fields.
+
+States are integer keys (mixed radix over ``ix, iy, k1..kn``).  All memory
+lives in numpy arrays owned by Python (:class:`SearchState`), so that the
+loop can run in chunks of expansions: between chunks Python checks the
+deadline, reports progress and grows the arrays when the loop asks for room.
+
+The loop is weighted A* with a closed set, extended to ARA* for the anytime
+mode: a closed node whose ``g`` improves goes to an INCONS list instead of
+being reopened, and :func:`ara_restart` rebuilds the open list from OPEN and
+INCONS for the next, lower weight.  A weight iteration ends when the goal's
+``g`` is at most the smallest ``f`` in the open list (for the first solution
+that is the usual "goal popped").
+"""
+
+from __future__ import annotations
+
+import math
+from collections import namedtuple
+
+import numba as nb
+import numpy as np
+
+from drina.world.fast_geometry import I_N, I_T, centres_of, fk, state_clear, step_clear
+
+# node flags
+CHECKED, VALID, CLOSED, INCONS = 1, 2, 4, 8
+# ctr slots
+C_NODES, C_HEAP, C_EXP, C_GEN, C_GOAL, C_NINC, C_STATUS = range(7)
+# fv slots
+V_WEIGHT, V_BEST_H, V_GOAL_G = range(3)
+# return codes
+RUNNING, SOLVED, EXHAUSTED, NEED_ROOM, CHUNK_DONE = range(5)
+# heuristic and cost kinds
+H_PAPER, H_MODULES = 0, 1
+COST_PAPER, COST_TRAVEL = 0, 1
+
+#: Everything the loop reads and writes (grown by Python when the loop returns NEED_ROOM).
+SearchState = namedtuple(
+    "SearchState",
+    ["nkey", "ng", "nh", "npar", "nflag", "htab", "heap_f", "heap_g", "heap_n", "incons", "ctr", "fv"],
+)
+
+#: What the loop only reads: the moves, the lattice's bounds, the goal, the heuristic's fields.
+Spec = namedtuple(
+    "Spec",
+    ["moves", "move_lin", "move_cost", "lo", "size", "stride", "goal", "goal_key", "hkind", "ckind",
+     "field4", "mfields", "fparams"],
+)
+# Spec.fparams slots
+P_X0, P_Y0, P_RES, P_ANGLE_COEF = range(4)
+
+
+def new_state(nodes: int, heap: int, hash_slots: int, weight: float) -> SearchState:
+    return SearchState(
+        np.zeros(nodes, dtype=np.int64), np.full(nodes, np.inf), np.zeros(nodes), np.full(nodes, -1, dtype=np.int64),
+        np.zeros(nodes, dtype=np.uint8), np.full(hash_slots, -1, dtype=np.int64),
+        np.zeros(heap), np.zeros(heap), np.zeros(heap, dtype=np.int64), np.zeros(nodes, dtype=np.int64),
+        np.array([0, 0, 0, 0, -1, 0, RUNNING], dtype=np.int64), np.array([weight, np.inf, np.inf]),
+    )
+
+
+# -- hash table -------------------------------------------------------------------
+@nb.njit(cache=True, inline="always")
+def _hash(key, mask):  # noqa: ANN001, ANN202
+    h = (key * 0x9E3779B97F4A7C15) & 0x7FFFFFFFFFFFFFFF
+    return (h ^ (h >> 29)) & mask
+
+
+@nb.njit(cache=True)
+def hash_find(htab, nkey, key):  # noqa: ANN001, ANN201
+    mask = len(htab) - 1
+    s = _hash(key, mask)
+    while True:
+        v = htab[s]
+        if v < 0:
+            return -1, s
+        if nkey[v] == key:
+            return v, s
+        s = (s + 1) & mask
+
+
+@nb.njit(cache=True)
+def rehash(htab, nkey, count):  # noqa: ANN001, ANN201
+    htab[:] = -1
+    mask = len(htab) - 1
+    for v in range(count):
+        s = _hash(nkey[v], mask)
+        while htab[s] >= 0:
+            s = (s + 1) & mask
+        htab[s] = v
+
+
+# -- heap (min f, then max g) -----------------------------------------------------
+@nb.njit(cache=True, inline="always")
+def _less(f1, g1, f2, g2):  # noqa: ANN001, ANN202
+    return f1 < f2 or (f1 == f2 and g1 > g2)
+
+
+@nb.njit(cache=True)
+def heap_push(hf, hg, hn, size, f, g, node):  # noqa: ANN001, ANN201
+    i = size
+    while i > 0:
+        p = (i - 1) >> 1
+        if _less(f, g, hf[p], hg[p]):
+            hf[i] = hf[p]
+            hg[i] = hg[p]
+            hn[i] = hn[p]
+            i = p
+        else:
+            break
+    hf[i] = f
+    hg[i] = g
+    hn[i] = node
+    return size + 1
+
+
+@nb.njit(cache=True)
+def heap_pop(hf, hg, hn, size):  # noqa: ANN001, ANN201
+    size -= 1
+    f = hf[size]
+    g = hg[size]
+    node = hn[size]
+    i = 0
+    while True:
+        c = 2 * i + 1
+        if c >= size:
+            break
+        if c + 1 < size and _less(hf[c + 1], hg[c + 1], hf[c], hg[c]):
+            c += 1
+        if _less(hf[c], hg[c], f, g):
+            hf[i] = hf[c]
+            hg[i] = hg[c]
+            hn[i] = hn[c]
+            i = c
+        else:
+            break
+    if size > 0:
+        hf[i] = f
+        hg[i] = g
+        hn[i] = node
+    return size
+
+
+# -- keys -------------------------------------------------------------------------
+@nb.njit(cache=True)
+def decode(spec, key, comps):  # noqa: ANN001, ANN201
+    d = len(comps)
+    for t in range(d - 1, -1, -1):
+        sz = spec.size[t]
+        comps[t] = key % sz + spec.lo[t]
+        key //= sz
+
+
+@nb.njit(cache=True)
+def encode(spec, comps):  # noqa: ANN001, ANN201
+    key = 0
+    for t in range(len(comps)):
+        key += (comps[t] - spec.lo[t]) * spec.stride[t]
+    return key
+
+
+# -- heuristics -------------------------------------------------------------------
+@nb.njit(cache=True)
+def _bilinear(fld, gx, gy, res):  # noqa: ANN001, ANN201
+    """Field value at a fractional grid position; inf corners are bridged by their Euclidean distance."""
+    nx, ny = fld.shape
+    i = int(math.floor(gx))
+    j = int(math.floor(gy))
+    if i < 0:
+        i = 0
+    if j < 0:
+        j = 0
+    if i > nx - 2:
+        i = nx - 2
+    if j > ny - 2:
+        j = ny - 2
+    tx = gx - i
+    ty = gy - j
+    a = fld[i, j]
+    b = fld[i + 1, j]
+    c = fld[i, j + 1]
+    d = fld[i + 1, j + 1]
+    if a < math.inf and b < math.inf and c < math.inf and d < math.inf:
+        return (a * (1 - tx) + b * tx) * (1 - ty) + (c * (1 - tx) + d * tx) * ty
+    best = math.inf
+    for di in range(2):
+        for dj in range(2):
+            v = fld[i + di, j + dj]
+            if v < math.inf:
+                ex = tx - di
+                ey = ty - dj
+                v += math.sqrt(ex * ex + ey * ey) * res
+                if v < best:
+                    best = v
+    return best
+
+
+@nb.njit(cache=True)
+def heuristic(spec, comps, cen, T):  # noqa: ANN001, ANN201
+    """h of a state (its lattice components and module centres), unweighted; inf when hopeless."""
+    fp = spec.fparams
+    g = spec.goal
+    ang = 0.0
+    d = abs(comps[2] - g[2])
+    if T - d < d:
+        d = T - d
+    ang += d
+    for t in range(3, len(comps)):
+        ang += abs(comps[t] - g[t])
+    ang *= fp[P_ANGLE_COEF]
+    if spec.hkind == H_PAPER:
+        v = spec.field4[comps[0] - spec.lo[0], comps[1] - spec.lo[1]]
+        return v + ang
+    res = fp[P_RES]
+    s = 0.0
+    for i in range(cen.shape[0]):
+        v = _bilinear(spec.mfields[i], (cen[i, 0] - fp[P_X0]) / res, (cen[i, 1] - fp[P_Y0]) / res, res)
+        if v == math.inf:
+            return math.inf
+        s += v
+    return s + ang
+
+
+# -- the loop -----------------------------------------------------------------------
+@nb.njit(cache=True)
+def _push(st, f, g, node):  # noqa: ANN001, ANN202
+    st.ctr[C_HEAP] = heap_push(st.heap_f, st.heap_g, st.heap_n, st.ctr[C_HEAP], f, g, node)
+
+
+@nb.njit(cache=True)
+def add_start(st, spec, geo, w, start_key, h0):  # noqa: ANN001, ANN201
+    v, s = hash_find(st.htab, st.nkey, start_key)
+    node = st.ctr[C_NODES]
+    st.ctr[C_NODES] = node + 1
+    st.htab[s] = node
+    st.nkey[node] = start_key
+    st.ng[node] = 0.0
+    st.nh[node] = h0
+    st.npar[node] = -1
+    st.nflag[node] = CHECKED | VALID
+    st.fv[V_BEST_H] = h0
+    _push(st, st.fv[V_WEIGHT] * h0, 0.0, node)
+    if start_key == spec.goal_key:
+        st.ctr[C_GOAL] = node
+        st.fv[V_GOAL_G] = 0.0
+
+
+@nb.njit(cache=True)
+def run(st, spec, geo, w, exp_limit, anytime):  # noqa: ANN001, ANN201
+    """Expand until solved, exhausted, ``exp_limit`` total expansions, or out of room; returns the reason."""
+    n = geo.ip[I_N]
+    T = geo.ip[I_T]
+    dims = n + 2
+    M = spec.moves.shape[0]
+    comps = np.zeros(dims, dtype=np.int64)
+    cc = np.zeros(dims, dtype=np.int64)
+    ma = np.zeros(n, dtype=np.int64)
+    mb = np.zeros(n, dtype=np.int64)
+    dk = np.zeros(n, dtype=np.int64)
+    corners_a = np.zeros((n, 4, 2))
+    hinges = np.zeros((n, 2))
+    cen_a = np.zeros((n, 2))
+    corners_b = np.zeros((n, 4, 2))
+    cen_b = np.zeros((n, 2))
+    fp = spec.fparams
+    res = fp[P_RES]
+    weight = st.fv[V_WEIGHT]
+    N = len(st.nkey)
+    Q = len(st.heap_f)
+    H = len(st.htab)
+    while True:
+        if st.ctr[C_EXP] >= exp_limit:
+            return CHUNK_DONE
+        if st.ctr[C_NODES] + M > N or st.ctr[C_HEAP] + M > Q or 2 * (st.ctr[C_NODES] + M) > H:
+            return NEED_ROOM
+        if st.ctr[C_HEAP] == 0:
+            return SOLVED if st.ctr[C_GOAL] >= 0 and st.fv[V_GOAL_G] < math.inf else EXHAUSTED
+        u = st.heap_n[0]
+        fu = st.heap_f[0]
+        gu = st.heap_g[0]
+        if (st.nflag[u] & CLOSED) or gu != st.ng[u]:
+            st.ctr[C_HEAP] = heap_pop(st.heap_f, st.heap_g, st.heap_n, st.ctr[C_HEAP])
+            continue
+        if st.fv[V_GOAL_G] <= fu:
+            return SOLVED
+        st.ctr[C_HEAP] = heap_pop(st.heap_f, st.heap_g, st.heap_n, st.ctr[C_HEAP])
+        st.nflag[u] |= CLOSED
+        st.ctr[C_EXP] += 1
+        decode(spec, st.nkey[u], comps)
+        xa = fp[P_X0] + (comps[0] - spec.lo[0]) * res
+        ya = fp[P_Y0] + (comps[1] - spec.lo[1]) * res
+        acc = 0
+        for i in range(n):
+            acc += comps[2 + i]
+            ma[i] = acc % T
+        fk(geo, xa, ya, ma, corners_a, hinges)
+        centres_of(corners_a, cen_a)
+        for mi in range(M):
+            ok = True
+            for t in range(dims):
+                cc[t] = comps[t] + spec.moves[mi, t]
+            cc[2] = cc[2] % T
+            for t in range(dims):
+                if t != 2 and (cc[t] < spec.lo[t] or cc[t] >= spec.lo[t] + spec.size[t]):
+                    ok = False
+                    break
+            if not ok:
+                continue
+            key = encode(spec, cc)
+            v, slot = hash_find(st.htab, st.nkey, key)
+            if v >= 0:
+                fl = st.nflag[v]
+                if (fl & CHECKED) and not (fl & VALID):
+                    continue
+                if (fl & CLOSED) and not anytime:
+                    continue
+            gn = gu
+            if spec.ckind == COST_PAPER:
+                gn = gu + spec.move_cost[mi]
+                if v >= 0 and gn >= st.ng[v]:
+                    continue
+            xb = xa + spec.moves[mi, 0] * res
+            yb = ya + spec.moves[mi, 1] * res
+            acc = 0
+            for i in range(n):
+                acc += cc[2 + i]
+                mb[i] = acc % T
+                dk[i] = spec.moves[mi, 2 + i]
+            fk(geo, xb, yb, mb, corners_b, hinges)
+            centres_of(corners_b, cen_b)
+            if spec.ckind == COST_TRAVEL:
+                tr = 0.0
+                for i in range(n):
+                    ex = cen_b[i, 0] - cen_a[i, 0]
+                    ey = cen_b[i, 1] - cen_a[i, 1]
+                    tr += math.sqrt(ex * ex + ey * ey)
+                gn = gu + tr
+                if v >= 0 and gn >= st.ng[v]:
+                    continue
+            if v < 0:
+                v = st.ctr[C_NODES]
+                st.ctr[C_NODES] = v + 1
+                st.htab[slot] = v
+                st.nkey[v] = key
+                st.ng[v] = math.inf
+                st.npar[v] = -1
+                st.nflag[v] = 0
+            if not (st.nflag[v] & CHECKED):
+                st.nflag[v] |= CHECKED
+                if not state_clear(geo, corners_b, cen_b):
+                    continue
+                st.nflag[v] |= VALID
+                if key == spec.goal_key:
+                    st.nh[v] = 0.0
+                else:
+                    st.nh[v] = heuristic(spec, cc, cen_b, T)
+            hv = st.nh[v]
+            if hv == math.inf:
+                continue
+            if not step_clear(geo, w, xa, ya, ma, corners_a, cen_a, xb, yb, dk):
+                continue
+            st.ctr[C_GEN] += 1
+            st.ng[v] = gn
+            st.npar[v] = u
+            if hv < st.fv[V_BEST_H]:
+                st.fv[V_BEST_H] = hv
+            if key == spec.goal_key:
+                st.ctr[C_GOAL] = v
+                st.fv[V_GOAL_G] = gn
+            if st.nflag[v] & CLOSED:
+                if not (st.nflag[v] & INCONS):
+                    st.nflag[v] |= INCONS
+                    st.incons[st.ctr[C_NINC]] = v
+                    st.ctr[C_NINC] += 1
+            else:
+                _push(st, gn + weight * hv, gn, v)
+
+
+@nb.njit(cache=True)
+def lower_bound_open(st):  # noqa: ANN001, ANN201
+    """min over OPEN and INCONS of g + h (unweighted): a lower bound on the optimal cost if h is admissible."""
+    best = math.inf
+    for t in range(st.ctr[C_HEAP]):
+        u = st.heap_n[t]
+        if (st.nflag[u] & CLOSED) or st.heap_g[t] != st.ng[u]:
+            continue
+        v = st.ng[u] + st.nh[u]
+        if v < best:
+            best = v
+    for t in range(st.ctr[C_NINC]):
+        u = st.incons[t]
+        v = st.ng[u] + st.nh[u]
+        if v < best:
+            best = v
+    return best
+
+
+@nb.njit(cache=True)
+def ara_restart(st, weight):  # noqa: ANN001, ANN201
+    """Next ARA* iteration: OPEN <- OPEN + INCONS with f = g + weight h, CLOSED <- {}."""
+    keep = np.zeros(st.ctr[C_NODES], dtype=np.bool_)
+    for t in range(st.ctr[C_HEAP]):
+        u = st.heap_n[t]
+        if not (st.nflag[u] & CLOSED) and st.heap_g[t] == st.ng[u]:
+            keep[u] = True
+    for t in range(st.ctr[C_NINC]):
+        keep[st.incons[t]] = True
+    st.ctr[C_HEAP] = 0
+    st.ctr[C_NINC] = 0
+    st.fv[V_WEIGHT] = weight
+    for u in range(st.ctr[C_NODES]):
+        st.nflag[u] &= ~np.uint8(CLOSED | INCONS)
+        if keep[u]:
+            _push(st, st.ng[u] + weight * st.nh[u], st.ng[u], u)
+
+
+@nb.njit(cache=True)
+def path_nodes(st, node):  # noqa: ANN001, ANN201
+    cnt = 0
+    u = node
+    while u >= 0:
+        cnt += 1
+        u = st.npar[u]
+    out = np.zeros(cnt, dtype=np.int64)
+    u = node
+    for t in range(cnt - 1, -1, -1):
+        out[t] = st.nkey[u]
+        u = st.npar[u]
+    return out
+
+
+@nb.njit(cache=True)
+def decode_many(spec, keys):  # noqa: ANN001, ANN201
+    d = len(spec.lo)
+    out = np.zeros((len(keys), d), dtype=np.int64)
+    comps = np.zeros(d, dtype=np.int64)
+    for t in range(len(keys)):
+        decode(spec, keys[t], comps)
+        out[t] = comps
+    return out
+
+
+# -- fields ---------------------------------------------------------------------------
+@nb.njit(cache=True)
+def grid_dijkstra(free, seeds_i, seeds_j, seeds_d, res, neighbourhood):  # noqa: ANN001, ANN201
+    """Shortest path lengths over ``free`` cells from the seeds (map units).
+
+    ``neighbourhood``: 4 (unit moves, each costing ``res``), 8 (plus diagonals)
+    or 16 (plus knight moves, whose two cells crossed must be free).
+    """
+    nx, ny = free.shape
+    dist = np.full((nx, ny), np.inf)
+    cap = nx * ny + 16
+    hf = np.zeros(cap)
+    hg = np.zeros(cap)
+    hn = np.zeros(cap, dtype=np.int64)
+    size = 0
+    for s in range(len(seeds_i)):
+        i, j = seeds_i[s], seeds_j[s]
+        if 0 <= i < nx and 0 <= j < ny and free[i, j] and seeds_d[s] < dist[i, j]:
+            dist[i, j] = seeds_d[s]
+            size = heap_push(hf, hg, hn, size, seeds_d[s], 0.0, i * ny + j)
+    di = np.array([1, -1, 0, 0, 1, 1, -1, -1, 1, 2, 2, 1, -1, -2, -2, -1])
+    dj = np.array([0, 0, 1, -1, 1, -1, 1, -1, 2, 1, -1, -2, -2, -1, 1, 2])
+    k = 4 if neighbourhood == 4 else (8 if neighbourhood == 8 else 16)
+    while size > 0:
+        d = hf[0]
+        c = hn[0]
+        size = heap_pop(hf, hg, hn, size)
+        i = c // ny
+        j = c % ny
+        if d > dist[i, j]:
+            continue
+        for t in range(k):
+            a = i + di[t]
+            b = j + dj[t]
+            if a < 0 or b < 0 or a >= nx or b >= ny or not free[a, b]:
+                continue
+            if t >= 8:
+                # knight move: the two cells its segment crosses
+                sa = i + (di[t] // 2 if abs(di[t]) == 2 else 0)
+                sb = j + (dj[t] // 2 if abs(dj[t]) == 2 else 0)
+                ta = i + di[t] - (di[t] // 2 if abs(di[t]) == 2 else 0)
+                tb = j + dj[t] - (dj[t] // 2 if abs(dj[t]) == 2 else 0)
+                if not free[sa, sb] or not free[ta, tb]:
+                    continue
+            step = res * math.sqrt(di[t] * di[t] + dj[t] * dj[t])
+            nd = d + step
+            if nd < dist[a, b]:
+                dist[a, b] = nd
+                if size >= cap:
+                    cap *= 2
+                    hf = np.concatenate((hf, np.zeros(cap - len(hf))))
+                    hg = np.concatenate((hg, np.zeros(cap - len(hg))))
+                    hn = np.concatenate((hn, np.zeros(cap - len(hn), dtype=np.int64)))
+                size = heap_push(hf, hg, hn, size, nd, 0.0, a * ny + b)
+    return dist

@@ -1,0 +1,689 @@
+"""Compiled (numba) validity tests for the fast engine, equal to :mod:`drina.world.collision`.
+
+Everything here works on lattice states: the robot's pose is module 1's
+centre ``(x, y)`` and, per module ``i``, the integer ``m_i = (k_1 + .. + k_i)
+mod T`` that indexes the module's cumulative angle ``theta_i = Theta0_i + m_i
+* step`` in precomputed cosine and sine tables (``T = 360 / step``).
+
+The tests give the same answers as :class:`drina.world.collision.CollisionChecker`
+(the reference), with the same tolerance :data:`~drina.world.collision.EPS`:
+
+* a module collides when its square is closer than the inflation to a raw
+  obstacle (an exact square-to-segment distance against the obstacles' edges,
+  bucketed in a grid) or to the outer wall (its corners);
+* two non-adjacent modules collide when their separating-axis overlap exceeds
+  ``EPS`` (the reference's penetration depth);
+* a step is executed as the reference's model: the linear move, then each
+  changed hinge in chain order; each moving module's swept region is the
+  convex hull of its corners at both ends of the phase (plus the tangent
+  "apex" points for a rotation), tested against walls and obstacles, and
+  against the fixed modules by intersection area (``> EPS * L`` rejects).
+
+Cheap exact bounds come first and decide most tests: a clearance field holds
+the exact distance from points of a fine grid to the nearest raw obstacle
+(capped), and since distance is 1-Lipschitz, ``field(g) - |p - g| <=
+dist(p) <= field(g) + |p - g|`` for the field point ``g`` nearest to ``p``.  A
+shape inside a disc of radius ``R`` about ``p`` is free when ``dist(p) - R``
+keeps the clearance; a square whose inscribed disc (radius ``L/2``) already
+comes too close collides.  Only inconclusive cases run the exact test.
+
+One deliberate difference: with ``inflation == 0`` the reference accepts a
+square that overlaps an obstacle (its distance, 0, is not below 0); these
+tests require a clearance of at least ``1e-6`` and reject it (a subset of
+what the reference accepts, never a superset).
+"""
+
+from __future__ import annotations
+
+import math
+from collections import namedtuple
+
+import numba as nb
+import numpy as np
+import shapely
+from numpy.typing import NDArray
+
+from drina.robot import DIAGONAL, Robot
+from drina.world.collision import EPS
+from drina.world.map import Map
+
+# indices into Geo.fp (float parameters)
+F_SIDE, F_HALF, F_W, F_H, F_WALL_THR, F_OBS_THR, F_HF, F_BSIZE, F_RIN, F_RCIRC, F_STEP, F_FCAP, F_OX, F_OY, F_RES = range(15)
+# indices into Geo.ip (integer parameters)
+I_N, I_T, I_FNX, I_FNY, I_BNX, I_BNY, I_NEDGE = range(7)
+
+#: Compiled geometry of one robot in one map on one lattice (a tuple of arrays numba can cache).
+Geo = namedtuple(
+    "Geo",
+    ["fp", "ip", "diag", "cos_t", "sin_t", "field", "edges", "bstart", "bitems", "stamp", "apex_scale"],
+)
+
+_SQ2 = math.sqrt(2.0)
+_C45 = math.cos(math.pi / 4.0)
+
+
+def build_geo(robot: Robot, world: Map, theta0: NDArray[np.float64], angle_step: float, origin_xy: tuple[float, float],
+              resolution: float) -> Geo:
+    """Precompute tables, the clearance field and the bucketed obstacle edges.
+
+    ``theta0`` holds each module's cumulative angle (degrees) at ``m_i = 0``;
+    ``origin_xy`` and ``resolution`` map lattice indices to positions.
+    """
+    n = robot.modules
+    T = int(round(360.0 / angle_step))
+    ang = np.radians(theta0[:, None] + angle_step * np.arange(T)[None, :])
+    cos_t, sin_t = np.cos(ang), np.sin(ang)
+    side = float(robot.side)
+    infl = float(world.inflation)
+    r_in = side / 2.0
+    r_circ = side / _SQ2
+    # field spacing: fine enough for tight bounds, and sqrt2 * hf < L/2 + inflation so that a
+    # square whose centre lies inside an obstacle is always caught by the cheap upper bound
+    hf = min(resolution / 2.0, 0.9 * (r_in + max(infl, 0.0)) / _SQ2, side / 8.0)
+    while (world.width / hf + 1) * (world.height / hf + 1) > 8e6:
+        hf *= 1.25
+    if _SQ2 * hf >= r_in + infl:
+        raise ValueError("map too large for the fast engine's clearance field")
+    fnx = int(math.floor(world.width / hf)) + 2
+    fny = int(math.floor(world.height / hf)) + 2
+    fcap = infl + 4.0 * side * max(1.0, n / 4.0)
+    field = np.full((fnx, fny), fcap)
+    if world.obstacles:
+        gx, gy = np.meshgrid(np.arange(fnx) * hf, np.arange(fny) * hf, indexing="ij")
+        pts = shapely.points(gx.ravel(), gy.ravel())
+        (ip, io), dist = world.tree.query_nearest(pts, max_distance=fcap, return_distance=True, all_matches=False)
+        flat = field.reshape(-1)
+        np.minimum.at(flat, ip, dist)
+    edges = _obstacle_edges(world)
+    bsize = max(2.0 * resolution, side / 2.0)
+    bnx = int(math.floor(world.width / bsize)) + 1
+    bny = int(math.floor(world.height / bsize)) + 1
+    bstart, bitems = _bucket_edges(edges, bsize, bnx, bny)
+    fp = np.zeros(15)
+    fp[F_SIDE], fp[F_HALF], fp[F_W], fp[F_H] = side, side / 2.0, world.width, world.height
+    fp[F_WALL_THR] = infl - EPS
+    fp[F_OBS_THR] = max(infl - EPS, 1e-6)
+    fp[F_HF], fp[F_BSIZE], fp[F_RIN], fp[F_RCIRC] = hf, bsize, r_in, r_circ
+    fp[F_STEP], fp[F_FCAP] = math.radians(angle_step), fcap
+    fp[F_OX], fp[F_OY], fp[F_RES] = origin_xy[0], origin_xy[1], resolution
+    ip_ = np.zeros(7, dtype=np.int64)
+    ip_[I_N], ip_[I_T], ip_[I_FNX], ip_[I_FNY], ip_[I_BNX], ip_[I_BNY], ip_[I_NEDGE] = n, T, fnx, fny, bnx, bny, len(edges)
+    diag = np.array([k == DIAGONAL for k in robot.module_kinds()], dtype=np.bool_)
+    # apex points of an arc turned by d steps: centre + (mid - centre) / cos^2(d * step / 2)
+    dmax = 4
+    apex_scale = np.array([1.0 / math.cos(math.radians(d * angle_step) / 2.0) ** 2 for d in range(dmax + 1)])
+    stamp = np.zeros(len(edges) + 1, dtype=np.int64)
+    return Geo(fp, ip_, diag, cos_t, sin_t, field, edges, bstart, bitems, stamp, apex_scale)
+
+
+def _obstacle_edges(world: Map) -> NDArray[np.float64]:
+    segs = []
+    for poly in world.obstacles:
+        for ring in (poly.exterior, *poly.interiors):
+            c = np.asarray(ring.coords)
+            segs.append(np.concatenate((c[:-1], c[1:]), axis=1))
+    return np.concatenate(segs).astype(np.float64) if segs else np.zeros((0, 4))
+
+
+def _bucket_edges(edges: NDArray[np.float64], bsize: float, bnx: int, bny: int) -> tuple[NDArray, NDArray]:
+    """CSR lists of the edges whose bounding box meets each bucket (conservative)."""
+    lists: list[list[int]] = [[] for _ in range(bnx * bny)]
+    for e, (x0, y0, x1, y1) in enumerate(edges):
+        i0 = min(max(int(math.floor(min(x0, x1) / bsize)), 0), bnx - 1)
+        i1 = min(max(int(math.floor(max(x0, x1) / bsize)), 0), bnx - 1)
+        j0 = min(max(int(math.floor(min(y0, y1) / bsize)), 0), bny - 1)
+        j1 = min(max(int(math.floor(max(y0, y1) / bsize)), 0), bny - 1)
+        for i in range(i0, i1 + 1):
+            for j in range(j0, j1 + 1):
+                lists[i * bny + j].append(e)
+    bstart = np.zeros(bnx * bny + 1, dtype=np.int64)
+    bstart[1:] = np.cumsum([len(v) for v in lists])
+    items = np.array([e for v in lists for e in v], dtype=np.int64)
+    return bstart, items
+
+
+#: Scratch arrays for one thread of checks (numba allocates nothing per child with these).
+Work = namedtuple("Work", ["c0", "c1", "h0", "h1", "pts", "hull", "clip_a", "clip_b", "m", "cen0", "cen1", "sq"])
+
+
+def make_work(n: int) -> Work:
+    return Work(
+        np.zeros((n, 4, 2)), np.zeros((n, 4, 2)), np.zeros((n, 2)), np.zeros((n, 2)),
+        np.zeros((12, 2)), np.zeros((13, 2)), np.zeros((32, 2)), np.zeros((32, 2)),
+        np.zeros(n, dtype=np.int64), np.zeros((n, 2)), np.zeros((n, 2)), np.zeros((4, 2)),
+    )
+
+
+# -- kinematics -------------------------------------------------------------------
+@nb.njit(cache=True)
+def fk(geo, x, y, m, corners, hinges):  # noqa: ANN001, ANN201
+    """Corners (n, 4, 2) and hinge points P_i (n, 2) of the state (x, y, m)."""
+    n = geo.ip[I_N]
+    L = geo.fp[F_SIDE]
+    half = geo.fp[F_HALF]
+    c = geo.cos_t[0, m[0]]
+    s = geo.sin_t[0, m[0]]
+    px = x - half * (c - s)
+    py = y - half * (s + c)
+    for i in range(n):
+        c = geo.cos_t[i, m[i]]
+        s = geo.sin_t[i, m[i]]
+        hinges[i, 0] = px
+        hinges[i, 1] = py
+        corners[i, 0, 0] = px
+        corners[i, 0, 1] = py
+        if geo.diag[i]:
+            # u(t - 45), u(t), u(t + 45)
+            am_x = (c + s) * _C45
+            am_y = (s - c) * _C45
+            ap_x = (c - s) * _C45
+            ap_y = (s + c) * _C45
+            corners[i, 1, 0] = px + L * am_x
+            corners[i, 1, 1] = py + L * am_y
+            nx_ = px + L * _SQ2 * c
+            ny_ = py + L * _SQ2 * s
+            corners[i, 2, 0] = nx_
+            corners[i, 2, 1] = ny_
+            corners[i, 3, 0] = px + L * ap_x
+            corners[i, 3, 1] = py + L * ap_y
+        else:
+            c1x = px + L * c
+            c1y = py + L * s
+            corners[i, 1, 0] = c1x
+            corners[i, 1, 1] = c1y
+            corners[i, 2, 0] = c1x - L * s
+            corners[i, 2, 1] = c1y + L * c
+            corners[i, 3, 0] = px - L * s
+            corners[i, 3, 1] = py + L * c
+            nx_ = c1x
+            ny_ = c1y
+        px = nx_
+        py = ny_
+
+
+# -- primitives -------------------------------------------------------------------
+@nb.njit(cache=True, inline="always")
+def _pt_seg_d2(px, py, ax, ay, bx, by):  # noqa: ANN001, ANN202
+    ex = bx - ax
+    ey = by - ay
+    vx = px - ax
+    vy = py - ay
+    ee = ex * ex + ey * ey
+    t = 0.0
+    if ee > 0.0:
+        t = (vx * ex + vy * ey) / ee
+        if t < 0.0:
+            t = 0.0
+        elif t > 1.0:
+            t = 1.0
+    dx = vx - t * ex
+    dy = vy - t * ey
+    return dx * dx + dy * dy
+
+
+@nb.njit(cache=True, inline="always")
+def _orient(ax, ay, bx, by, cx, cy):  # noqa: ANN001, ANN202
+    return (bx - ax) * (cy - ay) - (by - ay) * (cx - ax)
+
+
+@nb.njit(cache=True)
+def seg_seg_dist(ax, ay, bx, by, cx, cy, dx, dy):  # noqa: ANN001, ANN201
+    """Distance between segments ab and cd (0 when they meet)."""
+    d1 = _orient(ax, ay, bx, by, cx, cy)
+    d2 = _orient(ax, ay, bx, by, dx, dy)
+    d3 = _orient(cx, cy, dx, dy, ax, ay)
+    d4 = _orient(cx, cy, dx, dy, bx, by)
+    if ((d1 > 0.0 and d2 < 0.0) or (d1 < 0.0 and d2 > 0.0)) and ((d3 > 0.0 and d4 < 0.0) or (d3 < 0.0 and d4 > 0.0)):
+        return 0.0
+    m = _pt_seg_d2(ax, ay, cx, cy, dx, dy)
+    v = _pt_seg_d2(bx, by, cx, cy, dx, dy)
+    if v < m:
+        m = v
+    v = _pt_seg_d2(cx, cy, ax, ay, bx, by)
+    if v < m:
+        m = v
+    v = _pt_seg_d2(dx, dy, ax, ay, bx, by)
+    if v < m:
+        m = v
+    return math.sqrt(m)
+
+
+@nb.njit(cache=True)
+def poly_seg_dist(poly, k, ax, ay, bx, by):  # noqa: ANN001, ANN201
+    """Distance from a convex counter-clockwise polygon (k vertices) to segment ab; 0 if they meet."""
+    ina = True
+    inb = True
+    for i in range(k):
+        j = i + 1 if i + 1 < k else 0
+        px, py = poly[i, 0], poly[i, 1]
+        qx, qy = poly[j, 0], poly[j, 1]
+        if _orient(px, py, qx, qy, ax, ay) < 0.0:
+            ina = False
+        if _orient(px, py, qx, qy, bx, by) < 0.0:
+            inb = False
+    if ina or inb:
+        return 0.0
+    best = math.inf
+    for i in range(k):
+        j = i + 1 if i + 1 < k else 0
+        d = seg_seg_dist(poly[i, 0], poly[i, 1], poly[j, 0], poly[j, 1], ax, ay, bx, by)
+        if d < best:
+            best = d
+            if best == 0.0:
+                return 0.0
+    return best
+
+
+@nb.njit(cache=True)
+def convex_hull(pts, k, out):  # noqa: ANN001, ANN201
+    """Andrew's monotone chain: the hull of pts[:k] into out, counter-clockwise; returns its size."""
+    # insertion sort by (x, y) (k <= 12)
+    for i in range(1, k):
+        x = pts[i, 0]
+        y = pts[i, 1]
+        j = i - 1
+        while j >= 0 and (pts[j, 0] > x or (pts[j, 0] == x and pts[j, 1] > y)):
+            pts[j + 1, 0] = pts[j, 0]
+            pts[j + 1, 1] = pts[j, 1]
+            j -= 1
+        pts[j + 1, 0] = x
+        pts[j + 1, 1] = y
+    h = 0
+    for i in range(k):
+        while h >= 2 and _orient(out[h - 2, 0], out[h - 2, 1], out[h - 1, 0], out[h - 1, 1], pts[i, 0], pts[i, 1]) <= 0.0:
+            h -= 1
+        out[h, 0] = pts[i, 0]
+        out[h, 1] = pts[i, 1]
+        h += 1
+    lo = h + 1
+    for i in range(k - 2, -1, -1):
+        while h >= lo and _orient(out[h - 2, 0], out[h - 2, 1], out[h - 1, 0], out[h - 1, 1], pts[i, 0], pts[i, 1]) <= 0.0:
+            h -= 1
+        out[h, 0] = pts[i, 0]
+        out[h, 1] = pts[i, 1]
+        h += 1
+    return h - 1 if h > 1 else h
+
+
+@nb.njit(cache=True)
+def clip_area(poly, k, sq, buf_a, buf_b):  # noqa: ANN001, ANN201
+    """Area of the intersection of a convex polygon (k vertices) with a convex ccw quadrilateral."""
+    cnt = k
+    for i in range(k):
+        buf_a[i, 0] = poly[i, 0]
+        buf_a[i, 1] = poly[i, 1]
+    src = buf_a
+    dst = buf_b
+    for e in range(4):
+        f = e + 1 if e < 3 else 0
+        ax, ay = sq[e, 0], sq[e, 1]
+        bx, by = sq[f, 0], sq[f, 1]
+        out = 0
+        for i in range(cnt):
+            j = i + 1 if i + 1 < cnt else 0
+            px, py = src[i, 0], src[i, 1]
+            qx, qy = src[j, 0], src[j, 1]
+            dp = _orient(ax, ay, bx, by, px, py)
+            dq = _orient(ax, ay, bx, by, qx, qy)
+            if dp >= 0.0:
+                dst[out, 0] = px
+                dst[out, 1] = py
+                out += 1
+            if (dp >= 0.0) != (dq >= 0.0):
+                t = dp / (dp - dq)
+                dst[out, 0] = px + t * (qx - px)
+                dst[out, 1] = py + t * (qy - py)
+                out += 1
+        cnt = out
+        if cnt < 3:
+            return 0.0
+        tmp = src
+        src = dst
+        dst = tmp
+    a = 0.0
+    for i in range(cnt):
+        j = i + 1 if i + 1 < cnt else 0
+        a += src[i, 0] * src[j, 1] - src[j, 0] * src[i, 1]
+    return 0.5 * abs(a)
+
+
+@nb.njit(cache=True)
+def sat_penetration(a, b):  # noqa: ANN001, ANN201
+    """Smallest projection overlap of two quadrilaterals over their 8 edge normals (the reference's depth)."""
+    pen = math.inf
+    for s in range(2):
+        p = a if s == 0 else b
+        for e in range(4):
+            f = e + 1 if e < 3 else 0
+            ex = p[f, 0] - p[e, 0]
+            ey = p[f, 1] - p[e, 1]
+            nrm = math.sqrt(ex * ex + ey * ey)
+            axx = -ey / nrm
+            axy = ex / nrm
+            amin = math.inf
+            amax = -math.inf
+            bmin = math.inf
+            bmax = -math.inf
+            for v in range(4):
+                pa = axx * a[v, 0] + axy * a[v, 1]
+                pb = axx * b[v, 0] + axy * b[v, 1]
+                amin = min(amin, pa)
+                amax = max(amax, pa)
+                bmin = min(bmin, pb)
+                bmax = max(bmax, pb)
+            ov = min(amax, bmax) - max(amin, bmin)
+            if ov < pen:
+                pen = ov
+    return pen
+
+
+# -- clearance --------------------------------------------------------------------
+@nb.njit(cache=True, inline="always")
+def _field_near(geo, px, py):  # noqa: ANN001, ANN202
+    """(field value at the nearest field point, distance to that point)."""
+    hf = geo.fp[F_HF]
+    i = int(round(px / hf))
+    j = int(round(py / hf))
+    nx = geo.ip[I_FNX]
+    ny = geo.ip[I_FNY]
+    if i < 0:
+        i = 0
+    elif i >= nx:
+        i = nx - 1
+    if j < 0:
+        j = 0
+    elif j >= ny:
+        j = ny - 1
+    dx = px - i * hf
+    dy = py - j * hf
+    return geo.field[i, j], math.sqrt(dx * dx + dy * dy)
+
+
+@nb.njit(cache=True)
+def _poly_obstacles_clear(geo, poly, k):  # noqa: ANN001, ANN201
+    """Exact: every obstacle edge keeps the clearance from the convex polygon (k ccw vertices)."""
+    thr = geo.fp[F_OBS_THR]
+    if geo.ip[I_NEDGE] == 0:
+        return True
+    x0 = poly[0, 0]
+    x1 = x0
+    y0 = poly[0, 1]
+    y1 = y0
+    for i in range(1, k):
+        x0 = min(x0, poly[i, 0])
+        x1 = max(x1, poly[i, 0])
+        y0 = min(y0, poly[i, 1])
+        y1 = max(y1, poly[i, 1])
+    x0 -= thr
+    y0 -= thr
+    x1 += thr
+    y1 += thr
+    bs = geo.fp[F_BSIZE]
+    bnx = geo.ip[I_BNX]
+    bny = geo.ip[I_BNY]
+    i0 = max(int(math.floor(x0 / bs)), 0)
+    i1 = min(int(math.floor(x1 / bs)), bnx - 1)
+    j0 = max(int(math.floor(y0 / bs)), 0)
+    j1 = min(int(math.floor(y1 / bs)), bny - 1)
+    stamp = geo.stamp
+    ne = geo.ip[I_NEDGE]
+    stamp[ne] += 1
+    q = stamp[ne]
+    edges = geo.edges
+    for i in range(i0, i1 + 1):
+        for j in range(j0, j1 + 1):
+            b = i * bny + j
+            for t in range(geo.bstart[b], geo.bstart[b + 1]):
+                e = geo.bitems[t]
+                if stamp[e] == q:
+                    continue
+                stamp[e] = q
+                ax, ay, bx, by = edges[e, 0], edges[e, 1], edges[e, 2], edges[e, 3]
+                if max(ax, bx) < x0 or min(ax, bx) > x1 or max(ay, by) < y0 or min(ay, by) > y1:
+                    continue
+                if poly_seg_dist(poly, k, ax, ay, bx, by) < thr:
+                    return False
+    return True
+
+
+@nb.njit(cache=True)
+def _wall_clear(geo, pts, k):  # noqa: ANN001, ANN201
+    thr = geo.fp[F_WALL_THR]
+    W = geo.fp[F_W]
+    H = geo.fp[F_H]
+    for i in range(k):
+        x = pts[i, 0]
+        y = pts[i, 1]
+        if x < thr or W - x < thr or y < thr or H - y < thr:
+            return False
+    return True
+
+
+@nb.njit(cache=True)
+def square_clear(geo, sq, cx, cy):  # noqa: ANN001, ANN201
+    """A module square (4 ccw corners, centre cx, cy) keeps its clearance from walls and obstacles."""
+    if not _wall_clear(geo, sq, 4):
+        return False
+    thr = geo.fp[F_OBS_THR]
+    fv, d = _field_near(geo, cx, cy)
+    if fv - d - geo.fp[F_RCIRC] >= thr:
+        return True
+    if fv < geo.fp[F_FCAP]:
+        ub = fv + d - geo.fp[F_RIN]
+        if ub < 0.0:
+            ub = 0.0
+        if ub < thr:
+            return False
+    return _poly_obstacles_clear(geo, sq, 4)
+
+
+@nb.njit(cache=True)
+def hull_clear(geo, pts, k, hull):  # noqa: ANN001, ANN201
+    """The convex hull of pts[:k] keeps its clearance (it must contain a valid square: see the module doc)."""
+    if not _wall_clear(geo, pts, k):
+        return False
+    cx = 0.0
+    cy = 0.0
+    for i in range(k):
+        cx += pts[i, 0]
+        cy += pts[i, 1]
+    cx /= k
+    cy /= k
+    r2 = 0.0
+    for i in range(k):
+        dx = pts[i, 0] - cx
+        dy = pts[i, 1] - cy
+        r2 = max(r2, dx * dx + dy * dy)
+    fv, d = _field_near(geo, cx, cy)
+    if fv - d - math.sqrt(r2) >= geo.fp[F_OBS_THR]:
+        return True
+    h = convex_hull(pts, k, hull)
+    return _poly_obstacles_clear(geo, hull, h)
+
+
+# -- states and steps -------------------------------------------------------------
+@nb.njit(cache=True)
+def centres_of(corners, cen):  # noqa: ANN001, ANN201
+    n = corners.shape[0]
+    for i in range(n):
+        cen[i, 0] = 0.25 * (corners[i, 0, 0] + corners[i, 1, 0] + corners[i, 2, 0] + corners[i, 3, 0])
+        cen[i, 1] = 0.25 * (corners[i, 0, 1] + corners[i, 1, 1] + corners[i, 2, 1] + corners[i, 3, 1])
+
+
+@nb.njit(cache=True)
+def state_clear(geo, corners, cen):  # noqa: ANN001, ANN201
+    """A state (its corners and module centres) is free of collisions with the world and itself."""
+    n = geo.ip[I_N]
+    for i in range(n):
+        if not square_clear(geo, corners[i], cen[i, 0], cen[i, 1]):
+            return False
+    L = geo.fp[F_SIDE]
+    far2 = 2.0 * L * L
+    for a in range(n):
+        for b in range(a + 2, n):
+            dx = cen[a, 0] - cen[b, 0]
+            dy = cen[a, 1] - cen[b, 1]
+            d2 = dx * dx + dy * dy
+            if d2 >= far2:
+                continue
+            if d2 < (L - 2 * EPS) * (L - 2 * EPS):
+                return False
+            if sat_penetration(corners[a], corners[b]) > EPS:
+                return False
+    return True
+
+
+@nb.njit(cache=True)
+def step_clear(geo, w, xa, ya, ma, corners_a, cen_a, xb, yb, dk):  # noqa: ANN001, ANN201
+    """The step from state a (with its corners and centres) to b = a + move is free along its motion.
+
+    ``ma`` are a's cumulative angle indices, ``dk`` the move's hinge steps
+    (k_1 .. k_n); b's position is (xb, yb).  Follows
+    :meth:`drina.world.collision.CollisionChecker.steps_valid`.
+    """
+    n = geo.ip[I_N]
+    T = geo.ip[I_T]
+    pts = w.pts
+    hull = w.hull
+    dx = xb - xa
+    dy = yb - ya
+    c0 = w.c0
+    for i in range(n):
+        for v in range(4):
+            c0[i, v, 0] = corners_a[i, v, 0] + dx
+            c0[i, v, 1] = corners_a[i, v, 1] + dy
+    if dx != 0.0 or dy != 0.0:
+        for i in range(n):
+            for v in range(4):
+                pts[v, 0] = corners_a[i, v, 0]
+                pts[v, 1] = corners_a[i, v, 1]
+                pts[4 + v, 0] = c0[i, v, 0]
+                pts[4 + v, 1] = c0[i, v, 1]
+            if not _wall_clear(geo, pts, 8):
+                return False
+            fv, d = _field_near(geo, cen_a[i, 0] + 0.5 * dx, cen_a[i, 1] + 0.5 * dy)
+            if fv - d - geo.fp[F_RCIRC] - 0.5 * math.sqrt(dx * dx + dy * dy) >= geo.fp[F_OBS_THR]:
+                continue
+            h = convex_hull(pts, 8, hull)
+            if not _poly_obstacles_clear(geo, hull, h):
+                return False
+    m = w.m
+    for i in range(n):
+        m[i] = ma[i]
+    c1 = w.c1
+    h0 = w.h0
+    h1 = w.h1
+    have_h0 = False
+    L = geo.fp[F_SIDE]
+    rc = geo.fp[F_RCIRC]
+    for j in range(n):
+        s = dk[j]
+        if s == 0:
+            continue
+        if j > 0 and not have_h0:
+            fk(geo, xb, yb, m, c1, h0)  # hinge points of the current configuration
+            have_h0 = True
+        if j == 0:
+            ccx = xb
+            ccy = yb
+        else:
+            ccx = h0[j, 0]
+            ccy = h0[j, 1]
+        for i in range(j, n):
+            m[i] = (m[i] + s) % T
+        fk(geo, xb, yb, m, c1, h1)
+        scale = geo.apex_scale[abs(s)]
+        for i in range(j, n):
+            for v in range(4):
+                pts[v, 0] = c0[i, v, 0]
+                pts[v, 1] = c0[i, v, 1]
+                pts[4 + v, 0] = c1[i, v, 0]
+                pts[4 + v, 1] = c1[i, v, 1]
+                pts[8 + v, 0] = ccx + (0.5 * (c0[i, v, 0] + c1[i, v, 0]) - ccx) * scale
+                pts[8 + v, 1] = ccy + (0.5 * (c0[i, v, 1] + c1[i, v, 1]) - ccy) * scale
+            # bounding disc of the 12 points (before hull_clear reorders them)
+            bx = 0.0
+            by = 0.0
+            for v in range(12):
+                bx += pts[v, 0]
+                by += pts[v, 1]
+            bx /= 12.0
+            by /= 12.0
+            r2 = 0.0
+            for v in range(12):
+                ex = pts[v, 0] - bx
+                ey = pts[v, 1] - by
+                r2 = max(r2, ex * ex + ey * ey)
+            rb = math.sqrt(r2)
+            if not hull_clear(geo, pts, 12, hull):
+                return False
+            hk = -1
+            for a in range(0, j):
+                if i <= a + 1:
+                    continue
+                ax = 0.25 * (c0[a, 0, 0] + c0[a, 1, 0] + c0[a, 2, 0] + c0[a, 3, 0])
+                ay = 0.25 * (c0[a, 0, 1] + c0[a, 1, 1] + c0[a, 2, 1] + c0[a, 3, 1])
+                ex = ax - bx
+                ey = ay - by
+                if ex * ex + ey * ey >= (rc + rb) * (rc + rb):
+                    continue
+                if hk < 0:
+                    # rebuild the 12 points (hull_clear may have sorted them) and their hull
+                    for v in range(4):
+                        pts[v, 0] = c0[i, v, 0]
+                        pts[v, 1] = c0[i, v, 1]
+                        pts[4 + v, 0] = c1[i, v, 0]
+                        pts[4 + v, 1] = c1[i, v, 1]
+                        pts[8 + v, 0] = ccx + (0.5 * (c0[i, v, 0] + c1[i, v, 0]) - ccx) * scale
+                        pts[8 + v, 1] = ccy + (0.5 * (c0[i, v, 1] + c1[i, v, 1]) - ccy) * scale
+                    hk = convex_hull(pts, 12, hull)
+                if clip_area(hull, hk, c0[a], w.clip_a, w.clip_b) > EPS * L:
+                    return False
+        # the configuration after this phase becomes the next phase's start
+        for i in range(n):
+            for v in range(4):
+                c0[i, v, 0] = c1[i, v, 0]
+                c0[i, v, 1] = c1[i, v, 1]
+            h0[i, 0] = h1[i, 0]
+            h0[i, 1] = h1[i, 1]
+        have_h0 = True
+    return True
+
+
+# -- batch entry points (for tests and tools) -------------------------------------
+@nb.njit(cache=True)
+def states_clear_batch(geo, xs, ys, ms):  # noqa: ANN001, ANN201
+    n = geo.ip[I_N]
+    out = np.zeros(len(xs), dtype=np.bool_)
+    corners = np.zeros((n, 4, 2))
+    hinges = np.zeros((n, 2))
+    cen = np.zeros((n, 2))
+    for t in range(len(xs)):
+        fk(geo, xs[t], ys[t], ms[t], corners, hinges)
+        centres_of(corners, cen)
+        out[t] = state_clear(geo, corners, cen)
+    return out
+
+
+@nb.njit(cache=True)
+def steps_clear_batch(geo, w, xa, ya, ma, xb, yb, dks):  # noqa: ANN001, ANN201
+    n = geo.ip[I_N]
+    out = np.zeros(len(xa), dtype=np.bool_)
+    corners = np.zeros((n, 4, 2))
+    hinges = np.zeros((n, 2))
+    cen = np.zeros((n, 2))
+    for t in range(len(xa)):
+        fk(geo, xa[t], ya[t], ma[t], corners, hinges)
+        centres_of(corners, cen)
+        out[t] = step_clear(geo, w, xa[t], ya[t], ma[t], corners, cen, xb[t], yb[t], dks[t])
+    return out
+
+
+@nb.njit(cache=True)
+def corners_batch(geo, xs, ys, ms):  # noqa: ANN001, ANN201
+    n = geo.ip[I_N]
+    out = np.zeros((len(xs), n, 4, 2))
+    hinges = np.zeros((n, 2))
+    for t in range(len(xs)):
+        fk(geo, xs[t], ys[t], ms[t], out[t], hinges)
+    return out
