@@ -4,9 +4,11 @@ Frames: a plan of ``T`` states gives ``T`` frames when ``T <= max_frames``.
 A longer plan is subsampled: ``max_frames`` states evenly spaced from the first
 to the last, plus every waypoint (start and each goal reached), so the robot is
 shown at least at each goal; the readout always tells the true step number.
-The defaults are 300 frames at 25 frames/s for a GIF (at most 12 s, a few MB)
-and 1800 frames at 30 frames/s for an MP4 (at most a minute).  ``max_frames=0``
-draws every state.  The last frame is held for ``hold`` seconds.
+The defaults are at most 300 frames for a GIF (a few MB) and 1800 for an MP4.
+``max_frames=0`` draws every state.  The frame rate defaults to one that plays
+the animation in about 8 s, between 4 and 25 frames/s for a GIF (so at most
+12 s) and between 4 and 30 for an MP4 (at most a minute); short plans thus play
+slowly enough to follow each step.  The last frame is held for ``hold`` seconds.
 
 MP4 needs the ``video`` extra (``pip install 'drina[video]'``: imageio and
 imageio-ffmpeg, which bundles an ffmpeg binary).
@@ -70,12 +72,13 @@ class _Renderer:
         draw.frame_axes(ax, scene)
         if scene.world is not None:
             draw.draw_map(ax, scene.world)
+        self.labels: list = []  # drawn on top of the moving traces in every frame
         for label, corners in scene.asked_poses():
             ax.add_collection(
                 draw.robot_collection(corners, alpha=0.0, edge="#333333", lw=0.9, linestyle=(0, (3, 2)), fill=False,
                                       zorder=2.5)
             )
-            draw.label_pose(ax, corners, label, fontsize=7)
+            self.labels.append(draw.label_pose(ax, corners, label, fontsize=7))
         if scene.n_states:
             # the whole way, faint, so that one sees where the robot is going
             draw.trace_lines(ax, scene.centres, lw=1.0, alpha=0.25, zorder=2.2, halo=False)
@@ -89,8 +92,8 @@ class _Renderer:
         self.robot.set_animated(True)
         ax.add_collection(self.robot)
         self.traces = draw.trace_lines(ax, scene.centres[:1] if scene.n_states else np.zeros((0, n, 2)), lw=1.4, zorder=5.0)
-        for ln in self.traces:
-            ln.set_animated(True)
+        for artist in [*self.traces, *self.labels]:
+            artist.set_animated(True)
         self.background = self.canvas.copy_from_bbox(self.fig.bbox)
 
     def frame(self, state: int) -> NDArray[np.uint8]:
@@ -102,6 +105,8 @@ class _Renderer:
             for i, ln in enumerate(self.traces):
                 ln.set_data(s.centres[: state + 1, i, 0], s.centres[: state + 1, i, 1])
                 self.ax.draw_artist(ln)
+            for lab in self.labels:
+                self.ax.draw_artist(lab)
             self.ax.draw_artist(self.robot)
             goal = s.segment_of(state)
             goals = len(s.plan.segments)
@@ -111,6 +116,8 @@ class _Renderer:
                 f"   module travel {s.travel_so_far[state]:7.1f} cm   paper g {s.paper_g_so_far[state]:6.1f}{where}"
             )
         else:
+            for lab in self.labels:
+                self.ax.draw_artist(lab)
             self.readout.set_text(f"{s.plan.status.replace('_', ' ')}: no states to show")
         self.fig.draw_artist(self.readout)
         self.canvas.blit(self.fig.bbox)
@@ -201,12 +208,12 @@ def animate_plan(
     fmt = suffix_of(out, ANIMATION_FORMATS, "animation")
     if fmt == "mp4" and not video_writer_available():
         _write_mp4(iter(()), out, 1.0, 0.0)  # raises the one-line error
-    default_frames, default_fps = DEFAULTS[fmt]
-    fps = float(fps if fps is not None else default_fps)
-    if not fps > 0:
-        raise InputError(f"fps must be positive, got {fps}")
+    default_frames, max_fps = DEFAULTS[fmt]
     scene = make_scene(plan_obj, problem, plan_file=plan_file)
     states = frame_states(scene, default_frames if max_frames is None else max_frames)
+    fps = float(fps if fps is not None else min(max_fps, max(4.0, len(states) / 8.0)))
+    if not fps > 0:
+        raise InputError(f"fps must be positive, got {fps}")
 
     def frames() -> Iterator[NDArray[np.uint8]]:
         for k, f in enumerate(render_frames(scene, states, width_px=width)):

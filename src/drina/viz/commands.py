@@ -51,7 +51,7 @@ def _run(args: argparse.Namespace, make: Callable[[], Path], what: Callable[[Pat
 def _plot_arguments(p: argparse.ArgumentParser) -> None:
     _common(p, ".png", "PNG, SVG or PDF by its suffix")
     p.add_argument("--spacing", type=float, help="average module travel (cm) between footprints drawn "
-                                                 "(default: a module side, or a twentieth of the way if longer)")
+                                                 "(default: 1.5 module sides, or a twelfth of the way if longer)")
     p.add_argument("--width", type=float, default=8.0, help="figure width in inches (default 8)")
     p.add_argument("--dpi", type=float, default=150.0, help="pixels per inch of a PNG (default 150)")
 
@@ -69,7 +69,7 @@ def run_plot(args: argparse.Namespace) -> int:
 
 def _animate_arguments(p: argparse.ArgumentParser) -> None:
     _common(p, ".gif", "GIF, or MP4 with the video extra")
-    p.add_argument("--fps", type=float, help="frames per second (default 25 for GIF, 30 for MP4)")
+    p.add_argument("--fps", type=float, help="frames per second (default: about 8 s in all, 4 to 25 for GIF, 4 to 30 for MP4)")
     p.add_argument("--max-frames", type=int, help="subsample longer plans to about this many frames, "
                                                   "waypoints kept; 0 = every state (default 300 GIF, 1800 MP4)")
     p.add_argument("--width", type=int, default=800, help="width in pixels (default 800)")

@@ -4,6 +4,8 @@ from __future__ import annotations
 
 # Figures are made with matplotlib.figure.Figure and drawn by the Agg canvas directly:
 # no pyplot, so drina never changes the user's backend nor opens a window.
+from typing import Any
+
 import matplotlib
 import numpy as np
 import shapely
@@ -99,12 +101,12 @@ def robot_collection(
                           zorder=zorder, joinstyle="miter")
 
 
-def label_pose(ax: Axes, corners: NDArray[np.float64], text: str, *, zorder: float = 6.0, fontsize: float = 8.0) -> None:
-    """A short label just above a robot footprint."""
+def label_pose(ax: Axes, corners: NDArray[np.float64], text: str, *, zorder: float = 6.0, fontsize: float = 8.0) -> Any:
+    """A short label just above a robot footprint (returns the annotation)."""
     pts = corners.reshape(-1, 2)
     x = float(pts[:, 0].mean())
     y = float(pts[:, 1].max())
-    ax.annotate(text, (x, y), xytext=(0, 3), textcoords="offset points", ha="center", va="bottom", fontsize=fontsize,
+    return ax.annotate(text, (x, y), xytext=(0, 3), textcoords="offset points", ha="center", va="bottom", fontsize=fontsize,
                 fontweight="bold", zorder=zorder,
                 bbox={"boxstyle": "round,pad=0.15", "facecolor": "white", "edgecolor": "none", "alpha": 0.8})
 

@@ -4,8 +4,8 @@ Which footprints are drawn: every waypoint (the start and each goal reached),
 and in between one footprint each time the modules have moved, on average,
 ``spacing`` cm since the last one drawn (module travel divided by the number of
 modules, so that turning in place counts too).  By default the spacing is the
-larger of one module side and a twentieth of the whole way, which keeps 20 or
-fewer footprints between the waypoints.
+larger of 1.5 module sides and a twelfth of the whole way, which keeps about 12
+footprints or fewer in a figure, however long the plan.
 """
 
 from __future__ import annotations
@@ -32,7 +32,7 @@ def footprint_states(scene: Scene, spacing: float | None = None) -> list[int]:
     per_module = scene.travel_so_far / scene.plan.robot.modules
     total = float(per_module[-1])
     if spacing is None:
-        spacing = max(scene.plan.robot.side, total / 20.0)
+        spacing = max(1.5 * scene.plan.robot.side, total / 12.0)
     if spacing <= 0 or total <= 0:
         return []
     waypoints = set(scene.waypoint_states())

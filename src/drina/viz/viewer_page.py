@@ -245,11 +245,15 @@ PAGE = r"""<!DOCTYPE html>
       }
       c.globalAlpha = 1;
     }
-    // the poses asked for: dashed outlines and labels
+    // the poses asked for: dashed outlines (their labels are drawn in each frame, over the traces)
     c.setLineDash([4 * dpr, 3 * dpr]); c.strokeStyle = "#222"; c.lineWidth = 1.1 * dpr;
+    for (const p of D.poses) { squaresPath(c, p.corners); c.stroke(); }
+    c.setLineDash([]);
+  }
+  function drawLabels(c) {
+    const dpr = view.dpr;
     c.font = "bold " + (11 * dpr) + "px system-ui, sans-serif"; c.textAlign = "center"; c.textBaseline = "bottom";
     for (const p of D.poses) {
-      squaresPath(c, p.corners); c.stroke();
       let top = -Infinity, sx = 0;
       for (let k = 0; k < p.corners.length; k += 2) { top = Math.max(top, p.corners[k + 1]); sx += p.corners[k]; }
       c.fillStyle = "rgba(255,255,255,0.8)";
@@ -257,7 +261,6 @@ PAGE = r"""<!DOCTYPE html>
       c.fillRect(lx - w / 2 - 2 * dpr, ly - 13 * dpr, w + 4 * dpr, 13 * dpr);
       c.fillStyle = "#111"; c.fillText(label, lx, ly);
     }
-    c.setLineDash([]);
   }
 
   let step = 0, frames = 0, pending = false;
@@ -281,6 +284,7 @@ PAGE = r"""<!DOCTYPE html>
           ctx.stroke();
         }
       }
+      drawLabels(ctx);
       cornersAt(step, sq);
       for (let m = 0; m < n; m++) {
         const o = m * 8;
@@ -298,6 +302,7 @@ PAGE = r"""<!DOCTYPE html>
         if (L * view.s > 14 * dpr) { ctx.fillStyle = "#fff"; ctx.fillText(String(m + 1), X(cx), Y(cy)); }
       }
     }
+    if (T === 0) drawLabels(ctx);
     frames++;
     updateReadout();
   }
