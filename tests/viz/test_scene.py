@@ -108,3 +108,15 @@ def test_waypoints_and_segments() -> None:
     assert [scene.segment_of(i) for i in (0, 19, 20, 39, 40, 60)] == [0, 0, 1, 1, 2, 2]
     labels = [label for label, _ in scene.asked_poses()]
     assert labels[0] == "start" and len(labels) == 2  # narrow-gap asks for one goal
+
+
+def test_drina_plan_writes_the_source_the_pictures_use(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    from drina.cli import main
+
+    scen = tmp_path / "room.yaml"
+    shutil.copy(drina.load_scenario("open-space").source, scen)
+    out = tmp_path / "room.plan.json"
+    assert main(["plan", str(scen), "-o", str(out), "-q"]) == 0
+    assert json.loads(out.read_text())["source"] == str(scen.resolve())
+    problem, note = find_problem(Plan.load(out))
+    assert problem is not None and Path(problem.source) == scen.resolve() and note == ""
