@@ -165,3 +165,25 @@ def test_unsolved_plan_page(tmp_path: Path) -> None:
         b.wait_for("window.drinaViewer && window.drinaViewer.ready")
         assert "no path" in b.eval("document.getElementById('readout').textContent")
         assert b.errors() == []
+
+
+@pytest.mark.parametrize("modules", [2, 3, 5])
+def test_page_kinematics_of_other_robots(modules: int, tmp_path: Path) -> None:
+    import drina
+
+    robot = drina.Robot(modules, 8.0)
+    rng = np.random.default_rng(modules)
+    t = 12
+    lo = np.array([lo for lo, _ in robot.joint_limits])
+    hi = np.array([hi for _, hi in robot.joint_limits])
+    qs = np.column_stack((rng.uniform(-180, 180, t), rng.uniform(lo, hi, (t, modules - 1))))
+    plan = Plan("robot-only", "solved", robot, rng.uniform(20, 60, t), rng.uniform(20, 60, t), qs, [(0, 0, t - 1)])
+    with pytest.warns(drina.viz.VizWarning):
+        out = plan.write_viewer(tmp_path / "r.html")
+    corners = plan.corners()
+    with Browser(file_url(out)) as b:
+        b.wait_for("window.drinaViewer && window.drinaViewer.ready")
+        for i in range(t):
+            js = np.array(b.eval(f"window.drinaViewer.cornersAt({i})")).reshape(-1, 4, 2)
+            np.testing.assert_allclose(js, corners[i], atol=1e-3)
+        assert b.errors() == []
