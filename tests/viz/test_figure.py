@@ -11,6 +11,7 @@ from PIL import Image
 import drina
 from drina.cli import main
 from drina.plan import Plan
+from drina.viz import VizWarning
 from drina.viz.figure import footprint_states
 from drina.viz.scene import MODULE_COLOURS, OBSTACLE_COLOUR, make_scene
 
@@ -41,7 +42,7 @@ def test_png_shows_map_modules_and_title(planned: Plan, tmp_path: Path) -> None:
 def test_png_without_a_map_still_draws_the_robot(planned: Plan, tmp_path: Path) -> None:
     d = planned.to_dict()
     d["source"], d["scenario"] = "/nowhere.yaml", "nowhere"
-    with pytest.warns(drina.viz.VizWarning):
+    with pytest.warns(VizWarning):
         out = Plan.from_dict(d).plot(tmp_path / "robot.png")
     assert colour_pixels(out, OBSTACLE_COLOUR, tol=6) < 2000  # no obstacle, no wall (a map gives > 20,000)
     assert colour_pixels(out, MODULE_COLOURS[0], alpha=0.6, tol=12) > 500

@@ -13,6 +13,7 @@ import numpy as np
 import pytest
 
 from drina.plan import Plan
+from drina.viz import VizWarning
 
 from .cdp import Browser, file_url, find_chromium
 from .conftest import synthetic_plan
@@ -178,7 +179,7 @@ def test_page_kinematics_of_other_robots(modules: int, tmp_path: Path) -> None:
     hi = np.array([hi for _, hi in robot.joint_limits])
     qs = np.column_stack((rng.uniform(-180, 180, t), rng.uniform(lo, hi, (t, modules - 1))))
     plan = Plan("robot-only", "solved", robot, rng.uniform(20, 60, t), rng.uniform(20, 60, t), qs, [(0, 0, t - 1)])
-    with pytest.warns(drina.viz.VizWarning):
+    with pytest.warns(VizWarning):
         out = plan.write_viewer(tmp_path / "r.html")
     corners = plan.corners()
     with Browser(file_url(out)) as b:
