@@ -42,9 +42,9 @@ def test_open_space_plan_is_valid_and_straight():
 
 def test_optimal_at_weight_one_matches_dijkstra():
     """With w = 1 the (consistent) heuristic keeps A* optimal: same cost as w = 0 (Dijkstra)."""
-    goal = Pose(40.0, 24.0, (90.0, -90.0))
-    wall = [box(26, 0, 30, 16)]
-    problem = small_problem([goal], wall)
+    goal = Pose(30.0, 22.0, (90.0, -90.0))
+    wall = [box(21, 0, 24, 15)]
+    problem = small_problem([goal], wall, size=(40.0, 32.0))
     a = drina.plan(problem, engine="paper", weight=1.0)
     b = drina.plan(problem, engine="paper", weight=0.0)
     assert a.solved and b.solved
