@@ -1,0 +1,62 @@
+"""``drina bench`` end to end on the tiny scenario: CSV, Markdown and OMPL log; bad input."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Any
+
+import pytest
+
+from drina.bench.report import read_csv
+from drina.cli import EXIT_BAD_INPUT, main
+from drina.planner import plan
+from drina.scenario import load_scenario
+
+
+def test_tiny_bench_paper_end_to_end(tiny_scenario: Path, tmp_path: Path, read_log: Any) -> None:
+    out = tmp_path / "out"
+    code = main(["bench", str(tiny_scenario), "--planners", "paper", "--reps", "1", "--time-limit", "20",
+                 "--out", str(out), "-q"])
+    assert code == 0
+    rows = read_csv(out / "results.csv")
+    assert len(rows) == 1
+    r = rows[0]
+    reference = plan(load_scenario(tiny_scenario), engine="paper")
+    assert (r["scenario"], r["planner"], r["status"], r["solved"], r["verified"]) == ("tiny", "paper", "solved", "True", "True")
+    assert int(r["expansions"]) == reference.stats["expansions"] > 0
+    assert float(r["module_travel"]) == pytest.approx(reference.cost["module_travel"], abs=1e-5)
+    assert 0 < float(r["time_s"]) < 20
+    assert float(r["us_per_expansion"]) == pytest.approx(1e6 * float(r["time_s"]) / int(r["expansions"]), rel=1e-3)
+    assert 5 < float(r["peak_rss_mb"]) < 2000
+    bound = float(r["lower_bound"])
+    assert 0 < bound <= float(r["module_travel"]) + 1e-6
+    assert float(r["travel_ratio"]) == pytest.approx(float(r["module_travel"]) / bound, rel=1e-5)
+    md = (out / "results.md").read_text()
+    assert "| tiny | `paper` | 1/1 | solved 1 |" in md
+    assert "--planners paper" in md
+    log = read_log((out / "ompl" / "tiny.log").read_text())
+    assert [p["name"] for p in log["planners"]] == ["drina_paper"]
+    run = log["planners"][0]["runs"][0]
+    assert run["solved"] == 1.0 and run["expansions"] == float(r["expansions"])
+    assert log["experiment_properties"]["modules"] == ("INTEGER", 2.0)
+    meta = json.loads((out / "meta.json").read_text())
+    assert meta["runs"] == 1 and meta["cores"] >= 1
+
+
+@pytest.mark.parametrize(
+    "argv",
+    [
+        ["bench", "no-such-scenario"],
+        ["bench", "TINY", "--planners", "nosuchengine"],
+        ["bench", "TINY", "--planners", "ompl:Foo"],
+        ["bench", "TINY", "--planners", "fast:w=0"],
+        ["bench", "TINY", "--reps", "0"],
+    ],
+)
+def test_bad_input_exits_2(argv: list[str], tiny_scenario: Path, tmp_path: Path) -> None:
+    argv = [str(tiny_scenario) if a == "TINY" else a for a in argv] + ["--out", str(tmp_path / "o"), "-q"]
+    with pytest.raises(SystemExit) as exc:
+        raise SystemExit(main(argv))
+    assert exc.value.code == EXIT_BAD_INPUT
+    assert not (tmp_path / "o" / "results.csv").exists()

@@ -1,0 +1,82 @@
+"""OMPL peers: drina's checks as OMPL's validity checker and motion validator; a real OMPL run when installed."""
+
+from __future__ import annotations
+
+import importlib.util
+import math
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pytest
+
+from drina.bench.ompl_peer import STATUS_EXACT, DrinaValidity
+from drina.bench.runner import Task, row_of, run_child
+from drina.bench.specs import parse_spec
+from drina.scenario import load_scenario
+from drina.search.heuristics import module_travel_lower_bound
+
+needs_ompl = pytest.mark.skipif(importlib.util.find_spec("ompl") is None, reason="ompl is not installed")
+
+
+def _state(pose: Any) -> np.ndarray:
+    return np.array([pose.x, pose.y, *pose.q], dtype=float)
+
+
+def test_substeps_are_at_most_one_lattice_step() -> None:
+    problem = load_scenario("narrow-gap")  # resolution 5, angle step 45
+    v = DrinaValidity(problem)
+    a = _state(problem.start)
+    b = a + np.array([23.0, -7.0, 200.0, -100.0, 10.0, 0.0])
+    pts = v.substeps(a, b)
+    assert np.allclose(pts[0], a) and np.allclose(pts[-1], b)
+    steps = np.abs(np.diff(pts, axis=0))
+    assert np.all(steps[:, :2] <= 5.0 + 1e-9) and np.all(steps[:, 2:] <= 45.0 + 1e-9)
+    assert len(pts) - 1 == math.ceil(200.0 / 45.0)
+
+
+def test_motion_validator_rejects_a_motion_through_the_wall() -> None:
+    problem = load_scenario("narrow-gap")
+    v = DrinaValidity(problem)
+    start, goal = _state(problem.start), _state(problem.goals[0])
+    assert v.state_valid(start) and v.state_valid(goal)
+    assert not v.motion_valid(start, goal)  # the O-shaped robot cannot drive through the 20 cm wall
+    assert v.motion_valid(start, start + np.array([10.0, 0, 0, 0, 0, 0]))  # free space in front of it
+    assert v.motion_valid(start, start + np.array([0, 0, 90.0, 0, 0, 0]))  # turning on the spot
+    assert (v.state_checks, v.motion_checks) == (2, 3)
+
+
+def test_interpolated_path_keeps_its_waypoints() -> None:
+    problem = load_scenario("open-space")
+    v = DrinaValidity(problem)
+    a = _state(problem.start)
+    way = np.stack([a, a + [4.5, 0, 0, 0, 0, 0], a + [4.5, 3, 12, 0, 0, 0]])
+    dense = v.interpolate(way)
+    assert np.allclose(dense[0], way[0]) and np.allclose(dense[-1], way[-1])
+    assert any(np.allclose(d, way[1]) for d in dense)
+    assert np.all(np.abs(np.diff(dense, axis=0)) <= v.max_step + 1e-9)
+
+
+@needs_ompl
+@pytest.mark.parametrize("planner", ["ompl:RRTConnect", "ompl:BITstar"])
+def test_ompl_solves_the_tiny_case(planner: str, tiny_scenario: Path) -> None:
+    task = Task(str(tiny_scenario), planner, 0, 7, 20.0)
+    outcome = run_child(task)
+    assert outcome.result is not None, outcome.stderr_tail
+    bound = module_travel_lower_bound(load_scenario(tiny_scenario))
+    row = row_of(task, parse_spec(planner), outcome, bound, "tiny")
+    assert row["status"] == "solved", row["message"]
+    assert row["solved"] is True and row["verified"] is True and row["ompl_status"] == STATUS_EXACT
+    assert row["module_travel"] >= bound * (1 - 1e-3)
+    assert row["module_travel_raw"] >= bound * (1 - 1e-3)
+    assert row["state_checks"] > 0 and row["motion_checks"] > 0 and row["graph_states"] >= 2
+    assert 0 < row["time_s"] <= 20.0 + 1.0
+    assert row["peak_rss_mb"] > 5
+
+
+@needs_ompl
+def test_ompl_reports_failure_on_the_no_path_case() -> None:
+    task = Task("no-path", "ompl:RRTConnect", 0, 1, 2.0)
+    row = row_of(task, parse_spec("ompl:RRTConnect"), run_child(task), math.inf, "no-path")
+    assert row["status"] == "limit_reached" and row["solved"] is False
+    assert 1.9 <= row["time_s"] <= 4.0

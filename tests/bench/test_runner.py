@@ -1,0 +1,71 @@
+"""The child-process machinery: hard kill, honest peak memory, warm-up problems, rows of failed runs."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+import time
+
+import pytest
+
+from drina.bench.runner import Outcome, Task, peak_rss_kb, row_of, vm_hwm_kb, wait_with_deadline, warmup_problem
+from drina.bench.specs import parse_spec
+from drina.planner import check_problem
+from drina.scenario import load_scenario, shipped_scenarios
+
+linux_only = pytest.mark.skipif(vm_hwm_kb() is None, reason="needs /proc/<pid>/status (Linux)")
+
+
+def _spawn(code: str) -> subprocess.Popen:
+    return subprocess.Popen([sys.executable, "-c", code], start_new_session=True)
+
+
+def test_hard_kill_at_the_deadline() -> None:
+    t0 = time.perf_counter()
+    proc = _spawn("import time; time.sleep(60)")
+    code, killed, _peak = wait_with_deadline(proc, t0 + 0.5)
+    took = time.perf_counter() - t0
+    assert killed and code == -9
+    assert 0.5 <= took < 10
+
+
+def test_a_finishing_child_is_not_killed() -> None:
+    proc = _spawn("import sys; sys.exit(3)")
+    code, killed, _ = wait_with_deadline(proc, time.perf_counter() + 60)
+    assert (code, killed) == (3, False)
+
+
+@linux_only
+def test_peak_memory_is_the_childs_own() -> None:
+    ballast = bytearray(300 * 2**20)  # make this (the parent) big: a child must not inherit its peak
+    ballast[:: 4096] = b"x" * len(ballast[:: 4096])
+    assert peak_rss_kb() > 300 * 1024
+    small = _spawn("import time; time.sleep(0.6)")
+    _, _, small_kb = wait_with_deadline(small, time.perf_counter() + 30)
+    big = _spawn("import time; b = bytearray(200 * 2**20); b[::4096] = b'x' * len(b[::4096]); time.sleep(0.6)")
+    _, _, big_kb = wait_with_deadline(big, time.perf_counter() + 30)
+    del ballast
+    assert small_kb < 100 * 1024
+    assert big_kb > 200 * 1024
+    assert big_kb < 300 * 1024
+
+
+def test_rows_of_killed_and_crashed_runs() -> None:
+    spec = parse_spec("paper")
+    task = Task("tiny", "paper", 0, 1, 5.0)
+    row = row_of(task, spec, Outcome(-9, True, 12.3, 50_000, pre={"maxrss_kb": 40_000}), 20.0, "tiny")
+    assert (row["status"], row["solved"], row["time_s"]) == ("killed", False, 12.3)
+    assert row["peak_rss_mb"] == pytest.approx(50_000 / 1024, abs=0.01)
+    assert row["plan_mem_mb"] == pytest.approx(10_000 / 1024, abs=0.01)
+    row = row_of(task, spec, Outcome(1, False, 0.4, 10_000, stderr_tail="Boom"), 20.0, "tiny")
+    assert row["status"] == "crash" and "Boom" in row["message"]
+
+
+@pytest.mark.parametrize("name", shipped_scenarios())
+def test_warmup_problem_is_valid_and_small(name: str) -> None:
+    problem = load_scenario(name)
+    small = warmup_problem(problem)
+    check_problem(small)  # raises if the start or the goal is invalid or off the lattice
+    assert small.world.width * small.world.height <= problem.world.width * problem.world.height * 4
+    assert small.robot == problem.robot and small.angle_step == problem.angle_step
+    assert not small.world.obstacles
