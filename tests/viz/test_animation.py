@@ -103,3 +103,12 @@ def test_cli_animate(plan_file: Path, tmp_path: Path, capsys: pytest.CaptureFixt
     assert img.size[0] == 400 and 10 <= img.n_frames <= 12
     assert main(["animate", str(plan_file), "-o", str(tmp_path / "x.avi")]) == 2
     assert "gif, mp4" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("bad", [["--fps", "0"], ["--max-frames", "-1"], ["--width", "0"], ["--width", "1.5"]])
+def test_cli_animate_bad_options(plan_file: Path, tmp_path: Path, bad: list[str], capsys: pytest.CaptureFixture[str]) -> None:
+    with pytest.raises(SystemExit) as exc:
+        main(["animate", str(plan_file), "-o", str(tmp_path / "x.gif"), *bad])
+    assert exc.value.code == 2
+    assert capsys.readouterr().err.count("\n") == 1
+    assert not (tmp_path / "x.gif").exists()
