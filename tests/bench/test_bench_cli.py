@@ -10,6 +10,7 @@ import pytest
 
 from drina.bench.report import read_csv
 from drina.cli import EXIT_BAD_INPUT, main
+from drina.errors import InputError
 from drina.planner import plan
 from drina.scenario import load_scenario
 
@@ -60,3 +61,19 @@ def test_bad_input_exits_2(argv: list[str], tiny_scenario: Path, tmp_path: Path)
         raise SystemExit(main(argv))
     assert exc.value.code == EXIT_BAD_INPUT
     assert not (tmp_path / "o" / "results.csv").exists()
+
+
+def test_ompl_specs_are_skipped_with_a_note_when_ompl_is_missing(monkeypatch: pytest.MonkeyPatch) -> None:
+    import drina.bench.commands as commands
+
+    monkeypatch.setattr(commands, "ompl_importable", lambda python=None: False)
+    notes: list[str] = []
+    specs = commands.choose_specs(["paper", "ompl:RRTConnect"], False, notes)
+    assert [s.text for s in specs] == ["paper"]
+    assert len(notes) == 1 and "ompl:RRTConnect" in notes[0] and "drina[ompl]" in notes[0]
+    notes.clear()
+    defaults = commands.choose_specs(None, False, notes)
+    assert defaults and not any(s.is_ompl for s in defaults)
+    assert "paper" in [s.text for s in defaults] and notes
+    with pytest.raises(InputError):
+        commands.choose_specs(["ompl:RRTConnect"], False, [])

@@ -186,8 +186,10 @@ def run(args: argparse.Namespace) -> int:
               file=sys.stderr, flush=True)
 
     t0 = time.perf_counter()
+    meta["load_start"] = _load()
     rows = run_bench(bench, on_run=progress)
     meta["total_s"] = round(time.perf_counter() - t0, 3)
+    meta["load_end"] = _load()
     meta["runs"] = len(rows)
     csv_path = write_csv(rows, out / "results.csv")
     md = markdown_report(rows, meta, bench.notes)
@@ -200,6 +202,14 @@ def run(args: argparse.Namespace) -> int:
         print(md)
         print(f"wrote {csv_path}, {md_path}, {len(logs)} OMPL log(s) in {out / 'ompl'}", file=sys.stderr)
     return 0
+
+
+def _load() -> str:
+    """The 1, 5 and 15 minute load averages (other work on the machine skews timings)."""
+    try:
+        return " ".join(f"{x:.2f}" for x in os.getloadavg())
+    except OSError:
+        return "?"
 
 
 def _jsonable(v: Any) -> Any:

@@ -38,7 +38,7 @@ OMPL_PLANNERS = {
 }
 OMPL_KEYS = {"run": ("first", "budget"), "simplify": (0, 1), "range": None}
 #: Planners run by default when ``--planners`` is not given (drina engines that are not installed are skipped).
-DEFAULT_DRINA = ("fast", "fast:w=2", "fast:h=paper", "paper")
+DEFAULT_DRINA = ("fast", "fast:w=2", "fast:h=paper", "fast:w=1,h=paper", "paper")
 DEFAULT_OMPL = ("ompl:RRTConnect", "ompl:RRTstar", "ompl:BITstar", "ompl:PRMstar")
 
 _NAME = re.compile(r"^[A-Za-z_][A-Za-z0-9_*.-]*$")
