@@ -94,14 +94,13 @@ def run_plan(args: argparse.Namespace) -> int:
 
     problem = problem_from_args(args)
     out = args.output or Path(f"{problem.name}.plan.json")
-    on_progress = None
-    if not args.quiet:
+    if args.quiet:
+        result = plan(problem)
+    else:
         from drina.progress import terminal_progress
 
-        on_progress = terminal_progress(sys.stderr)
-    result = plan(problem, on_progress=on_progress)
-    if on_progress is not None and hasattr(on_progress, "close"):
-        on_progress.close()
+        with terminal_progress(sys.stderr) as on_progress:  # clears its line even on Ctrl-C
+            result = plan(problem, on_progress=on_progress)
     result.save(out)
     if not args.quiet:
         c = result.cost
