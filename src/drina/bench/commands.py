@@ -46,6 +46,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--no-validate", action="store_true", help="skip the independent validation of drina's plans")
     p.add_argument("--no-warmup", action="store_true",
                    help="time drina's engines cold (by default each run first plans a tiny problem to load compiled code)")
+    p.add_argument("--note", action="append", default=[], metavar="TEXT", help="a line for the report's notes (repeatable)")
     p.add_argument("-q", "--quiet", action="store_true", help="no progress lines")
 
 
@@ -146,7 +147,7 @@ def command_line(args: argparse.Namespace, scenarios: list[str], specs: list[Pla
 def run(args: argparse.Namespace) -> int:
     from drina.scenario import load_scenario, shipped_scenarios
 
-    notes: list[str] = []
+    notes: list[str] = list(args.note)
     scenarios = list(args.scenarios) or shipped_scenarios()
     labels: dict[str, str] = {}
     props: dict[str, dict[str, float]] = {}
