@@ -47,6 +47,7 @@ from numpy.typing import NDArray
 
 from drina.errors import InputError
 from drina.kinematics import module_centres
+from drina.robot import Robot
 from drina.search import fast_kernels as K
 from drina.search.base import LIMIT_REACHED, NO_PATH, SOLVED, Budget, Progress, SegmentResult
 from drina.search.heuristics import single_module_free
@@ -99,6 +100,9 @@ class FastEngine:
         cost: str = DEFAULTS["cost"],
         successors: str = DEFAULTS["successors"],
         anytime: bool = DEFAULTS["anytime"],
+        angle_weight: float = 1.0,
+        straight_queue: bool | None = None,
+        straight_weight: float = 3.0,
         max_memory_gb: float = 1.5,
     ) -> None:
         if isinstance(weight, bool) or not isinstance(weight, (int, float)) or not math.isfinite(weight) or weight <= 0:
@@ -115,6 +119,9 @@ class FastEngine:
         self.cost = cost
         self.successors = successors
         self.anytime = anytime
+        self.angle_weight = float(angle_weight)
+        self.straight_queue = straight_queue
+        self.straight_weight = float(straight_weight)
         self.max_memory = float(max_memory_gb) * 1e9
         self._prepared: dict[int, tuple[Lattice, _Prepared]] = {}
 
@@ -176,9 +183,14 @@ class FastEngine:
                     sj.append(b)
                     sd.append(math.hypot(a - fi, b - fj) * res)
             mfields[i] = K.grid_dijkstra(prep.relaxed, np.array(si), np.array(sj), np.array(sd), res, 16)
-        fparams = np.array([x0, y0, res, robot.side * step_rad])
+        coef = robot.side * step_rad * (self.angle_weight if self.heuristic == "modules" else 1.0)
+        shape_k = np.zeros(n - 1, dtype=np.int64)
+        straight = straight_shape(robot)
+        if straight is not None:
+            shape_k = np.round((np.asarray(straight[1:]) - lattice.q0[1:]) / lattice.angle_step).astype(np.int64)
+        fparams = np.array([x0, y0, res, coef, robot.side * step_rad * self.straight_weight])
         spec = K.Spec(moves, move_lin, move_cost, lo, size, stride, goal_c, goal_key, HEURISTICS[self.heuristic],
-                      COSTS[self.cost], field4, mfields, fparams)
+                      COSTS[self.cost], field4, mfields, fparams, shape_k)
         return spec, centres
 
     # -- search ------------------------------------------------------------------------
@@ -219,9 +231,12 @@ class FastEngine:
         empty = np.zeros((0, lattice.dims), dtype=np.int64)
         if blocked:
             return SegmentResult(NO_PATH, empty, 0, 0, f"a single module cannot reach the goal: {blocked}", stats)
+        queues = 2 if self._use_straight_queue(robot) else 1
+        stats["queues"] = queues
+        h2 = float(K.shape_heuristic(spec, start_c, s_centres)) if queues > 1 else 0.0
         nodes0 = 1 << 16
-        st = K.new_state(nodes0, 2 * nodes0, 4 * nodes0, self.weight)
-        K.add_start(st, spec, geo, work, start_key, h0)
+        st = K.new_state(nodes0, 2 * nodes0, 4 * nodes0, self.weight, queues)
+        K.add_start(st, spec, geo, work, start_key, h0, h2)
         limit = budget.expansions
         chunk = 256
         last_report = time.perf_counter()
@@ -286,6 +301,8 @@ class FastEngine:
         expansions = int(st.ctr[K.C_EXP])
         budget.expansions -= expansions
         stats["nodes"] = int(st.ctr[K.C_NODES])
+        stats["state_tests"] = int(st.ctr[K.C_STATE_TESTS])
+        stats["step_tests"] = int(st.ctr[K.C_STEP_TESTS])
         stats["memory_mb"] = round(_nbytes(st) / 1e6, 1)
         stats["search_s"] = round(time.perf_counter() - t0, 6)
         if improvements:
@@ -303,6 +320,14 @@ class FastEngine:
         keys = K.decode_many(spec, best_path)
         return SegmentResult(SOLVED, keys, expansions, int(st.ctr[K.C_GEN]), "", stats)
 
+    def _use_straight_queue(self, robot: Robot) -> bool:
+        if straight_shape(robot) is None:
+            return False
+        if self.straight_queue is not None:
+            return bool(self.straight_queue)
+        # default: on, except where it would void an optimality claim
+        return not (admissible(self.heuristic, self.cost) and self.weight <= 1.0)
+
     def _unreachable(self, lattice: Lattice, spec: K.Spec, start_c: NDArray[np.int64], centres: NDArray[np.float64]) -> str:
         """Which module (if any) cannot reach its goal even alone; '' when all can."""
         i, j = start_c[0] - lattice.ix_min, start_c[1] - lattice.iy_min
@@ -319,6 +344,17 @@ class FastEngine:
         return ""
 
 
+def straight_shape(robot: Robot) -> tuple[float, ...] | None:
+    """The robot's straight (narrowest) shape: its 'I' if it has one, else all hinges at 0 if that is allowed."""
+    if "I" in robot.shapes:
+        return tuple(robot.shapes["I"])
+    q = (0.0,) * robot.modules
+    try:
+        return robot.check_angles(q)
+    except InputError:
+        return None
+
+
 def _nbytes(st: K.SearchState) -> int:
     return sum(a.nbytes for a in st)
 
@@ -326,7 +362,7 @@ def _nbytes(st: K.SearchState) -> int:
 def _grow(st: K.SearchState) -> K.SearchState | None:
     """A copy of the search state with room for twice as many nodes and heap entries."""
     nodes = int(st.ctr[K.C_NODES])
-    heap = int(st.ctr[K.C_HEAP])
+    heap = int(max(st.ctr[K.C_HEAP], st.ctr[K.C_HEAP2]))
     N = len(st.nkey)
     Q = len(st.heap_f)
     H = len(st.htab)
@@ -349,7 +385,9 @@ def _grow(st: K.SearchState) -> K.SearchState | None:
     grown = K.SearchState(
         ext(st.nkey, newN, 0), ext(st.ng, newN, np.inf), ext(st.nh, newN, 0.0), ext(st.npar, newN, -1),
         ext(st.nflag, newN, 0), htab, ext(st.heap_f, newQ, 0.0), ext(st.heap_g, newQ, 0.0), ext(st.heap_n, newQ, 0),
-        ext(st.incons, newN, 0), st.ctr, st.fv,
+        ext(st.incons, newN, 0), st.ctr, st.fv, ext(st.nh2, newN, 0.0),
+        ext(st.heap2_f, newQ if len(st.heap2_f) > 1 else 1, 0.0), ext(st.heap2_g, newQ if len(st.heap2_f) > 1 else 1, 0.0),
+        ext(st.heap2_n, newQ if len(st.heap2_f) > 1 else 1, 0),
     )
     if newH != H:
         K.rehash(grown.htab, grown.nkey, nodes)

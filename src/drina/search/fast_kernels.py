@@ -26,7 +26,7 @@ from drina.world.fast_geometry import I_N, I_T, centres_of, fk, state_clear, ste
 # node flags
 CHECKED, VALID, CLOSED, INCONS = 1, 2, 4, 8
 # ctr slots
-C_NODES, C_HEAP, C_EXP, C_GEN, C_GOAL, C_NINC, C_STATUS = range(7)
+C_NODES, C_HEAP, C_EXP, C_GEN, C_GOAL, C_NINC, C_STATUS, C_HEAP2, C_QUEUES, C_STATE_TESTS, C_STEP_TESTS = range(11)
 # fv slots
 V_WEIGHT, V_BEST_H, V_GOAL_G = range(3)
 # return codes
@@ -38,25 +38,28 @@ COST_PAPER, COST_TRAVEL = 0, 1
 #: Everything the loop reads and writes (grown by Python when the loop returns NEED_ROOM).
 SearchState = namedtuple(
     "SearchState",
-    ["nkey", "ng", "nh", "npar", "nflag", "htab", "heap_f", "heap_g", "heap_n", "incons", "ctr", "fv"],
+    ["nkey", "ng", "nh", "npar", "nflag", "htab", "heap_f", "heap_g", "heap_n", "incons", "ctr", "fv",
+     "nh2", "heap2_f", "heap2_g", "heap2_n"],
 )
 
 #: What the loop only reads: the moves, the lattice's bounds, the goal, the heuristic's fields.
 Spec = namedtuple(
     "Spec",
     ["moves", "move_lin", "move_cost", "lo", "size", "stride", "goal", "goal_key", "hkind", "ckind",
-     "field4", "mfields", "fparams"],
+     "field4", "mfields", "fparams", "shape_k"],
 )
 # Spec.fparams slots
-P_X0, P_Y0, P_RES, P_ANGLE_COEF = range(4)
+P_X0, P_Y0, P_RES, P_ANGLE_COEF, P_SHAPE_COEF = range(5)
 
 
-def new_state(nodes: int, heap: int, hash_slots: int, weight: float) -> SearchState:
+def new_state(nodes: int, heap: int, hash_slots: int, weight: float, queues: int = 1) -> SearchState:
+    heap2 = heap if queues > 1 else 1
     return SearchState(
         np.zeros(nodes, dtype=np.int64), np.full(nodes, np.inf), np.zeros(nodes), np.full(nodes, -1, dtype=np.int64),
         np.zeros(nodes, dtype=np.uint8), np.full(hash_slots, -1, dtype=np.int64),
         np.zeros(heap), np.zeros(heap), np.zeros(heap, dtype=np.int64), np.zeros(nodes, dtype=np.int64),
-        np.array([0, 0, 0, 0, -1, 0, RUNNING], dtype=np.int64), np.array([weight, np.inf, np.inf]),
+        np.array([0, 0, 0, 0, -1, 0, RUNNING, 0, queues, 0, 0], dtype=np.int64), np.array([weight, np.inf, np.inf]),
+        np.zeros(nodes), np.zeros(heap2), np.zeros(heap2), np.zeros(heap2, dtype=np.int64),
     )
 
 
@@ -212,6 +215,22 @@ def heuristic(spec, comps, cen, T):  # noqa: ANN001, ANN201
     if spec.hkind == H_PAPER:
         v = spec.field4[comps[0] - spec.lo[0], comps[1] - spec.lo[1]]
         return v + ang
+    return module_sum(spec, cen) + ang
+
+
+@nb.njit(cache=True)
+def shape_heuristic(spec, comps, cen):  # noqa: ANN001, ANN201
+    """The second queue's h: the module sum plus the distance of the hinge angles to the straight shape."""
+    d = 0.0
+    for t in range(3, len(comps)):
+        d += abs(comps[t] - spec.shape_k[t - 3])
+    return module_sum(spec, cen) + spec.fparams[P_SHAPE_COEF] * d
+
+
+@nb.njit(cache=True)
+def module_sum(spec, cen):  # noqa: ANN001, ANN201
+    """Sum over modules of the centre's field distance to its goal centre (inf if one cannot reach it)."""
+    fp = spec.fparams
     res = fp[P_RES]
     s = 0.0
     for i in range(cen.shape[0]):
@@ -219,7 +238,7 @@ def heuristic(spec, comps, cen, T):  # noqa: ANN001, ANN201
         if v == math.inf:
             return math.inf
         s += v
-    return s + ang
+    return s
 
 
 # -- the loop -----------------------------------------------------------------------
@@ -229,7 +248,12 @@ def _push(st, f, g, node):  # noqa: ANN001, ANN202
 
 
 @nb.njit(cache=True)
-def add_start(st, spec, geo, w, start_key, h0):  # noqa: ANN001, ANN201
+def _push2(st, f, g, node):  # noqa: ANN001, ANN202
+    st.ctr[C_HEAP2] = heap_push(st.heap2_f, st.heap2_g, st.heap2_n, st.ctr[C_HEAP2], f, g, node)
+
+
+@nb.njit(cache=True)
+def add_start(st, spec, geo, w, start_key, h0, h2):  # noqa: ANN001, ANN201
     v, s = hash_find(st.htab, st.nkey, start_key)
     node = st.ctr[C_NODES]
     st.ctr[C_NODES] = node + 1
@@ -240,7 +264,10 @@ def add_start(st, spec, geo, w, start_key, h0):  # noqa: ANN001, ANN201
     st.npar[node] = -1
     st.nflag[node] = CHECKED | VALID
     st.fv[V_BEST_H] = h0
+    st.nh2[node] = h2
     _push(st, st.fv[V_WEIGHT] * h0, 0.0, node)
+    if st.ctr[C_QUEUES] > 1:
+        _push2(st, st.fv[V_WEIGHT] * h2, 0.0, node)
     if start_key == spec.goal_key:
         st.ctr[C_GOAL] = node
         st.fv[V_GOAL_G] = 0.0
@@ -272,19 +299,38 @@ def run(st, spec, geo, w, exp_limit, anytime):  # noqa: ANN001, ANN201
     while True:
         if st.ctr[C_EXP] >= exp_limit:
             return CHUNK_DONE
+        two = st.ctr[C_QUEUES] > 1
         if st.ctr[C_NODES] + M > N or st.ctr[C_HEAP] + M > Q or 2 * (st.ctr[C_NODES] + M) > H:
             return NEED_ROOM
-        if st.ctr[C_HEAP] == 0:
-            return SOLVED if st.ctr[C_GOAL] >= 0 and st.fv[V_GOAL_G] < math.inf else EXHAUSTED
-        u = st.heap_n[0]
-        fu = st.heap_f[0]
-        gu = st.heap_g[0]
+        if two and st.ctr[C_HEAP2] + M > len(st.heap2_f):
+            return NEED_ROOM
+        # queue 1 (the heuristic asked for); with two queues, every other expansion from queue 2
+        use2 = two and (st.ctr[C_EXP] & 1) == 1 and st.ctr[C_HEAP2] > 0
+        if not use2 and st.ctr[C_HEAP] == 0:
+            if two and st.ctr[C_HEAP2] > 0:
+                use2 = True
+            else:
+                return SOLVED if st.ctr[C_GOAL] >= 0 and st.fv[V_GOAL_G] < math.inf else EXHAUSTED
+        if use2:
+            u = st.heap2_n[0]
+            fu = st.heap2_f[0]
+            gu = st.heap2_g[0]
+        else:
+            u = st.heap_n[0]
+            fu = st.heap_f[0]
+            gu = st.heap_g[0]
         if (st.nflag[u] & CLOSED) or gu != st.ng[u]:
-            st.ctr[C_HEAP] = heap_pop(st.heap_f, st.heap_g, st.heap_n, st.ctr[C_HEAP])
+            if use2:
+                st.ctr[C_HEAP2] = heap_pop(st.heap2_f, st.heap2_g, st.heap2_n, st.ctr[C_HEAP2])
+            else:
+                st.ctr[C_HEAP] = heap_pop(st.heap_f, st.heap_g, st.heap_n, st.ctr[C_HEAP])
             continue
         if st.fv[V_GOAL_G] <= fu:
             return SOLVED
-        st.ctr[C_HEAP] = heap_pop(st.heap_f, st.heap_g, st.heap_n, st.ctr[C_HEAP])
+        if use2:
+            st.ctr[C_HEAP2] = heap_pop(st.heap2_f, st.heap2_g, st.heap2_n, st.ctr[C_HEAP2])
+        else:
+            st.ctr[C_HEAP] = heap_pop(st.heap_f, st.heap_g, st.heap_n, st.ctr[C_HEAP])
         st.nflag[u] |= CLOSED
         st.ctr[C_EXP] += 1
         decode(spec, st.nkey[u], comps)
@@ -348,16 +394,21 @@ def run(st, spec, geo, w, exp_limit, anytime):  # noqa: ANN001, ANN201
                 st.nflag[v] = 0
             if not (st.nflag[v] & CHECKED):
                 st.nflag[v] |= CHECKED
+                st.ctr[C_STATE_TESTS] += 1
                 if not state_clear(geo, corners_b, cen_b):
                     continue
                 st.nflag[v] |= VALID
                 if key == spec.goal_key:
                     st.nh[v] = 0.0
+                    st.nh2[v] = 0.0
                 else:
                     st.nh[v] = heuristic(spec, cc, cen_b, T)
+                    if two:
+                        st.nh2[v] = shape_heuristic(spec, cc, cen_b)
             hv = st.nh[v]
             if hv == math.inf:
                 continue
+            st.ctr[C_STEP_TESTS] += 1
             if not step_clear(geo, w, xa, ya, ma, corners_a, cen_a, xb, yb, dk):
                 continue
             st.ctr[C_GEN] += 1
@@ -375,6 +426,8 @@ def run(st, spec, geo, w, exp_limit, anytime):  # noqa: ANN001, ANN201
                     st.ctr[C_NINC] += 1
             else:
                 _push(st, gn + weight * hv, gn, v)
+                if two:
+                    _push2(st, gn + weight * st.nh2[v], gn, v)
 
 
 @nb.njit(cache=True)
@@ -407,6 +460,8 @@ def ara_restart(st, weight):  # noqa: ANN001, ANN201
     for t in range(st.ctr[C_NINC]):
         keep[st.incons[t]] = True
     st.ctr[C_HEAP] = 0
+    st.ctr[C_HEAP2] = 0
+    st.ctr[C_QUEUES] = 1
     st.ctr[C_NINC] = 0
     st.fv[V_WEIGHT] = weight
     for u in range(st.ctr[C_NODES]):

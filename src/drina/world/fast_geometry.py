@@ -400,8 +400,38 @@ def _field_near(geo, px, py):  # noqa: ANN001, ANN202
 
 
 @nb.njit(cache=True)
-def _poly_obstacles_clear(geo, poly, k):  # noqa: ANN001, ANN201
-    """Exact: every obstacle edge keeps the clearance from the convex polygon (k ccw vertices)."""
+def _points_clear_of_edge(pts, k, ax, ay, bx, by, thr):  # noqa: ANN001, ANN201
+    """Sufficient: all points lie on one side of the edge's line, or beyond one of its ends, by thr."""
+    ex = bx - ax
+    ey = by - ay
+    ln = math.sqrt(ex * ex + ey * ey)
+    if ln == 0.0:
+        return False
+    ux = ex / ln
+    uy = ey / ln
+    smin = math.inf
+    smax = -math.inf
+    tmin = math.inf
+    tmax = -math.inf
+    for i in range(k):
+        vx = pts[i, 0] - ax
+        vy = pts[i, 1] - ay
+        sv = ux * vy - uy * vx
+        tv = ux * vx + uy * vy
+        smin = min(smin, sv)
+        smax = max(smax, sv)
+        tmin = min(tmin, tv)
+        tmax = max(tmax, tv)
+    return smin >= thr or smax <= -thr or tmin >= ln + thr or tmax <= -thr
+
+
+@nb.njit(cache=True)
+def _poly_obstacles_clear(geo, poly, k, is_hull, hull):  # noqa: ANN001, ANN201
+    """Exact: every obstacle edge keeps the clearance from the convex hull of poly[:k].
+
+    With ``is_hull`` the points already are a convex ccw polygon; otherwise
+    their hull is built into ``hull`` only if some edge is not trivially clear.
+    """
     thr = geo.fp[F_OBS_THR]
     if geo.ip[I_NEDGE] == 0:
         return True
@@ -441,6 +471,12 @@ def _poly_obstacles_clear(geo, poly, k):  # noqa: ANN001, ANN201
                 ax, ay, bx, by = edges[e, 0], edges[e, 1], edges[e, 2], edges[e, 3]
                 if max(ax, bx) < x0 or min(ax, bx) > x1 or max(ay, by) < y0 or min(ay, by) > y1:
                     continue
+                if _points_clear_of_edge(poly, k, ax, ay, bx, by, thr):
+                    continue
+                if not is_hull:
+                    k = convex_hull(poly, k, hull)
+                    poly = hull
+                    is_hull = True
                 if poly_seg_dist(poly, k, ax, ay, bx, by) < thr:
                     return False
     return True
@@ -474,7 +510,7 @@ def square_clear(geo, sq, cx, cy):  # noqa: ANN001, ANN201
             ub = 0.0
         if ub < thr:
             return False
-    return _poly_obstacles_clear(geo, sq, 4)
+    return _poly_obstacles_clear(geo, sq, 4, True, sq)
 
 
 @nb.njit(cache=True)
@@ -497,8 +533,7 @@ def hull_clear(geo, pts, k, hull):  # noqa: ANN001, ANN201
     fv, d = _field_near(geo, cx, cy)
     if fv - d - math.sqrt(r2) >= geo.fp[F_OBS_THR]:
         return True
-    h = convex_hull(pts, k, hull)
-    return _poly_obstacles_clear(geo, hull, h)
+    return _poly_obstacles_clear(geo, pts, k, False, hull)
 
 
 # -- states and steps -------------------------------------------------------------
@@ -564,8 +599,7 @@ def step_clear(geo, w, xa, ya, ma, corners_a, cen_a, xb, yb, dk):  # noqa: ANN00
             fv, d = _field_near(geo, cen_a[i, 0] + 0.5 * dx, cen_a[i, 1] + 0.5 * dy)
             if fv - d - geo.fp[F_RCIRC] - 0.5 * math.sqrt(dx * dx + dy * dy) >= geo.fp[F_OBS_THR]:
                 continue
-            h = convex_hull(pts, 8, hull)
-            if not _poly_obstacles_clear(geo, hull, h):
+            if not _poly_obstacles_clear(geo, pts, 8, False, hull):
                 return False
     m = w.m
     for i in range(n):
