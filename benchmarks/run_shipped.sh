@@ -19,5 +19,5 @@ export PYTHONPATH="$snap/src${PYTHONPATH:+:$PYTHONPATH}"
 # compile the fast engine once (numba caches it next to the snapshot's sources)
 python -c "from drina.bench.runner import warmup_problem; from drina.scenario import load_scenario; import drina; \
 drina.plan(warmup_problem(load_scenario('narrow-gap')), engine='fast')"
-python -m drina.cli bench --reps 5 --ompl-reps 3 --time-limit 30 --out "$here/benchmarks/shipped" \
+drina bench --reps 5 --ompl-reps 3 --time-limit 30 --out "$here/benchmarks/shipped" \
     --note "code: drina commit $sha, exported with git archive and run from the export" "$@"
