@@ -64,10 +64,13 @@ CONSISTENT = {("paper", "paper")}
 DEFAULTS: dict[str, Any] = {
     "weight": 5.0,
     "heuristic": "modules",
-    "cost": "paper",
-    "successors": "paper",
+    "cost": "travel",
+    "successors": "auto",
     "anytime": False,
 }
+
+#: With ``successors="auto"``: the paper's set up to this many modules (1,214 moves for five), else ``local``.
+AUTO_PAPER_MAX_MODULES = 5
 
 
 def admissible(heuristic: str, cost: str) -> bool:
@@ -102,7 +105,7 @@ class FastEngine:
         anytime: bool = DEFAULTS["anytime"],
         angle_weight: float = 1.0,
         straight_queue: bool | None = None,
-        straight_weight: float = 3.0,
+        straight_weight: float = 10.0,
         max_memory_gb: float = 1.5,
     ) -> None:
         if isinstance(weight, bool) or not isinstance(weight, (int, float)) or not math.isfinite(weight) or weight <= 0:
@@ -113,7 +116,8 @@ class FastEngine:
             raise InputError(f"unknown cost {cost!r} (known: {', '.join(COSTS)})", field="planner.cost")
         if not isinstance(anytime, bool):
             raise InputError(f"must be true or false, got {anytime!r}", field="planner.anytime")
-        successor_moves(successors, 2)  # validates the name
+        if successors != "auto":
+            successor_moves(successors, 2)  # validates the name
         self.weight = float(weight)
         self.heuristic = heuristic
         self.cost = cost
@@ -158,7 +162,7 @@ class FastEngine:
         stride = np.ones(len(size), dtype=np.int64)
         for t in range(len(size) - 2, -1, -1):
             stride[t] = stride[t + 1] * size[t + 1]
-        moves = successor_moves(self.successors, n)
+        moves = successor_moves(self.successor_set(n), n)
         res = lattice.resolution
         step_rad = math.radians(lattice.angle_step)
         move_cost = res * np.abs(moves[:, :2]).sum(axis=1) + robot.side * step_rad * np.abs(moves[:, 2:]).sum(axis=1)
@@ -214,7 +218,7 @@ class FastEngine:
             "weight": self.weight,
             "heuristic": self.heuristic,
             "cost": self.cost,
-            "successors": self.successors,
+            "successors": self.successor_set(n),
             "moves": int(len(spec.moves)),
             "anytime": self.anytime,
             "admissible": admissible(self.heuristic, self.cost),
@@ -241,6 +245,7 @@ class FastEngine:
         chunk = 256
         last_report = time.perf_counter()
         improvements: list[dict[str, Any]] = []
+        iterations: list[float] = []
         weight = self.weight
         best_path: NDArray[np.int64] | None = None
         seg_deadline = budget.deadline
@@ -274,25 +279,34 @@ class FastEngine:
                 break
             if code == K.SOLVED:
                 cost = float(st.fv[K.V_GOAL_G])
-                best_path = K.path_nodes(st, int(st.ctr[K.C_GOAL]))
                 lb = float(K.lower_bound_open(st))
                 bound = None
                 if stats["admissible"]:
                     bound = 1.0 if lb >= cost else min(weight, cost / lb) if lb > 0 else weight
-                improvements.append({
-                    "time_s": round(time.perf_counter() - t0, 6),
-                    "weight": weight,
-                    "cost": cost,
-                    "bound": bound,
-                    "expansions": int(st.ctr[K.C_EXP]),
-                })
+                if not improvements or cost < improvements[-1]["cost"] - 1e-9 or (
+                        bound is not None and bound < (improvements[-1]["bound"] or math.inf)):
+                    best_path = K.path_nodes(st, int(st.ctr[K.C_GOAL]))
+                    improvements.append({
+                        "time_s": round(time.perf_counter() - t0, 6),
+                        "weight": weight,
+                        "cost": cost,
+                        "bound": bound,
+                        "expansions": int(st.ctr[K.C_EXP]),
+                    })
+                else:
+                    improvements[-1]["weight"] = weight
                 status, message = SOLVED, ""
                 if not self.anytime or weight <= 1.0 or bound == 1.0:
                     break
-                if len(improvements) == 1:
+                if not iterations:
                     # the improvement phase gets this segment's share of the remaining time
                     left = max(1, int(getattr(budget, "segments_left", 1)))
                     seg_deadline = now + (budget.deadline - now) / left
+                    if self.heuristic == "modules" and spec.fparams[K.P_ANGLE_COEF] > 0:
+                        # the angle term overestimates module travel: improve without it
+                        spec.fparams[K.P_ANGLE_COEF] = 0.0
+                        K.recompute_h(st, spec, geo)
+                iterations.append(weight)
                 weight = next_weight(weight)
                 K.ara_restart(st, weight)
         if status == LIMIT_REACHED and best_path is not None:
@@ -313,12 +327,20 @@ class FastEngine:
             stats["optimal"] = bool(stats["admissible"] and (final["weight"] <= 1.0 or final["bound"] == 1.0))
             if self.anytime:
                 stats["improvements"] = improvements
+                stats["weights_completed"] = [*iterations, weight] if status == SOLVED and "stopped" not in stats \
+                    else iterations
         else:
             stats["optimal"] = False
         if status != SOLVED or best_path is None:
             return SegmentResult(status, empty, expansions, int(st.ctr[K.C_GEN]), message, stats)
         keys = K.decode_many(spec, best_path)
         return SegmentResult(SOLVED, keys, expansions, int(st.ctr[K.C_GEN]), "", stats)
+
+    def successor_set(self, modules: int) -> str:
+        """The successor set used for a robot of ``modules`` modules (resolves ``auto``)."""
+        if self.successors != "auto":
+            return self.successors
+        return "paper" if modules <= AUTO_PAPER_MAX_MODULES else "local"
 
     def _use_straight_queue(self, robot: Robot) -> bool:
         if straight_shape(robot) is None:

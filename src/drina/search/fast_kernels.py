@@ -471,6 +471,31 @@ def ara_restart(st, weight):  # noqa: ANN001, ANN201
 
 
 @nb.njit(cache=True)
+def recompute_h(st, spec, geo):  # noqa: ANN001, ANN201
+    """Recompute every valid node's h with the spec's current parameters (after they change)."""
+    n = geo.ip[I_N]
+    T = geo.ip[I_T]
+    comps = np.zeros(n + 2, dtype=np.int64)
+    m = np.zeros(n, dtype=np.int64)
+    corners = np.zeros((n, 4, 2))
+    hinges = np.zeros((n, 2))
+    cen = np.zeros((n, 2))
+    fp = spec.fparams
+    res = fp[P_RES]
+    for u in range(st.ctr[C_NODES]):
+        if not (st.nflag[u] & VALID) or st.nkey[u] == spec.goal_key:
+            continue
+        decode(spec, st.nkey[u], comps)
+        acc = 0
+        for i in range(n):
+            acc += comps[2 + i]
+            m[i] = acc % T
+        fk(geo, fp[P_X0] + (comps[0] - spec.lo[0]) * res, fp[P_Y0] + (comps[1] - spec.lo[1]) * res, m, corners, hinges)
+        centres_of(corners, cen)
+        st.nh[u] = heuristic(spec, comps, cen, T)
+
+
+@nb.njit(cache=True)
 def path_nodes(st, node):  # noqa: ANN001, ANN201
     cnt = 0
     u = node

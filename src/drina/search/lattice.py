@@ -54,10 +54,37 @@ def single_joint_moves(modules: int) -> NDArray[np.int64]:
 
 
 
+def local_moves(modules: int) -> NDArray[np.int64]:
+    """A richer successor set that still grows linearly with n: one hinge, or two neighbouring hinges.
+
+    Every combination of one linear move (or none) with a step of one hinge,
+    or with steps of two neighbouring hinges (each either way), minus the
+    null move: ``5 * (1 + 2n + 4(n-1)) - 1 = 30n - 16`` moves (104 for four
+    modules, 224 for eight, against the paper's 404 and 32,804).  Turning two
+    neighbouring hinges together lets a chain bend at one hinge and unbend at
+    the next in one step, which is how it snakes into a passage.
+    """
+    angular = [[0] * modules]
+    for j in range(modules):
+        for s in (1, -1):
+            a = [0] * modules
+            a[j] = s
+            angular.append(a)
+    for j in range(modules - 1):
+        for s in (1, -1):
+            for t in (1, -1):
+                a = [0] * modules
+                a[j], a[j + 1] = s, t
+                angular.append(a)
+    rows = [(*lin, *ang) for lin in LINEAR_MOVES for ang in angular if any(lin) or any(ang)]
+    return np.array(rows, dtype=np.int64)
+
+
 #: Successor sets by name (the fast engine's ``successors`` option).
 SUCCESSOR_SETS = {
     "paper": paper_moves,
     "single": single_joint_moves,
+    "local": local_moves,
 }
 
 
