@@ -1,0 +1,27 @@
+# Paper, Table I case 4 (Fig. 4): a case that in-place reconfiguration can solve
+# only with a detour.
+# Properties (checked by drina reproduce):
+# - the robot starts as an O in a closet (34 x 40 cm) in front of a 16 x 50 cm
+#   passage, as in case 1, but the closet opens backwards into a corridor 26 cm
+#   wide (the O fits, no transition does) that leads to a large room 60 cm back;
+# - the baseline cannot reconfigure in the closet or the corridor, so it drives
+#   back to the large room, changes to I there and drives the I all the way
+#   back (a detour of about 2 x 90 cm for module 1); it succeeds;
+# - DRiNA* reconfigures in the closet on the move and needs no detour;
+# - the O re-forms in the ample room after the passage.
+format: drina-scenario/1
+name: paper-case4
+robot: {modules: 4, side: 10}
+map:
+  size: [284, 70]
+  resolution: 1
+  inflation: 2
+  # free space (for reading): [0, 0]-[70, 70], [70, 0]-[130, 26], [130, 0]-[164, 40], [164, 0]-[214, 16], [214, 0]-[284, 70]
+  obstacles:
+    - [[164, 16], [214, 16], [214, 70], [164, 70]]
+    - [[70, 26], [130, 26], [130, 70], [70, 70]]
+    - [[130, 40], [164, 40], [164, 70], [130, 70]]
+start: {x: 142, y: 7, shape: O, heading: 90}
+goals:
+  - {x: 249, y: 30, shape: O, heading: 90}
+planner: {angle_step: 5, cost: travel, weight: 3}

@@ -1,0 +1,22 @@
+# Paper, Table I case 5 (Fig. 4): a confined case that only reconfiguration on
+# the move can solve.
+# Properties (checked by drina reproduce):
+# - the robot starts as an O in a closet (34 x 40 cm) and must reach the end of
+#   a 16 cm wide dead-end tunnel, 60 cm long, as an I (an inspection task);
+# - the closet has no room for the predefined O -> I transition and the O does
+#   not fit the tunnel: the baseline must fail;
+# - DRiNA* enters the tunnel while it unfolds.
+format: drina-scenario/1
+name: paper-case5
+robot: {modules: 4, side: 10}
+map:
+  size: [94, 40]
+  resolution: 1
+  inflation: 2
+  # free space (for reading): [0, 0]-[34, 40], [34, 0]-[94, 16]
+  obstacles:
+    - [[34, 16], [94, 16], [94, 40], [34, 40]]
+start: {x: 12, y: 7, shape: O, heading: 90}
+goals:
+  - {x: 87, y: 8, shape: I, heading: -180}
+planner: {angle_step: 5, cost: travel, weight: 3}
