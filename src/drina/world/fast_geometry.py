@@ -163,8 +163,13 @@ def fk(geo, x, y, m, corners, hinges):  # noqa: ANN001, ANN201
     half = geo.fp[F_HALF]
     c = geo.cos_t[0, m[0]]
     s = geo.sin_t[0, m[0]]
-    px = x - half * (c - s)
-    py = y - half * (s + c)
+    if geo.diag[0]:
+        # module 1's centre is the middle of its diagonal link
+        px = x - (L / _SQ2) * c
+        py = y - (L / _SQ2) * s
+    else:
+        px = x - half * (c - s)
+        py = y - half * (s + c)
     for i in range(n):
         c = geo.cos_t[i, m[i]]
         s = geo.sin_t[i, m[i]]
