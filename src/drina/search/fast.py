@@ -45,6 +45,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from drina.costs import module_travel, paper_g
 from drina.errors import InputError
 from drina.kinematics import module_centres
 from drina.robot import Robot
@@ -283,9 +284,12 @@ class FastEngine:
                 bound = None
                 if stats["admissible"]:
                     bound = 1.0 if lb >= cost else min(weight, cost / lb) if lb > 0 else weight
+                path = K.path_nodes(st, int(st.ctr[K.C_GOAL]))
+                # the path's own cost: an ancestor improved after the goal was reached makes it cheaper than g
+                cost = min(cost, self._path_cost(lattice, spec, path))
                 if not improvements or cost < improvements[-1]["cost"] - 1e-9 or (
                         bound is not None and bound < (improvements[-1]["bound"] or math.inf)):
-                    best_path = K.path_nodes(st, int(st.ctr[K.C_GOAL]))
+                    best_path = path
                     improvements.append({
                         "time_s": round(time.perf_counter() - t0, 6),
                         "weight": weight,
@@ -335,6 +339,12 @@ class FastEngine:
             return SegmentResult(status, empty, expansions, int(st.ctr[K.C_GEN]), message, stats)
         keys = K.decode_many(spec, best_path)
         return SegmentResult(SOLVED, keys, expansions, int(st.ctr[K.C_GEN]), "", stats)
+
+    def _path_cost(self, lattice: Lattice, spec: K.Spec, path: NDArray[np.int64]) -> float:
+        x, y, q = lattice.states(K.decode_many(spec, path))
+        if self.cost == "travel":
+            return module_travel(lattice.robot, x, y, q)
+        return paper_g(lattice.robot, x, y, q)
 
     def successor_set(self, modules: int) -> str:
         """The successor set used for a robot of ``modules`` modules (resolves ``auto``)."""

@@ -1,6 +1,6 @@
 # An eight-module robot folded into a 2 x 4 block (a hairpin, "U") must cross a
 # 16 cm passage 60 cm long between two rooms sized for its 80 cm straight form, and
-# fold back; 1 cm, 5 degrees, with the linear successor set (84 moves, not 32,804).
+# fold back; 1 cm, 5 degrees, with the linear successor set "local" (224 moves, not 32,804).
 format: drina-scenario/1
 name: eight-module
 robot:
@@ -17,4 +17,4 @@ map:
 start: {x: 25, y: 45, shape: U}
 goals:
   - {x: 195, y: 45, shape: U}
-planner: {time_limit: 60, successors: single}
+planner: {time_limit: 60, successors: local}

@@ -13,4 +13,4 @@ map:
 start: {x: 20, y: 30, shape: P}
 goals:
   - {x: 145, y: 30, shape: P}
-planner: {time_limit: 60, successors: single}
+planner: {time_limit: 60}

@@ -1,0 +1,193 @@
+"""The fast engine: agreement with the paper engine, validity on confined cases, no_path, anytime, options."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, assume, given, settings
+from hypothesis import strategies as st
+from shapely.geometry import box
+
+import drina
+from drina.errors import InputError
+from drina.problem import Limits, Pose, Problem
+from drina.robot import Robot
+from drina.search.fast import FastEngine, admissible, next_weight
+from drina.search.heuristics import module_travel_lower_bound
+from drina.search.lattice import local_moves, paper_moves, single_joint_moves, successor_moves
+from drina.validate import validate_plan
+from drina.world.collision import CollisionChecker
+from drina.world.map import Map
+
+SCENARIOS = Path(__file__).parent / "scenarios"
+
+
+# -- agreement with the paper engine -------------------------------------------------
+@st.composite
+def small_problems(draw: st.DrawFn) -> Problem:
+    n = draw(st.sampled_from([2, 3]))
+    robot = Robot(n, 6.0)
+    obstacles = []
+    for _ in range(draw(st.integers(0, 3))):
+        x0 = draw(st.integers(0, 30))
+        y0 = draw(st.integers(0, 20))
+        obstacles.append(box(x0, y0, x0 + draw(st.integers(2, 10)), y0 + draw(st.integers(2, 10))))
+    world = Map(40.0, 30.0, tuple(obstacles), resolution=2.0, inflation=1.0)
+    step = 90.0
+    checker = CollisionChecker(robot, world)
+
+    def pose() -> Pose:
+        x = 2.0 * draw(st.integers(3, 17))
+        y = 2.0 * draw(st.integers(3, 12))
+        q1 = step * draw(st.integers(0, 3))
+        rest = [step * draw(st.integers(int(lo // step), int(hi // step))) for lo, hi in robot.joint_limits]
+        q = robot.normalise([q1, *rest])
+        assume(bool(checker.states_valid(x, y, q)))
+        return Pose(x, y, q)
+
+    return Problem(robot, world, pose(), (pose(),), Limits(20.0, 20000), step, "small")
+
+
+@settings(max_examples=8, deadline=None, suppress_health_check=[HealthCheck.filter_too_much, HealthCheck.too_slow])
+@given(small_problems())
+def test_both_engines_find_the_same_optimal_cost(problem: Problem) -> None:
+    """Same cost model (eq. 6), weight 1, the consistent eq. (8) heuristic: equal optimal costs."""
+    paper = drina.plan(problem, engine="paper", weight=1.0)
+    fast = drina.plan(problem, engine="fast", weight=1.0, heuristic="paper", cost="paper", successors="paper")
+    assume(paper.status != "limit_reached")
+    assert fast.status == paper.status
+    if paper.solved:
+        assert validate_plan(paper, problem) == []
+        assert validate_plan(fast, problem) == []
+        assert math.isclose(fast.cost["paper_g"], paper.cost["paper_g"], rel_tol=1e-9, abs_tol=1e-9)
+        seg = fast.stats["segments"][0]
+        assert seg["optimal"] is True and seg["admissible"] is True
+        assert math.isclose(seg["cost_value"], fast.cost["paper_g"], rel_tol=1e-9, abs_tol=1e-9)
+
+
+def test_engines_agree_on_a_case_with_a_wall() -> None:
+    robot = Robot(3, 6.0)
+    world = Map(60.0, 30.0, (box(24, 0, 28, 18),), resolution=2.0, inflation=1.0)
+    problem = Problem(robot, world, Pose(6.0, 10.0, (0.0, 0.0, 0.0)), (Pose(40.0, 10.0, (90.0, -90.0, 0.0)),),
+                      Limits(60.0, 100000), 45.0, "wall")
+    paper = drina.plan(problem, engine="paper", weight=1.0)
+    fast = drina.plan(problem, engine="fast", weight=1.0, heuristic="paper", cost="paper")
+    assert paper.solved and fast.solved
+    assert validate_plan(fast, problem) == []
+    assert math.isclose(fast.cost["paper_g"], paper.cost["paper_g"], rel_tol=1e-9)
+
+
+# -- confined cases at 1 cm and 5 degrees ------------------------------------------------
+@pytest.mark.parametrize("name", ["case1-like", "five-module"])
+def test_confined_cases_are_solved_with_valid_plans(name: str) -> None:
+    problem = drina.load_scenario(SCENARIOS / f"{name}.yaml")
+    plan = drina.plan(problem)
+    assert plan.solved, plan.message
+    # (the validator samples each step; 2 mm apart keeps this test short, the compiled
+    # step tests themselves are compared with the reference in tests/world/test_fast_geometry.py)
+    assert validate_plan(plan, problem, sample_mm=2.0) == []
+    lb = module_travel_lower_bound(problem)
+    assert lb <= plan.cost["module_travel"] + 1e-6
+    seg = plan.stats["segments"][0]
+    assert seg["queues"] == 2 and seg["optimal"] is False
+
+
+def test_shipped_narrow_gap_at_one_centimetre() -> None:
+    from dataclasses import replace
+
+    problem = drina.load_scenario("narrow-gap")
+    problem = problem.with_settings(world=replace(problem.world, resolution=1.0), angle_step=5.0)
+    plan = drina.plan(problem)
+    assert plan.solved
+    assert validate_plan(plan, problem, sample_mm=2.0) == []
+
+
+def test_no_path_is_reported_at_once() -> None:
+    problem = drina.load_scenario("no-path")
+    plan = drina.plan(problem)
+    assert plan.status == "no_path"
+    assert plan.stats["expansions"] == 0
+    assert "single module" in plan.message
+
+
+def test_expansion_limit_and_progress_reports() -> None:
+    problem = drina.load_scenario(SCENARIOS / "case1-like.yaml")
+    problem = problem.with_settings(limits=Limits(60.0, 300))
+    seen = []
+    plan = drina.plan(problem, heuristic="paper", on_progress=seen.append, progress_every=0.0)
+    assert plan.status == "limit_reached"
+    assert plan.stats["expansions"] <= 300
+    assert seen and seen[-1].expansions <= 300
+
+
+# -- anytime -----------------------------------------------------------------------------
+def test_anytime_with_an_admissible_heuristic_proves_its_bound() -> None:
+    robot = Robot(3, 6.0)
+    world = Map(60.0, 30.0, (box(24, 0, 28, 18),), resolution=2.0, inflation=1.0)
+    problem = Problem(robot, world, Pose(6.0, 10.0, (0.0, 0.0, 0.0)), (Pose(40.0, 10.0, (90.0, -90.0, 0.0)),),
+                      Limits(60.0, 10**6), 45.0, "wall")
+    optimum = drina.plan(problem, engine="paper", weight=1.0).cost["paper_g"]
+    plan = drina.plan(problem, heuristic="paper", cost="paper", weight=3.0, anytime=True)
+    assert plan.solved and validate_plan(plan, problem) == []
+    seg = plan.stats["segments"][0]
+    imps = seg["improvements"]
+    assert imps and all(b["cost"] < a["cost"] or b["bound"] < a["bound"] for a, b in zip(imps, imps[1:]))
+    for imp in imps:
+        assert 1.0 <= imp["bound"] <= imp["weight"] + 1e-9
+        assert imp["cost"] <= imp["bound"] * optimum * (1 + 1e-9)
+    assert seg["optimal"] is True
+    assert math.isclose(plan.cost["paper_g"], optimum, rel_tol=1e-9)
+
+
+def test_anytime_keeps_a_valid_plan_until_the_time_limit() -> None:
+    problem = drina.load_scenario(SCENARIOS / "case1-like.yaml").with_settings(limits=Limits(5.0, 10**8))
+    plan = drina.plan(problem, anytime=True)
+    assert plan.solved and validate_plan(plan, problem, sample_mm=2.0) == []
+    seg = plan.stats["segments"][0]
+    assert seg["improvements"][0]["bound"] is None  # the modules heuristic proves no bound
+    costs = [i["cost"] for i in seg["improvements"]]
+    assert costs == sorted(costs, reverse=True)
+    assert math.isclose(costs[-1], plan.cost["module_travel"], rel_tol=1e-6)
+
+
+# -- options, successor sets, lower bound ----------------------------------------------------
+def test_options_are_checked() -> None:
+    for bad in ({"heuristic": "nope"}, {"cost": "nope"}, {"successors": "nope"}, {"weight": 0}, {"anytime": "yes"}):
+        with pytest.raises(InputError):
+            FastEngine(**bad)
+    assert admissible("paper", "paper") and not admissible("modules", "travel")
+    assert next_weight(5.0) == 3.0 and next_weight(1.15) == 1.0
+
+
+@pytest.mark.parametrize("n", [2, 4, 5, 8])
+def test_successor_sets(n: int) -> None:
+    for moves, size in ((paper_moves(n), 5 * 3**n - 1), (single_joint_moves(n), 4 + 10 * n), (local_moves(n), 30 * n - 16)):
+        assert moves.shape == (size, n + 2)
+        assert len(np.unique(moves, axis=0)) == size
+        assert not np.any(np.all(moves == 0, axis=1))
+        assert np.all(np.abs(moves[:, :2]).sum(axis=1) <= 1)
+    assert len(successor_moves("local", n)) == 30 * n - 16
+    with pytest.raises(InputError):
+        successor_moves("nope", n)
+
+
+def test_lower_bound_is_the_straight_line_in_open_space() -> None:
+    robot = Robot(2, 10.0)
+    world = Map(100.0, 60.0, (), resolution=1.0, inflation=2.0)
+    problem = Problem(robot, world, Pose(20.0, 30.0, (0.0, 0.0)), (Pose(60.0, 30.0, (0.0, 0.0)), Pose(60.0, 40.0, (0.0, 0.0))))
+    assert math.isclose(module_travel_lower_bound(problem), 2 * 40.0 + 2 * 10.0, rel_tol=1e-9)
+
+
+def test_lower_bound_goes_round_a_wall_and_is_infinite_when_blocked() -> None:
+    robot = Robot(2, 10.0)
+    world = Map(100.0, 60.0, (box(45, 0, 55, 40),), resolution=1.0, inflation=2.0)
+    problem = Problem(robot, world, Pose(20.0, 20.0, (0.0, 0.0)), (Pose(70.0, 20.0, (0.0, 0.0)),))
+    lb = module_travel_lower_bound(problem)
+    c = 7.0  # inflation + L / 2
+    # each centre climbs over the wall's corner region (at least to y = 40 + c - tiny)
+    assert lb > 2 * (2 * math.hypot(25.0 - c, 40.0 - 20.0) * 0.99)
+    blocked = Problem(robot, Map(100.0, 60.0, (box(45, 0, 55, 60),)), problem.start, problem.goals)
+    assert module_travel_lower_bound(blocked) == math.inf
