@@ -21,7 +21,7 @@ from collections import namedtuple
 import numba as nb
 import numpy as np
 
-from drina.world.fast_geometry import I_N, I_T, centres_of, fk, state_clear, step_clear
+from drina.world.fast_geometry import I_N, I_T, centres_of, fk, parent_bounds, state_clear, step_clear
 
 # node flags
 CHECKED, VALID, CLOSED, INCONS = 1, 2, 4, 8
@@ -342,6 +342,7 @@ def run(st, spec, geo, w, exp_limit, anytime):  # noqa: ANN001, ANN201
             ma[i] = acc % T
         fk(geo, xa, ya, ma, corners_a, hinges)
         centres_of(corners_a, cen_a)
+        parent_bounds(geo, w, corners_a, cen_a, hinges)
         for mi in range(M):
             ok = True
             for t in range(dims):

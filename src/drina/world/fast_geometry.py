@@ -143,7 +143,10 @@ def _bucket_edges(edges: NDArray[np.float64], bsize: float, bnx: int, bny: int) 
 
 
 #: Scratch arrays for one thread of checks (numba allocates nothing per child with these).
-Work = namedtuple("Work", ["c0", "c1", "h0", "h1", "pts", "hull", "clip_a", "clip_b", "m", "cen0", "cen1", "sq"])
+Work = namedtuple(
+    "Work",
+    ["c0", "c1", "h0", "h1", "pts", "hull", "clip_a", "clip_b", "m", "cen0", "cen1", "sq", "lb", "wall", "rad", "rho", "safe"],
+)
 
 
 def make_work(n: int) -> Work:
@@ -151,6 +154,7 @@ def make_work(n: int) -> Work:
         np.zeros((n, 4, 2)), np.zeros((n, 4, 2)), np.zeros((n, 2)), np.zeros((n, 2)),
         np.zeros((12, 2)), np.zeros((13, 2)), np.zeros((32, 2)), np.zeros((32, 2)),
         np.zeros(n, dtype=np.int64), np.zeros((n, 2)), np.zeros((n, 2)), np.zeros((4, 2)),
+        np.zeros(n), np.zeros(n), np.zeros((n, n)), np.zeros(n), np.zeros(n, dtype=np.bool_),
     )
 
 
@@ -574,6 +578,43 @@ def state_clear(geo, corners, cen):  # noqa: ANN001, ANN201
 
 
 @nb.njit(cache=True)
+def parent_bounds(geo, w, corners_a, cen_a, hinges_a):  # noqa: ANN001, ANN201
+    """Per-state data for the cheap whole-step test of :func:`step_clear` (call once per expanded state).
+
+    ``w.lb[i]``: a lower bound on module i's clearance from the obstacles;
+    ``w.wall[i]``: its corners' distance to the wall; ``w.rad[i, j]``: the
+    largest distance from rotation centre j (module 1's centre for j = 0,
+    else hinge P_j) to a corner of module i, for j <= i.
+    """
+    n = geo.ip[I_N]
+    W = geo.fp[F_W]
+    H = geo.fp[F_H]
+    rc = geo.fp[F_RCIRC]
+    for i in range(n):
+        fv, d = _field_near(geo, cen_a[i, 0], cen_a[i, 1])
+        w.lb[i] = fv - d - rc
+        wl = math.inf
+        for v in range(4):
+            x = corners_a[i, v, 0]
+            y = corners_a[i, v, 1]
+            wl = min(wl, x, W - x, y, H - y)
+        w.wall[i] = wl
+        for j in range(i + 1):
+            if j == 0:
+                cx = cen_a[0, 0]
+                cy = cen_a[0, 1]
+            else:
+                cx = hinges_a[j, 0]
+                cy = hinges_a[j, 1]
+            r2 = 0.0
+            for v in range(4):
+                ex = corners_a[i, v, 0] - cx
+                ey = corners_a[i, v, 1] - cy
+                r2 = max(r2, ex * ex + ey * ey)
+            w.rad[i, j] = math.sqrt(r2)
+
+
+@nb.njit(cache=True)
 def step_clear(geo, w, xa, ya, ma, corners_a, cen_a, xb, yb, dk):  # noqa: ANN001, ANN201
     """The step from state a (with its corners and centres) to b = a + move is free along its motion.
 
@@ -587,6 +628,44 @@ def step_clear(geo, w, xa, ya, ma, corners_a, cen_a, xb, yb, dk):  # noqa: ANN00
     hull = w.hull
     dx = xb - xa
     dy = yb - ya
+    # Cheap whole-step bound: every point of module i stays within rho_i of where it starts
+    # (translation length plus arc lengths), so do all the reference's hull points; the module
+    # is safe when its start clearance exceeds rho_i (see parent_bounds).
+    thr = geo.fp[F_OBS_THR]
+    wthr = geo.fp[F_WALL_THR]
+    rc = geo.fp[F_RCIRC]
+    step = geo.fp[F_STEP]
+    tr = math.sqrt(dx * dx + dy * dy)
+    all_safe = True
+    for i in range(n):
+        rho = tr
+        for j in range(i + 1):
+            if dk[j] != 0:
+                rho += abs(dk[j]) * step * w.rad[i, j]
+        w.rho[i] = rho
+        ok = w.lb[i] - rho >= thr and w.wall[i] - rho >= wthr
+        w.safe[i] = ok
+        if not ok:
+            all_safe = False
+    if all_safe:
+        pairs_safe = True
+        for j in range(1, n):
+            if dk[j] == 0:
+                continue
+            for a in range(j):
+                for b in range(max(j, a + 2), n):
+                    ex = cen_a[a, 0] - cen_a[b, 0]
+                    ey = cen_a[a, 1] - cen_a[b, 1]
+                    lim = 2.0 * rc + w.rho[a] + w.rho[b]
+                    if ex * ex + ey * ey < lim * lim:
+                        pairs_safe = False
+                        break
+                if not pairs_safe:
+                    break
+            if not pairs_safe:
+                break
+        if pairs_safe:
+            return True
     c0 = w.c0
     for i in range(n):
         for v in range(4):
@@ -594,6 +673,8 @@ def step_clear(geo, w, xa, ya, ma, corners_a, cen_a, xb, yb, dk):  # noqa: ANN00
             c0[i, v, 1] = corners_a[i, v, 1] + dy
     if dx != 0.0 or dy != 0.0:
         for i in range(n):
+            if w.safe[i]:
+                continue
             for v in range(4):
                 pts[v, 0] = corners_a[i, v, 0]
                 pts[v, 1] = corners_a[i, v, 1]
@@ -614,7 +695,6 @@ def step_clear(geo, w, xa, ya, ma, corners_a, cen_a, xb, yb, dk):  # noqa: ANN00
     h1 = w.h1
     have_h0 = False
     L = geo.fp[F_SIDE]
-    rc = geo.fp[F_RCIRC]
     for j in range(n):
         s = dk[j]
         if s == 0:
@@ -654,11 +734,16 @@ def step_clear(geo, w, xa, ya, ma, corners_a, cen_a, xb, yb, dk):  # noqa: ANN00
                 ey = pts[v, 1] - by
                 r2 = max(r2, ex * ex + ey * ey)
             rb = math.sqrt(r2)
-            if not hull_clear(geo, pts, 12, hull):
+            if not w.safe[i] and not hull_clear(geo, pts, 12, hull):
                 return False
             hk = -1
             for a in range(0, j):
                 if i <= a + 1:
+                    continue
+                ex = cen_a[a, 0] - cen_a[i, 0]
+                ey = cen_a[a, 1] - cen_a[i, 1]
+                lim = 2.0 * rc + w.rho[a] + w.rho[i]
+                if ex * ex + ey * ey >= lim * lim:
                     continue
                 ax = 0.25 * (c0[a, 0, 0] + c0[a, 1, 0] + c0[a, 2, 0] + c0[a, 3, 0])
                 ay = 0.25 * (c0[a, 0, 1] + c0[a, 1, 1] + c0[a, 2, 1] + c0[a, 3, 1])
@@ -714,6 +799,7 @@ def steps_clear_batch(geo, w, xa, ya, ma, xb, yb, dks):  # noqa: ANN001, ANN201
     for t in range(len(xa)):
         fk(geo, xa[t], ya[t], ma[t], corners, hinges)
         centres_of(corners, cen)
+        parent_bounds(geo, w, corners, cen, hinges)
         out[t] = step_clear(geo, w, xa[t], ya[t], ma[t], corners, cen, xb[t], yb[t], dks[t])
     return out
 
