@@ -182,3 +182,16 @@ def test_separating_axis_depth_matches_the_reference() -> None:
             assert abs(-pen - ref) < 1e-9
         else:
             assert ref >= -1e-7
+
+
+def test_clearance_grid_matches_point_clearance_on_concave_polygons_with_holes() -> None:
+    from drina.world.fast_geometry import grid_clearance
+
+    outer = [(10, 10), (50, 10), (50, 40), (30, 20), (10, 40)]
+    hole = [(15, 12), (20, 12), (20, 16), (15, 16)]
+    world = Map(60, 50, (Polygon(outer, [hole]), box(40, 40, 45, 48)), resolution=1, inflation=1)  # ints on purpose
+    gx = np.arange(0, 60.25, 0.25)
+    gy = np.arange(0, 50.25, 0.25)
+    got = grid_clearance(world, 0, 0, 0.25, len(gx), len(gy))
+    pts = np.stack(np.meshgrid(gx, gy, indexing="ij"), axis=-1)
+    assert np.abs(got - world.point_clearance(pts)).max() < 1e-9

@@ -51,10 +51,9 @@ from drina.kinematics import module_centres
 from drina.robot import Robot
 from drina.search import fast_kernels as K
 from drina.search.base import LIMIT_REACHED, NO_PATH, SOLVED, Budget, Progress, SegmentResult
-from drina.search.heuristics import single_module_free
 from drina.search.lattice import Lattice, successor_moves
 from drina.world.collision import EPS, CollisionChecker
-from drina.world.fast_geometry import Geo, build_geo, make_work
+from drina.world.fast_geometry import Geo, build_geo, grid_clearance, make_work
 
 HEURISTICS = {"paper": K.H_PAPER, "modules": K.H_MODULES}
 COSTS = {"paper": K.COST_PAPER, "travel": K.COST_TRAVEL}
@@ -139,11 +138,13 @@ class FastEngine:
         theta0 = np.cumsum(np.asarray(lattice.q0, dtype=float))
         geo = build_geo(robot, lattice.world, theta0, lattice.angle_step, (lattice.origin.x, lattice.origin.y),
                         lattice.resolution)
-        free1 = single_module_free(lattice)
         gx, gy = lattice.grid_xy()
-        pts = np.stack(np.meshgrid(gx, gy, indexing="ij"), axis=-1)
+        nx, ny = lattice.grid_shape
+        clearance = grid_clearance(lattice.world, gx[0], gy[0], lattice.resolution, nx, ny)
+        # as heuristics.single_module_free (which the paper engine's inner A* uses), compiled
+        free1 = clearance >= robot.side / 2.0 - EPS
         # every module centre of a valid state lies within res/sqrt2 of a grid point of this mask
-        relaxed = lattice.world.point_clearance(pts) >= robot.side / 2.0 - lattice.resolution / math.sqrt(2.0) - EPS
+        relaxed = clearance >= robot.side / 2.0 - lattice.resolution / math.sqrt(2.0) - EPS
         prep = _Prepared(geo, free1, relaxed)
         self._prepared = {id(lattice): (lattice, prep)}
         return prep

@@ -40,7 +40,6 @@ from collections import namedtuple
 
 import numba as nb
 import numpy as np
-import shapely
 from numpy.typing import NDArray
 
 from drina.robot import DIAGONAL, Robot
@@ -87,14 +86,8 @@ def build_geo(robot: Robot, world: Map, theta0: NDArray[np.float64], angle_step:
     fnx = int(math.floor(world.width / hf)) + 2
     fny = int(math.floor(world.height / hf)) + 2
     fcap = infl + 4.0 * side * max(1.0, n / 4.0)
-    field = np.full((fnx, fny), fcap)
-    if world.obstacles:
-        gx, gy = np.meshgrid(np.arange(fnx) * hf, np.arange(fny) * hf, indexing="ij")
-        pts = shapely.points(gx.ravel(), gy.ravel())
-        (ip, io), dist = world.tree.query_nearest(pts, max_distance=fcap, return_distance=True, all_matches=False)
-        flat = field.reshape(-1)
-        np.minimum.at(flat, ip, dist)
-    edges = _obstacle_edges(world)
+    edges, edge_poly = obstacle_edges(world)
+    field = obstacle_distance_grid(edges, edge_poly, 0.0, 0.0, float(hf), fnx, fny, float(fcap))
     bsize = max(2.0 * resolution, side / 2.0)
     bnx = int(math.floor(world.width / bsize)) + 1
     bny = int(math.floor(world.height / bsize)) + 1
@@ -116,13 +109,86 @@ def build_geo(robot: Robot, world: Map, theta0: NDArray[np.float64], angle_step:
     return Geo(fp, ip_, diag, cos_t, sin_t, field, edges, bstart, bitems, stamp, apex_scale)
 
 
-def _obstacle_edges(world: Map) -> NDArray[np.float64]:
-    segs = []
-    for poly in world.obstacles:
+def obstacle_edges(world: Map) -> tuple[NDArray[np.float64], NDArray[np.int64]]:
+    """Every edge of every obstacle ring as ``(x0, y0, x1, y1)``, and the index of its polygon."""
+    segs, owner = [], []
+    for k, poly in enumerate(world.obstacles):
         for ring in (poly.exterior, *poly.interiors):
             c = np.asarray(ring.coords)
             segs.append(np.concatenate((c[:-1], c[1:]), axis=1))
-    return np.concatenate(segs).astype(np.float64) if segs else np.zeros((0, 4))
+            owner.append(np.full(len(c) - 1, k, dtype=np.int64))
+    if not segs:
+        return np.zeros((0, 4)), np.zeros(0, dtype=np.int64)
+    return np.concatenate(segs).astype(np.float64), np.concatenate(owner)
+
+
+@nb.njit(cache=True)
+def obstacle_distance_grid(edges, edge_poly, x0, y0, h, nx, ny, cap):  # noqa: ANN001, ANN201
+    """Exact distance from each grid point ``(x0 + i h, y0 + j h)`` to the nearest obstacle, capped at ``cap``.
+
+    0 inside an obstacle (even-odd rule over each polygon's rings), as
+    shapely's point-to-polygon distance.
+    """
+    out = np.full((nx, ny), cap, np.float64)
+    ne = len(edges)
+    for e in range(ne):
+        ax, ay, bx, by = edges[e, 0], edges[e, 1], edges[e, 2], edges[e, 3]
+        i0 = max(int(math.floor((min(ax, bx) - cap - x0) / h)), 0)
+        i1 = min(int(math.ceil((max(ax, bx) + cap - x0) / h)), nx - 1)
+        j0 = max(int(math.floor((min(ay, by) - cap - y0) / h)), 0)
+        j1 = min(int(math.ceil((max(ay, by) + cap - y0) / h)), ny - 1)
+        for i in range(i0, i1 + 1):
+            px = x0 + i * h
+            for j in range(j0, j1 + 1):
+                d2 = _pt_seg_d2(px, y0 + j * h, ax, ay, bx, by)
+                if d2 < out[i, j] * out[i, j]:
+                    out[i, j] = math.sqrt(d2)
+    # interiors, polygon by polygon
+    npoly = edge_poly[-1] + 1 if ne else 0
+    xs = np.zeros(ne + 1)
+    start = 0
+    for k in range(npoly):
+        stop = start
+        while stop < ne and edge_poly[stop] == k:
+            stop += 1
+        ylo = math.inf
+        yhi = -math.inf
+        for e in range(start, stop):
+            ylo = min(ylo, edges[e, 1], edges[e, 3])
+            yhi = max(yhi, edges[e, 1], edges[e, 3])
+        j0 = max(int(math.ceil((ylo - y0) / h)), 0)
+        j1 = min(int(math.floor((yhi - y0) / h)), ny - 1)
+        for j in range(j0, j1 + 1):
+            y = y0 + j * h
+            c = 0
+            for e in range(start, stop):
+                ay = edges[e, 1]
+                by = edges[e, 3]
+                if (ay > y) != (by > y):
+                    ax = edges[e, 0]
+                    bx = edges[e, 2]
+                    xs[c] = ax + (y - ay) * (bx - ax) / (by - ay)
+                    c += 1
+            xs[:c].sort()
+            for t in range(0, c - 1, 2):
+                i0 = max(int(math.ceil((xs[t] - x0) / h)), 0)
+                i1 = min(int(math.floor((xs[t + 1] - x0) / h)), nx - 1)
+                for i in range(i0, i1 + 1):
+                    out[i, j] = 0.0
+        start = stop
+    return out
+
+
+def grid_clearance(world: Map, x0: float, y0: float, h: float, nx: int, ny: int) -> NDArray[np.float64]:
+    """:meth:`drina.world.map.Map.point_clearance` on a grid (distance to obstacles and wall minus the inflation)."""
+    edges, owner = obstacle_edges(world)
+    d = obstacle_distance_grid(edges, owner, float(x0), float(y0), float(h), int(nx), int(ny),
+                               float(world.width + world.height))
+    gx = x0 + np.arange(nx) * h
+    gy = y0 + np.arange(ny) * h
+    wx = np.minimum(gx, world.width - gx)[:, None]
+    wy = np.minimum(gy, world.height - gy)[None, :]
+    return np.minimum(d, np.minimum(wx, wy)) - world.inflation
 
 
 def _bucket_edges(edges: NDArray[np.float64], bsize: float, bnx: int, bny: int) -> tuple[NDArray, NDArray]:
