@@ -34,8 +34,8 @@ from drina.errors import InputError
 METHODS = ("drina", "baseline", "baseline-energy")
 #: Methods whose plans get a figure (the energy variant's looks like the baseline's).
 FIGURE_METHODS = ("drina", "baseline")
-#: The quick subset (for the test suite): the pair that shows the paper's point.
-QUICK_CASES = ("paper-case1", "paper-case2")
+#: The quick subset (for the test suite): quick cases where the baseline fails (3, 6) and where it succeeds (n2).
+QUICK_CASES = ("paper-case3", "paper-case6", "paper-fig6-n2")
 #: Columns of results.csv, in order (the first six are the documented minimum).
 CSV_COLUMNS = (
     "case", "method", "solved", "module_travel", "time_s", "expansions", "status", "paper_g", "states",

@@ -18,4 +18,4 @@ map:
 start: {x: 48, y: 7, shape: O, heading: 90}
 goals:
   - {x: 155, y: 30, shape: O, heading: 90}
-planner: {angle_step: 5, cost: travel, weight: 1.5}
+planner: {angle_step: 5, cost: travel, weight: 2}
