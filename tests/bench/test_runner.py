@@ -66,6 +66,18 @@ def test_warmup_problem_is_valid_and_small(name: str) -> None:
     problem = load_scenario(name)
     small = warmup_problem(problem)
     check_problem(small)  # raises if the start or the goal is invalid or off the lattice
-    assert small.world.width * small.world.height <= problem.world.width * problem.world.height * 4
+    res, robot = problem.world.resolution, problem.robot
+    assert small.world.width == small.world.height  # a square just big enough for the robot's reach
+    assert small.world.width <= 2 * (robot.modules * robot.side * 1.5 + problem.world.inflation + 2 * res) + 4 * res
     assert small.robot == problem.robot and small.angle_step == problem.angle_step
     assert not small.world.obstacles
+
+
+def test_a_plan_that_fails_validation_is_not_solved() -> None:
+    spec = parse_spec("paper")
+    task = Task("tiny", "paper", 0, 1, 5.0)
+    result = {"status": "solved", "solved": True, "verified": False, "time_s": 1.0, "expansions": 10,
+              "module_travel": 30.0, "message": "validator: state 3: modules 1 and 3 overlap"}
+    row = row_of(task, spec, Outcome(0, False, 2.0, 50_000, result=result), 20.0, "tiny")
+    assert (row["status"], row["solved"], row["travel_ratio"]) == ("invalid", False, "")
+    assert "overlap" in row["message"]

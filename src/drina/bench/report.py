@@ -57,6 +57,7 @@ LOG_RUN_PROPERTIES: tuple[tuple[str, str], ...] = tuple(sorted((
 
 _DRINA_STATUS = {
     "solved": STATUS_EXACT,
+    "invalid": STATUS_EXACT,  # the planner answered, the checks rejected the plan ("correct solution" 0)
     "limit_reached": STATUS_TIMEOUT,
     "approximate": STATUS_APPROXIMATE,
     "no_path": STATUS_INFEASIBLE,
@@ -338,7 +339,7 @@ def _run_values(r: dict[str, Any]) -> dict[str, Any]:
     per = _num(r.get("us_per_expansion"))
     return {
         "approximate solution": code == STATUS_APPROXIMATE,
-        "correct solution": r.get("verified") if solved and r.get("verified") != "" else None,
+        "correct solution": r.get("verified") if r.get("verified") not in (None, "") else None,
         "expansions": None if is_ompl else r.get("expansions"),
         "generated": None if is_ompl else r.get("generated"),
         "graph states": r.get("graph_states") if is_ompl else None,

@@ -200,6 +200,8 @@ def row_of(task: Task, spec: PlannerSpec, outcome: Outcome, lower_bound: float, 
         row["us_per_expansion"] = round(1e6 * total / exp, 3)
         search = total - float(res["prepare_s"]) if isinstance(res.get("prepare_s"), (int, float)) else total
         row["us_per_expansion_search"] = round(1e6 * max(search, 0.0) / exp, 3)
+    if row["solved"] and row.get("verified") is False:  # a plan the checks reject does not count as solved
+        row.update(status="invalid", solved=False)
     mt = res.get("module_travel")
     if row["solved"] and isinstance(mt, (int, float)) and lower_bound and math.isfinite(lower_bound) and lower_bound > 0:
         row["travel_ratio"] = round(float(mt) / lower_bound, 6)
