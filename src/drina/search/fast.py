@@ -105,7 +105,7 @@ class FastEngine:
         anytime: bool = DEFAULTS["anytime"],
         angle_weight: float = 1.0,
         straight_queue: bool | None = None,
-        straight_weight: float = 10.0,
+        straight_weight: float = 25.0,
         max_memory_gb: float = 1.5,
     ) -> None:
         if isinstance(weight, bool) or not isinstance(weight, (int, float)) or not math.isfinite(weight) or weight <= 0:
