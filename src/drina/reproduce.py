@@ -27,6 +27,7 @@ from typing import Any, TextIO
 
 import numpy as np
 
+import drina.baseline  # noqa: F401 - registers the baseline engines (drina plan --engine baseline)
 from drina.cli import register_command
 from drina.errors import InputError
 

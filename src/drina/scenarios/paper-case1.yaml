@@ -13,14 +13,14 @@ format: drina-scenario/1
 name: paper-case1
 robot: {modules: 4, side: 10}
 map:
-  size: [154, 70]
+  size: [70, 154]
   resolution: 1
   inflation: 2
-  # free space (for reading): [0, 0]-[34, 40], [34, 0]-[84, 16], [84, 0]-[154, 70]
+  # free space (for reading): [0, 120]-[40, 154], [0, 70]-[16, 120], [0, 0]-[70, 70]
   obstacles:
-    - [[34, 16], [84, 16], [84, 70], [34, 70]]
-    - [[0, 40], [34, 40], [34, 70], [0, 70]]
-start: {x: 12, y: 7, shape: O, heading: 90}
+    - [[16, 70], [70, 70], [70, 120], [16, 120]]
+    - [[40, 120], [70, 120], [70, 154], [40, 154]]
+start: {x: 8, y: 127, shape: O, heading: 90}
 goals:
-  - {x: 119, y: 30, shape: O, heading: 90}
+  - {x: 30, y: 35, shape: O, heading: 90}
 planner: {angle_step: 5, cost: travel, weight: 3}

@@ -9,13 +9,13 @@ format: drina-scenario/1
 name: paper-case2
 robot: {modules: 4, side: 10}
 map:
-  size: [190, 70]
+  size: [70, 190]
   resolution: 1
   inflation: 2
-  # free space (for reading): [0, 0]-[70, 70], [70, 0]-[120, 16], [120, 0]-[190, 70]
+  # free space (for reading): [0, 120]-[70, 190], [0, 70]-[16, 120], [0, 0]-[70, 70]
   obstacles:
-    - [[70, 16], [120, 16], [120, 70], [70, 70]]
-start: {x: 48, y: 7, shape: O, heading: 90}
+    - [[16, 70], [70, 70], [70, 120], [16, 120]]
+start: {x: 8, y: 127, shape: O, heading: 90}
 goals:
-  - {x: 155, y: 30, shape: O, heading: 90}
+  - {x: 30, y: 35, shape: O, heading: 90}
 planner: {angle_step: 5, cost: travel, weight: 2}

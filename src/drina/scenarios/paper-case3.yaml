@@ -3,8 +3,8 @@
 # drina's L [180, 0, 45, 45]: three modules in a row, module 4 bent down.
 # Properties (checked by drina reproduce):
 # - the L starts at the mouth of a 16 cm passage that runs along the ceiling,
-#   modules 1 and 2 already inside it, modules 3 and 4 in a shallow closet
-#   (24 cm deep, 34 cm high);
+#   module 1 already inside it, modules 2 to 4 in a shallow closet (24 cm deep,
+#   34 cm high);
 # - to enter, module 4 must straighten (L -> I): standing still its far corner
 #   sweeps 14.1 cm about the hinge, behind the module in front of it, which
 #   needs a closet at least 28.2 cm deep: the baseline must fail;

@@ -13,15 +13,15 @@ format: drina-scenario/1
 name: paper-case4
 robot: {modules: 4, side: 10}
 map:
-  size: [284, 70]
+  size: [70, 284]
   resolution: 1
   inflation: 2
-  # free space (for reading): [0, 0]-[70, 70], [70, 0]-[130, 26], [130, 0]-[164, 40], [164, 0]-[214, 16], [214, 0]-[284, 70]
+  # free space (for reading): [0, 214]-[70, 284], [0, 154]-[26, 214], [0, 120]-[40, 154], [0, 70]-[16, 120], [0, 0]-[70, 70]
   obstacles:
-    - [[164, 16], [214, 16], [214, 70], [164, 70]]
-    - [[70, 26], [130, 26], [130, 70], [70, 70]]
-    - [[130, 40], [164, 40], [164, 70], [130, 70]]
-start: {x: 142, y: 7, shape: O, heading: 90}
+    - [[16, 70], [70, 70], [70, 120], [16, 120]]
+    - [[40, 120], [70, 120], [70, 214], [40, 214]]
+    - [[26, 154], [40, 154], [40, 214], [26, 214]]
+start: {x: 8, y: 127, shape: O, heading: 90}
 goals:
-  - {x: 249, y: 30, shape: O, heading: 90}
+  - {x: 30, y: 35, shape: O, heading: 90}
 planner: {angle_step: 5, cost: travel, weight: 3}

@@ -10,13 +10,13 @@ format: drina-scenario/1
 name: paper-case5
 robot: {modules: 4, side: 10}
 map:
-  size: [94, 40]
+  size: [40, 94]
   resolution: 1
   inflation: 2
-  # free space (for reading): [0, 0]-[34, 40], [34, 0]-[94, 16]
+  # free space (for reading): [0, 60]-[40, 94], [0, 0]-[16, 60]
   obstacles:
-    - [[34, 16], [94, 16], [94, 40], [34, 40]]
-start: {x: 12, y: 7, shape: O, heading: 90}
+    - [[16, 0], [40, 0], [40, 60], [16, 60]]
+start: {x: 8, y: 67, shape: O, heading: 90}
 goals:
-  - {x: 87, y: 8, shape: I, heading: -180}
+  - {x: 8, y: 7, shape: I, heading: 90}
 planner: {angle_step: 5, cost: travel, weight: 3}
