@@ -81,7 +81,7 @@ def test_engines_agree_on_a_case_with_a_wall() -> None:
 
 
 # -- confined cases at 1 cm and 5 degrees ------------------------------------------------
-@pytest.mark.parametrize("name", ["case1-like", "five-module"])
+@pytest.mark.parametrize("name", ["case1-like", "five-module", "eight-module"])
 def test_confined_cases_are_solved_with_valid_plans(name: str) -> None:
     problem = drina.load_scenario(SCENARIOS / f"{name}.yaml")
     plan = drina.plan(problem)

@@ -106,6 +106,7 @@ class FastEngine:
         angle_weight: float = 1.0,
         straight_queue: bool | None = None,
         straight_weight: float = 25.0,
+        align_weight: float = 5.0,
         max_memory_gb: float = 1.5,
     ) -> None:
         if isinstance(weight, bool) or not isinstance(weight, (int, float)) or not math.isfinite(weight) or weight <= 0:
@@ -126,6 +127,7 @@ class FastEngine:
         self.angle_weight = float(angle_weight)
         self.straight_queue = straight_queue
         self.straight_weight = float(straight_weight)
+        self.align_weight = float(align_weight)
         self.max_memory = float(max_memory_gb) * 1e9
         self._prepared: dict[int, tuple[Lattice, _Prepared]] = {}
 
@@ -194,7 +196,7 @@ class FastEngine:
         straight = straight_shape(robot)
         if straight is not None:
             shape_k = np.round((np.asarray(straight[1:]) - lattice.q0[1:]) / lattice.angle_step).astype(np.int64)
-        fparams = np.array([x0, y0, res, coef, robot.side * step_rad * self.straight_weight])
+        fparams = np.array([x0, y0, res, coef, robot.side * step_rad * self.straight_weight, self.align_weight, robot.side])
         spec = K.Spec(moves, move_lin, move_cost, lo, size, stride, goal_c, goal_key, HEURISTICS[self.heuristic],
                       COSTS[self.cost], field4, mfields, fparams, shape_k)
         return spec, centres

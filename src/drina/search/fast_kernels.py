@@ -49,7 +49,7 @@ Spec = namedtuple(
      "field4", "mfields", "fparams", "shape_k"],
 )
 # Spec.fparams slots
-P_X0, P_Y0, P_RES, P_ANGLE_COEF, P_SHAPE_COEF = range(5)
+P_X0, P_Y0, P_RES, P_ANGLE_COEF, P_SHAPE_COEF, P_ALIGN, P_SIDE = range(7)
 
 
 def new_state(nodes: int, heap: int, hash_slots: int, weight: float, queues: int = 1) -> SearchState:
@@ -224,7 +224,22 @@ def shape_heuristic(spec, comps, cen):  # noqa: ANN001, ANN201
     d = 0.0
     for t in range(3, len(comps)):
         d += abs(comps[t] - spec.shape_k[t - 3])
-    return module_sum(spec, cen) + spec.fparams[P_SHAPE_COEF] * d
+    h = module_sum(spec, cen) + spec.fparams[P_SHAPE_COEF] * d
+    if spec.fparams[P_ALIGN] > 0.0:
+        # a chain that lies along its way has neighbours one side apart in distance-to-go
+        fp = spec.fparams
+        res = fp[P_RES]
+        prev = 0.0
+        pen = 0.0
+        for i in range(cen.shape[0]):
+            v = _bilinear(spec.mfields[i], (cen[i, 0] - fp[P_X0]) / res, (cen[i, 1] - fp[P_Y0]) / res, res)
+            if i > 0:
+                gap = fp[P_SIDE] - abs(v - prev)
+                if gap > 0.0:
+                    pen += gap
+            prev = v
+        h += fp[P_ALIGN] * pen
+    return h
 
 
 @nb.njit(cache=True)
