@@ -63,8 +63,17 @@ PAPER: dict[str, PaperCase] = {
     "paper-fig6-n5": PaperCase("Fig. 6: five-module robot in a confined environment", None),
 }
 
-#: What we know about a case's result beyond the numbers (filled in from the analysis of real runs).
-NOTES: dict[str, str] = {}
+#: What we know about a case's result beyond the numbers (from the analysis of real runs; docs/reproduce.md).
+NOTES: dict[str, str] = {
+    "paper-case2": "The size of the gap depends on the map and on DRiNA*'s weight: with 70 x 70 cm rooms the baseline "
+                   "can reconfigure right at the passage, so it loses only the transitions' module travel, not a detour.",
+    "paper-case4": "Our baseline's detour is long by construction (back through a 60 cm corridor to the large room "
+                   "and again forward as an I), so its extra cost is far above the paper's 9.7 %; the paper's map, "
+                   "and with it the length of its detour, is not available.",
+    "paper-fig6-n2": "The paper runs no existing method on two modules. Our baseline, generalised to any chain, finds "
+                     "a path: a two-module V -> I transition swings one module through 90 degrees only, which fits "
+                     "in the 26 x 26 cm closet.",
+}
 
 METHOD_NAMES = {"drina": "DRiNA*", "baseline": "baseline", "baseline-energy": "baseline-energy"}
 
@@ -81,8 +90,8 @@ def scenario_comment(case: str) -> str:
     for line in text.splitlines():
         if not line.startswith("#"):
             break
-        lines.append(line[1:].strip())
-    return " ".join(x for x in lines if x)
+        lines.append(line[1:].rstrip()[1:] if line.startswith("# ") else line[1:].rstrip())
+    return "\n".join(lines).strip()
 
 
 def _fmt(v: float | None, digits: int = 1) -> str:
@@ -254,7 +263,8 @@ def render(results: Sequence[Result], *, elapsed: float, jobs: int, quick: bool 
         if parts:
             paper = PAPER.get(case)
             extra = f" The paper: {paper.note}." if paper and paper.note else ""
-            lines.append(f"- **{case}**: " + "; ".join(parts) + "." + extra)
+            note = f" {NOTES[case]}" if case in NOTES else ""
+            lines.append(f"- **{case}**: " + "; ".join(parts) + "." + extra + note)
     w("\n".join(lines) if lines else "No case where both DRiNA* and a baseline found a path.")
     w("")
 
@@ -300,6 +310,8 @@ def render(results: Sequence[Result], *, elapsed: float, jobs: int, quick: bool 
         comment = scenario_comment(case)
         if comment:
             w(f"{comment}\n")
+        if case in NOTES:
+            w(f"*Note:* {NOTES[case]}\n")
         for m in methods:
             r = by.get((case, m))
             if r is not None and r.figure:

@@ -3,9 +3,10 @@
 # Properties (checked by drina reproduce):
 # - the passage is 16 cm wide and 50 cm long: a straight I (10 cm) fits, an O (20 cm) does not;
 # - the room before it (a closet, 34 x 40 cm) fits the O, but the predefined
-#   O -> I transition needs a free half-disc of radius 22.4 cm about the hinge
-#   (about 46 x 49 cm with the inflation), which it does not have, at any heading:
-#   the baseline must fail (no_path, its search space exhausted);
+#   O -> I transition swings modules 3 and 4 through a half-disc of radius
+#   22.4 cm about hinge 3, which does not fit at any heading (a 40 cm wide room
+#   in front of this passage must be about 50 cm deep for it): the baseline
+#   must fail (no_path, its search space exhausted);
 # - DRiNA* swings modules 3 and 4 open while module 1 already drives into the
 #   passage (reconfiguration on the move), so it succeeds;
 # - the room after the passage is ample (70 x 70 cm): the O re-forms there.
