@@ -62,6 +62,19 @@ def _poly(sq: list[complex]) -> Polygon:
     return Polygon([(c.real, c.imag) for c in sq])
 
 
+def _shrunk(sq: list[complex], by: float) -> Polygon:
+    """The square moved inwards by ``by`` on every side (scaled about its centre).
+
+    Overlap is tested as "the shrunk squares intersect", with GEOS's robust
+    predicates: polygon overlay (``intersection().area``) is not robust for
+    squares that share an edge up to rounding, and can return a whole square.
+    """
+    c = sum(sq) / 4
+    side = abs(sq[1] - sq[0])
+    f = max(0.0, 1.0 - 2.0 * by / side)
+    return Polygon([((c + (v - c) * f).real, (c + (v - c) * f).imag) for v in sq])
+
+
 def _angles_equal(a: float, b: float, tol: float = 1e-6) -> bool:
     return abs((a - b + 180.0) % 360.0 - 180.0) <= tol
 
@@ -86,18 +99,18 @@ def validate_plan(plan: Plan | dict[str, Any], problem: Problem, *, sample_mm: f
     def state_problems(k: int, sqs: list[list[complex]]) -> list[str]:
         found = []
         polys = [_poly(s) for s in sqs]
+        cores = [_shrunk(s, TOL) for s in sqs]
         for i, p in enumerate(polys):
             xs, ys = p.exterior.coords.xy
             if min(xs) < infl - TOL or min(ys) < infl - TOL or max(xs) > world.width - infl + TOL or \
                     max(ys) > world.height - infl + TOL:
                 found.append(f"state {k}: module {i + 1} leaves the map's inflated boundary")
-            if obstacles is not None and (p.distance(obstacles) < infl - TOL or p.intersection(obstacles).area > TOL * side):
+            if obstacles is not None and (p.distance(obstacles) < infl - TOL or cores[i].intersects(obstacles)):
                 found.append(f"state {k}: module {i + 1} is {p.distance(obstacles):.4f} from an obstacle (< {infl})")
         for i in range(n):
             for j in range(i + 1, n):
-                a = polys[i].intersection(polys[j]).area
-                if a > TOL * side:
-                    found.append(f"state {k}: modules {i + 1} and {j + 1} overlap (area {a:.2g})")
+                if cores[i].intersects(cores[j]):
+                    found.append(f"state {k}: modules {i + 1} and {j + 1} overlap")
         return found
 
     prev = None

@@ -86,8 +86,7 @@ class CollisionChecker:
         d = shapely.distance(geoms, obs)
         zero = np.flatnonzero(d <= EPS)
         if zero.size:
-            area = shapely.area(shapely.intersection(geoms[zero], obs[zero]))
-            d[zero[area > EPS * self.robot.side]] = -1.0
+            d[zero[_overlap(geoms[zero], obs[zero])]] = -1.0
         return d
 
     def self_separation(self, corners: NDArray[np.float64]) -> NDArray[np.float64]:
@@ -178,8 +177,7 @@ class CollisionChecker:
                     si, pi = np.nonzero(close)
                     squares = shapely.polygons(sq[si, pi])
                     hulls = shapely.convex_hull(shapely.multipoints(hp[si, pi]))
-                    area = shapely.area(shapely.intersection(squares, hulls))
-                    overlapping = np.unique(si[area > EPS * self.robot.side])
+                    overlapping = np.unique(si[_overlap(squares, hulls)])
                     clear[sub[overlapping]] = False
             ok[i] &= clear
         return ok
@@ -204,6 +202,16 @@ class CollisionChecker:
                 bad = np.unique(hit[d < m.inflation - EPS]) // p.shape[1]
                 ok[bad] = False
         return ok
+
+
+def _overlap(a: NDArray, b: NDArray) -> NDArray[np.bool_]:
+    """Whether the interiors of geometries ``a`` and ``b`` overlap by more than EPS.
+
+    ``a`` is shrunk by EPS and tested with GEOS's robust ``intersects``
+    predicate: overlay operations (``intersection().area``) are not robust for
+    polygons that share an edge up to rounding and can return a whole square.
+    """
+    return shapely.intersects(shapely.buffer(a, -EPS, join_style="mitre"), b)
 
 
 def convex_quad_separation(a: NDArray[np.float64], b: NDArray[np.float64]) -> NDArray[np.float64]:
