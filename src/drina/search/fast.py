@@ -249,7 +249,7 @@ class FastEngine:
         chunk = 256
         last_report = time.perf_counter()
         improvements: list[dict[str, Any]] = []
-        iterations: list[float] = []
+        completed: list[float] = []  # weights whose iteration finished
         weight = self.weight
         best_path: NDArray[np.int64] | None = None
         seg_deadline = budget.deadline
@@ -282,6 +282,7 @@ class FastEngine:
             if code == K.EXHAUSTED:
                 break
             if code == K.SOLVED:
+                completed.append(weight)
                 cost = float(st.fv[K.V_GOAL_G])
                 lb = float(K.lower_bound_open(st))
                 bound = None
@@ -300,12 +301,10 @@ class FastEngine:
                         "bound": bound,
                         "expansions": int(st.ctr[K.C_EXP]),
                     })
-                else:
-                    improvements[-1]["weight"] = weight
                 status, message = SOLVED, ""
                 if not self.anytime or weight <= 1.0 or bound == 1.0:
                     break
-                if not iterations:
+                if len(completed) == 1:
                     # the improvement phase gets this segment's share of the remaining time
                     left = max(1, int(getattr(budget, "segments_left", 1)))
                     seg_deadline = now + (budget.deadline - now) / left
@@ -313,7 +312,6 @@ class FastEngine:
                         # the angle term overestimates module travel: improve without it
                         spec.fparams[K.P_ANGLE_COEF] = 0.0
                         K.recompute_h(st, spec, geo)
-                iterations.append(weight)
                 weight = next_weight(weight)
                 K.ara_restart(st, weight)
         if status == LIMIT_REACHED and best_path is not None:
@@ -331,11 +329,10 @@ class FastEngine:
             stats["final_weight"] = final["weight"]
             stats["cost_value"] = final["cost"]
             stats["bound"] = final["bound"]
-            stats["optimal"] = bool(stats["admissible"] and (final["weight"] <= 1.0 or final["bound"] == 1.0))
+            stats["optimal"] = bool(stats["admissible"] and (min(completed) <= 1.0 or final["bound"] == 1.0))
             if self.anytime:
                 stats["improvements"] = improvements
-                stats["weights_completed"] = [*iterations, weight] if status == SOLVED and "stopped" not in stats \
-                    else iterations
+                stats["weights_completed"] = completed
         else:
             stats["optimal"] = False
         if status != SOLVED or best_path is None:
