@@ -243,7 +243,7 @@ class FastEngine:
         stats["queues"] = queues
         h2 = float(K.shape_heuristic(spec, start_c, s_centres)) if queues > 1 else 0.0
         nodes0 = 1 << 16
-        st = K.new_state(nodes0, 2 * nodes0, 4 * nodes0, self.weight, queues)
+        st = K.new_state(nodes0, 2 * nodes0, 4 * nodes0, self.weight, queues, n)
         K.add_start(st, spec, geo, work, start_key, h0, h2)
         limit = budget.expansions
         chunk = 256
@@ -409,7 +409,7 @@ def _grow(st: K.SearchState) -> K.SearchState | None:
     def ext(a: NDArray, size: int, fill: float | int) -> NDArray:
         if size == len(a):
             return a
-        out = np.full(size, fill, dtype=a.dtype)
+        out = np.full((size, *a.shape[1:]), fill, dtype=a.dtype)
         out[: len(a)] = a
         return out
 
@@ -419,7 +419,7 @@ def _grow(st: K.SearchState) -> K.SearchState | None:
         ext(st.nflag, newN, 0), htab, ext(st.heap_f, newQ, 0.0), ext(st.heap_g, newQ, 0.0), ext(st.heap_n, newQ, 0),
         ext(st.incons, newN, 0), st.ctr, st.fv, ext(st.nh2, newN, 0.0),
         ext(st.heap2_f, newQ if len(st.heap2_f) > 1 else 1, 0.0), ext(st.heap2_g, newQ if len(st.heap2_f) > 1 else 1, 0.0),
-        ext(st.heap2_n, newQ if len(st.heap2_f) > 1 else 1, 0),
+        ext(st.heap2_n, newQ if len(st.heap2_f) > 1 else 1, 0), ext(st.ncen, newN, 0.0),
     )
     if newH != H:
         K.rehash(grown.htab, grown.nkey, nodes)

@@ -39,7 +39,7 @@ COST_PAPER, COST_TRAVEL = 0, 1
 SearchState = namedtuple(
     "SearchState",
     ["nkey", "ng", "nh", "npar", "nflag", "htab", "heap_f", "heap_g", "heap_n", "incons", "ctr", "fv",
-     "nh2", "heap2_f", "heap2_g", "heap2_n"],
+     "nh2", "heap2_f", "heap2_g", "heap2_n", "ncen"],
 )
 
 #: What the loop only reads: the moves, the lattice's bounds, the goal, the heuristic's fields.
@@ -52,7 +52,7 @@ Spec = namedtuple(
 P_X0, P_Y0, P_RES, P_ANGLE_COEF, P_SHAPE_COEF, P_ALIGN, P_SIDE = range(7)
 
 
-def new_state(nodes: int, heap: int, hash_slots: int, weight: float, queues: int = 1) -> SearchState:
+def new_state(nodes: int, heap: int, hash_slots: int, weight: float, queues: int = 1, modules: int = 2) -> SearchState:
     heap2 = heap if queues > 1 else 1
     return SearchState(
         np.zeros(nodes, dtype=np.int64), np.full(nodes, np.inf), np.zeros(nodes), np.full(nodes, -1, dtype=np.int64),
@@ -60,6 +60,7 @@ def new_state(nodes: int, heap: int, hash_slots: int, weight: float, queues: int
         np.zeros(heap), np.zeros(heap), np.zeros(heap, dtype=np.int64), np.zeros(nodes, dtype=np.int64),
         np.array([0, 0, 0, 0, -1, 0, RUNNING, 0, queues, 0, 0], dtype=np.int64), np.array([weight, np.inf, np.inf]),
         np.zeros(nodes), np.zeros(heap2), np.zeros(heap2), np.zeros(heap2, dtype=np.int64),
+        np.zeros((nodes, modules, 2)),
     )
 
 
@@ -278,6 +279,20 @@ def add_start(st, spec, geo, w, start_key, h0, h2):  # noqa: ANN001, ANN201
     st.nh[node] = h0
     st.npar[node] = -1
     st.nflag[node] = CHECKED | VALID
+    n = geo.ip[I_N]
+    T = geo.ip[I_T]
+    comps = np.zeros(n + 2, dtype=np.int64)
+    decode(spec, start_key, comps)
+    m = np.zeros(n, dtype=np.int64)
+    acc = 0
+    for i in range(n):
+        acc += comps[2 + i]
+        m[i] = acc % T
+    corners = np.zeros((n, 4, 2))
+    hinges = np.zeros((n, 2))
+    fp = spec.fparams
+    fk(geo, fp[P_X0] + (comps[0] - spec.lo[0]) * fp[P_RES], fp[P_Y0] + (comps[1] - spec.lo[1]) * fp[P_RES], m, corners, hinges)
+    centres_of(corners, st.ncen[node])
     st.fv[V_BEST_H] = h0
     st.nh2[node] = h2
     _push(st, st.fv[V_WEIGHT] * h0, 0.0, node)
@@ -384,22 +399,36 @@ def run(st, spec, geo, w, exp_limit, anytime):  # noqa: ANN001, ANN201
                     continue
             xb = xa + spec.moves[mi, 0] * res
             yb = ya + spec.moves[mi, 1] * res
-            acc = 0
             for i in range(n):
-                acc += cc[2 + i]
-                mb[i] = acc % T
                 dk[i] = spec.moves[mi, 2 + i]
-            fk(geo, xb, yb, mb, corners_b, hinges)
-            centres_of(corners_b, cen_b)
-            if spec.ckind == COST_TRAVEL:
-                tr = 0.0
+            known = v >= 0 and (st.nflag[v] & CHECKED)
+            if known:
+                # a valid state seen before: its centres and h are cached, no kinematics needed
+                if spec.ckind == COST_TRAVEL:
+                    tr = 0.0
+                    for i in range(n):
+                        ex = st.ncen[v, i, 0] - cen_a[i, 0]
+                        ey = st.ncen[v, i, 1] - cen_a[i, 1]
+                        tr += math.sqrt(ex * ex + ey * ey)
+                    gn = gu + tr
+                    if gn >= st.ng[v]:
+                        continue
+            else:
+                acc = 0
                 for i in range(n):
-                    ex = cen_b[i, 0] - cen_a[i, 0]
-                    ey = cen_b[i, 1] - cen_a[i, 1]
-                    tr += math.sqrt(ex * ex + ey * ey)
-                gn = gu + tr
-                if v >= 0 and gn >= st.ng[v]:
-                    continue
+                    acc += cc[2 + i]
+                    mb[i] = acc % T
+                fk(geo, xb, yb, mb, corners_b, hinges)
+                centres_of(corners_b, cen_b)
+                if spec.ckind == COST_TRAVEL:
+                    tr = 0.0
+                    for i in range(n):
+                        ex = cen_b[i, 0] - cen_a[i, 0]
+                        ey = cen_b[i, 1] - cen_a[i, 1]
+                        tr += math.sqrt(ex * ex + ey * ey)
+                    gn = gu + tr
+                    if v >= 0 and gn >= st.ng[v]:
+                        continue
             if v < 0:
                 v = st.ctr[C_NODES]
                 st.ctr[C_NODES] = v + 1
@@ -414,6 +443,9 @@ def run(st, spec, geo, w, exp_limit, anytime):  # noqa: ANN001, ANN201
                 if not state_clear(geo, corners_b, cen_b):
                     continue
                 st.nflag[v] |= VALID
+                for i in range(n):
+                    st.ncen[v, i, 0] = cen_b[i, 0]
+                    st.ncen[v, i, 1] = cen_b[i, 1]
                 if key == spec.goal_key:
                     st.nh[v] = 0.0
                     st.nh2[v] = 0.0
