@@ -419,7 +419,7 @@ def _grow(st: K.SearchState) -> K.SearchState | None:
         ext(st.nflag, newN, 0), htab, ext(st.heap_f, newQ, 0.0), ext(st.heap_g, newQ, 0.0), ext(st.heap_n, newQ, 0),
         ext(st.incons, newN, 0), st.ctr, st.fv, ext(st.nh2, newN, 0.0),
         ext(st.heap2_f, newQ if len(st.heap2_f) > 1 else 1, 0.0), ext(st.heap2_g, newQ if len(st.heap2_f) > 1 else 1, 0.0),
-        ext(st.heap2_n, newQ if len(st.heap2_f) > 1 else 1, 0), ext(st.ncen, newN, 0.0),
+        ext(st.heap2_n, newQ if len(st.heap2_f) > 1 else 1, 0), ext(st.ncen, newN, 0.0), ext(st.nmove, newN, -1),
     )
     if newH != H:
         K.rehash(grown.htab, grown.nkey, nodes)

@@ -24,7 +24,7 @@ import numpy as np
 from drina.world.fast_geometry import I_N, I_T, centres_of, fk, parent_bounds, state_clear, step_clear
 
 # node flags
-CHECKED, VALID, CLOSED, INCONS = 1, 2, 4, 8
+CHECKED, VALID, CLOSED, INCONS, UNVERIFIED = 1, 2, 4, 8, 16
 # ctr slots
 C_NODES, C_HEAP, C_EXP, C_GEN, C_GOAL, C_NINC, C_STATUS, C_HEAP2, C_QUEUES, C_STATE_TESTS, C_STEP_TESTS = range(11)
 # fv slots
@@ -39,7 +39,7 @@ COST_PAPER, COST_TRAVEL = 0, 1
 SearchState = namedtuple(
     "SearchState",
     ["nkey", "ng", "nh", "npar", "nflag", "htab", "heap_f", "heap_g", "heap_n", "incons", "ctr", "fv",
-     "nh2", "heap2_f", "heap2_g", "heap2_n", "ncen"],
+     "nh2", "heap2_f", "heap2_g", "heap2_n", "ncen", "nmove"],
 )
 
 #: What the loop only reads: the moves, the lattice's bounds, the goal, the heuristic's fields.
@@ -60,7 +60,7 @@ def new_state(nodes: int, heap: int, hash_slots: int, weight: float, queues: int
         np.zeros(heap), np.zeros(heap), np.zeros(heap, dtype=np.int64), np.zeros(nodes, dtype=np.int64),
         np.array([0, 0, 0, 0, -1, 0, RUNNING, 0, queues, 0, 0], dtype=np.int64), np.array([weight, np.inf, np.inf]),
         np.zeros(nodes), np.zeros(heap2), np.zeros(heap2), np.zeros(heap2, dtype=np.int64),
-        np.zeros((nodes, modules, 2)),
+        np.zeros((nodes, modules, 2)), np.full(nodes, -1, dtype=np.int64),
     )
 
 
@@ -304,8 +304,94 @@ def add_start(st, spec, geo, w, start_key, h0, h2):  # noqa: ANN001, ANN201
 
 
 @nb.njit(cache=True)
+def _edge_ok(st, spec, geo, w, parent, mi, comps, m, corners, hinges, cen, dk):  # noqa: ANN001, ANN202
+    """Whether the step from node ``parent`` by move ``mi`` is free along its motion."""
+    n = geo.ip[I_N]
+    T = geo.ip[I_T]
+    fp = spec.fparams
+    res = fp[P_RES]
+    decode(spec, st.nkey[parent], comps)
+    x = fp[P_X0] + (comps[0] - spec.lo[0]) * res
+    y = fp[P_Y0] + (comps[1] - spec.lo[1]) * res
+    acc = 0
+    for i in range(n):
+        acc += comps[2 + i]
+        m[i] = acc % T
+        dk[i] = spec.moves[mi, 2 + i]
+    fk(geo, x, y, m, corners, hinges)
+    centres_of(corners, cen)
+    parent_bounds(geo, w, corners, cen, hinges)
+    st.ctr[C_STEP_TESTS] += 1
+    return step_clear(geo, w, x, y, m, corners, cen, x + spec.moves[mi, 0] * res, y + spec.moves[mi, 1] * res, dk)
+
+
+@nb.njit(cache=True)
+def _repair(st, spec, geo, w, u, comps, cc, m, corners, hinges, cen, dk):  # noqa: ANN001, ANN202
+    """Node u's (lazily accepted) edge is not free: give it its best free edge from a closed state, if any."""
+    T = geo.ip[I_T]
+    dims = len(comps)
+    M = spec.moves.shape[0]
+    bad_parent = st.npar[u]
+    bad_move = st.nmove[u]
+    decode(spec, st.nkey[u], cc)
+    ucomps = cc.copy()
+    best = math.inf
+    bp = -1
+    bm = -1
+    for mi in range(M):
+        ok = True
+        for t in range(dims):
+            cc[t] = ucomps[t] - spec.moves[mi, t]
+        cc[2] = cc[2] % T
+        for t in range(dims):
+            if t != 2 and (cc[t] < spec.lo[t] or cc[t] >= spec.lo[t] + spec.size[t]):
+                ok = False
+                break
+        if not ok:
+            continue
+        p, _ = hash_find(st.htab, st.nkey, encode(spec, cc))
+        if p < 0 or not (st.nflag[p] & CLOSED) or (p == bad_parent and mi == bad_move):
+            continue
+        if spec.ckind == COST_PAPER:
+            g = st.ng[p] + spec.move_cost[mi]
+        else:
+            g = st.ng[p]
+            for i in range(st.ncen.shape[1]):
+                ex = st.ncen[u, i, 0] - st.ncen[p, i, 0]
+                ey = st.ncen[u, i, 1] - st.ncen[p, i, 1]
+                g += math.sqrt(ex * ex + ey * ey)
+        if g >= best:
+            continue
+        if _edge_ok(st, spec, geo, w, p, mi, comps, m, corners, hinges, cen, dk):
+            best = g
+            bp = p
+            bm = mi
+    st.ng[u] = best
+    st.npar[u] = bp
+    st.nmove[u] = bm
+    st.nflag[u] &= ~np.uint8(UNVERIFIED)
+    if best < math.inf:
+        weight = st.fv[V_WEIGHT]
+        _push(st, best + weight * st.nh[u], best, u)
+        if st.ctr[C_QUEUES] > 1:
+            _push2(st, best + weight * st.nh2[u], best, u)
+    if st.nkey[u] == spec.goal_key:
+        st.fv[V_GOAL_G] = best
+
+
+@nb.njit(cache=True)
 def run(st, spec, geo, w, exp_limit, anytime):  # noqa: ANN001, ANN201
-    """Expand until solved, exhausted, ``exp_limit`` total expansions, or out of room; returns the reason."""
+    """Expand until solved, exhausted, ``exp_limit`` total expansions, or out of room; returns the reason.
+
+    Outside the anytime mode, steps are checked lazily: a child is queued on
+    the strength of its state test, and the step that reached it is checked
+    when it comes out of the queue (or, for the goal, before it is accepted);
+    a node whose step is not free falls back to its best free step from an
+    already closed state (:func:`_repair`).  So only the steps of expanded
+    states are ever checked, and every path of parent pointers from a closed
+    state (or an accepted goal) consists of checked steps.
+    """
+    lazy = not anytime
     n = geo.ip[I_N]
     T = geo.ip[I_T]
     dims = n + 2
@@ -320,6 +406,13 @@ def run(st, spec, geo, w, exp_limit, anytime):  # noqa: ANN001, ANN201
     cen_a = np.zeros((n, 2))
     corners_b = np.zeros((n, 4, 2))
     cen_b = np.zeros((n, 2))
+    t_comps = np.zeros(dims, dtype=np.int64)
+    t_cc = np.zeros(dims, dtype=np.int64)
+    t_m = np.zeros(n, dtype=np.int64)
+    t_corners = np.zeros((n, 4, 2))
+    t_hinges = np.zeros((n, 2))
+    t_cen = np.zeros((n, 2))
+    t_dk = np.zeros(n, dtype=np.int64)
     fp = spec.fparams
     res = fp[P_RES]
     weight = st.fv[V_WEIGHT]
@@ -340,7 +433,14 @@ def run(st, spec, geo, w, exp_limit, anytime):  # noqa: ANN001, ANN201
             if two and st.ctr[C_HEAP2] > 0:
                 use2 = True
             else:
-                return SOLVED if st.ctr[C_GOAL] >= 0 and st.fv[V_GOAL_G] < math.inf else EXHAUSTED
+                gl = st.ctr[C_GOAL]
+                if gl >= 0 and st.fv[V_GOAL_G] < math.inf and (st.nflag[gl] & UNVERIFIED):
+                    if _edge_ok(st, spec, geo, w, st.npar[gl], st.nmove[gl], t_comps, t_m, t_corners, t_hinges, t_cen, t_dk):
+                        st.nflag[gl] &= ~np.uint8(UNVERIFIED)
+                    else:
+                        _repair(st, spec, geo, w, gl, t_comps, t_cc, t_m, t_corners, t_hinges, t_cen, t_dk)
+                    continue
+                return SOLVED if gl >= 0 and st.fv[V_GOAL_G] < math.inf else EXHAUSTED
         if use2:
             u = st.heap2_n[0]
             fu = st.heap2_f[0]
@@ -356,11 +456,24 @@ def run(st, spec, geo, w, exp_limit, anytime):  # noqa: ANN001, ANN201
                 st.ctr[C_HEAP] = heap_pop(st.heap_f, st.heap_g, st.heap_n, st.ctr[C_HEAP])
             continue
         if st.fv[V_GOAL_G] <= fu:
+            gl = st.ctr[C_GOAL]
+            if st.nflag[gl] & UNVERIFIED:
+                if _edge_ok(st, spec, geo, w, st.npar[gl], st.nmove[gl], t_comps, t_m, t_corners, t_hinges, t_cen, t_dk):
+                    st.nflag[gl] &= ~np.uint8(UNVERIFIED)
+                else:
+                    _repair(st, spec, geo, w, gl, t_comps, t_cc, t_m, t_corners, t_hinges, t_cen, t_dk)
+                continue
             return SOLVED
         if use2:
             st.ctr[C_HEAP2] = heap_pop(st.heap2_f, st.heap2_g, st.heap2_n, st.ctr[C_HEAP2])
         else:
             st.ctr[C_HEAP] = heap_pop(st.heap_f, st.heap_g, st.heap_n, st.ctr[C_HEAP])
+        if st.nflag[u] & UNVERIFIED:
+            if _edge_ok(st, spec, geo, w, st.npar[u], st.nmove[u], t_comps, t_m, t_corners, t_hinges, t_cen, t_dk):
+                st.nflag[u] &= ~np.uint8(UNVERIFIED)
+            else:
+                _repair(st, spec, geo, w, u, t_comps, t_cc, t_m, t_corners, t_hinges, t_cen, t_dk)
+                continue
         st.nflag[u] |= CLOSED
         st.ctr[C_EXP] += 1
         decode(spec, st.nkey[u], comps)
@@ -456,12 +569,16 @@ def run(st, spec, geo, w, exp_limit, anytime):  # noqa: ANN001, ANN201
             hv = st.nh[v]
             if hv == math.inf:
                 continue
-            st.ctr[C_STEP_TESTS] += 1
-            if not step_clear(geo, w, xa, ya, ma, corners_a, cen_a, xb, yb, dk):
-                continue
+            if lazy:
+                st.nflag[v] |= UNVERIFIED
+            else:
+                st.ctr[C_STEP_TESTS] += 1
+                if not step_clear(geo, w, xa, ya, ma, corners_a, cen_a, xb, yb, dk):
+                    continue
             st.ctr[C_GEN] += 1
             st.ng[v] = gn
             st.npar[v] = u
+            st.nmove[v] = mi
             if hv < st.fv[V_BEST_H]:
                 st.fv[V_BEST_H] = hv
             if key == spec.goal_key:
