@@ -91,6 +91,26 @@ class Result:
         return row
 
 
+_WARM = False
+
+
+def warm_up() -> None:
+    """Plan a small shipped scenario once per process, untimed, so that the engine's compiled kernels are loaded.
+
+    (The fast engine compiles its kernels on first use, or loads them from
+    numba's cache; without this the first case in each worker would be
+    charged for it.)
+    """
+    global _WARM
+    if _WARM:
+        return
+    from drina.planner import plan as drina_plan
+    from drina.scenario import load_scenario
+
+    drina_plan(load_scenario("open-space"))
+    _WARM = True
+
+
 def run_case(case: str, methods: Sequence[str], out: str, time_limit: float | None = None,
              figures: bool = True) -> list[Result]:
     """Plan one case with each method in turn, validate, and write plan files and figures (one worker's job)."""
@@ -100,6 +120,8 @@ def run_case(case: str, methods: Sequence[str], out: str, time_limit: float | No
     from drina.scenario import load_scenario
     from drina.validate import validate_plan
 
+    if "drina" in methods:
+        warm_up()
     out_dir = Path(out)
     problem = load_scenario(case)
     if time_limit is not None:
@@ -145,9 +167,19 @@ def run_case(case: str, methods: Sequence[str], out: str, time_limit: float | No
 
 
 def jobs_for(cases: Sequence[str], methods: Sequence[str]) -> list[tuple[str, tuple[str, ...]]]:
-    """One job for DRiNA* and one for the baseline variants of each case (they share footprint grids)."""
+    """One job for DRiNA* and one for the baseline variants of each case (they share footprint grids).
+
+    The biggest missions (map area times goals) come first, so that the
+    parallel workers do not end with one long job each.
+    """
+    from drina.scenario import load_scenario
+
+    def size(case: str) -> float:
+        p = load_scenario(case)
+        return -p.world.width * p.world.height * len(p.goals)
+
     jobs = []
-    for case in cases:
+    for case in sorted(cases, key=size):
         if "drina" in methods:
             jobs.append((case, ("drina",)))
         rest = tuple(m for m in methods if m != "drina")
