@@ -5,6 +5,7 @@ from __future__ import annotations
 import subprocess
 import sys
 import time
+from pathlib import Path
 
 import pytest
 
@@ -81,3 +82,17 @@ def test_a_plan_that_fails_validation_is_not_solved() -> None:
     row = row_of(task, spec, Outcome(0, False, 2.0, 50_000, result=result), 20.0, "tiny")
     assert (row["status"], row["solved"], row["travel_ratio"]) == ("invalid", False, "")
     assert "overlap" in row["message"]
+
+
+def test_scenario_options_an_engine_does_not_take_are_left_out(tiny_scenario: Path) -> None:
+    from drina.bench.runner import accepted_options, execute
+    from drina.planner import ENGINES
+
+    assert accepted_options(ENGINES["paper"]) == {"weight"}
+    path = tiny_scenario.parent / "tiny-travel.yaml"
+    res = execute(Task(str(path), "paper", 0, 1, 20.0, validate=True, warmup=False))
+    assert res["status"] == "solved" and res["verified"] is True
+    assert res["effective_options"] == {"weight": 2}
+    assert "cost=travel not taken by engine paper" in res["message"]
+    with pytest.raises(TypeError):  # an option written in the spec is passed as it is
+        execute(Task(str(path), "paper:cost=travel", 0, 1, 20.0, warmup=False))

@@ -222,6 +222,13 @@ def execute(task: Task, pre_file: Path | None = None) -> dict[str, Any]:
         import drina.planner as planner_mod
 
         _ensure_engine(spec.name)
+        accepted = accepted_options(planner_mod.ENGINES.get(spec.name))
+        inherited = {k: v for k, v in problem.options.items() if k != "engine" and k not in spec.options}
+        dropped = {k: v for k, v in inherited.items() if accepted is not None and k not in accepted}
+        if dropped:
+            problem = problem.with_settings(options={k: v for k, v in problem.options.items() if k not in dropped})
+            what = ",".join(f"{k}={v}" for k, v in sorted(dropped.items()))
+            out["options_note"] = f"scenario option(s) {what} not taken by engine {spec.name}: ignored"
         opts = {k: v for k, v in problem.options.items() if k != "engine"}
         opts.update(spec.options)
         out["effective_options"] = opts
@@ -240,8 +247,8 @@ def execute(task: Task, pre_file: Path | None = None) -> dict[str, Any]:
             expansions=int(stats.get("expansions", 0)), generated=int(stats.get("generated", 0)),
             maxrss_before_kb=before, maxrss_after_kb=after, message=plan.message,
         )
-        if out.get("warmup_note"):
-            out["message"] = "; ".join(m for m in (out["message"], out["warmup_note"]) if m)
+        notes = (out["message"], out.get("options_note", ""), out.get("warmup_note", ""))
+        out["message"] = "; ".join(m for m in notes if m)
         segs = [seg for seg in stats.get("segments", []) if isinstance(seg, dict) and "prepare_s" in seg]
         if segs:
             out["prepare_s"] = round(sum(float(seg["prepare_s"]) for seg in segs), 6)
@@ -330,6 +337,22 @@ def _solution_length(plan: Any) -> float:
         return 0.0
     d = np.concatenate((np.diff(plan.xs)[:, None], np.diff(plan.ys)[:, None], angle_deltas(plan.qs)), axis=1)
     return float(np.linalg.norm(d, axis=1).sum())
+
+
+def accepted_options(factory: Any) -> set[str] | None:
+    """The keyword options an engine factory takes, or None when it takes any (``**options``) or cannot tell."""
+    import inspect
+
+    if factory is None:
+        return None
+    try:
+        sig = inspect.signature(factory)
+    except (TypeError, ValueError):
+        return None
+    params = sig.parameters.values()
+    if any(p.kind is inspect.Parameter.VAR_KEYWORD for p in params):
+        return None
+    return {p.name for p in params if p.kind in (inspect.Parameter.POSITIONAL_OR_KEYWORD, inspect.Parameter.KEYWORD_ONLY)}
 
 
 #: Modules that register further engines when imported.
