@@ -154,3 +154,15 @@ def test_variants_are_engines_and_ignore_drina_options():
     problem = drina.load_scenario("narrow-gap")  # 5 cm grid, 45-degree steps, planner weight 3
     plan = drina.plan(problem, engine="baseline", weight=7.0)
     assert plan.solved and validate_plan(plan, problem, sample_mm=2.0) == []
+
+
+def test_a_later_goal_may_bring_a_shape_of_its_own():
+    """A goal's own shape (not a named one) joins the set mid-mission, with transitions from every other shape."""
+    world = Map(120.0, 120.0, (), resolution=1.0, inflation=2.0)
+    q_own = (90.0, 0.0, -90.0, -135.0)  # module 3 and 4 at right angles to the O: no named shape
+    goals = (Pose(60.0, 40.0, ROBOT.shape("O", 90)), Pose(60.0, 40.0, ROBOT.check_angles(q_own)))
+    problem = Problem(ROBOT, world, Pose(40.0, 40.0, ROBOT.shape("O", 90)), goals, Limits(30.0, 10**6), 5.0, "own")
+    plan = plan_baseline(problem)
+    assert plan.solved, plan.message
+    assert plan.stats["segments"][1]["shapes"][-1] == "goal 1"
+    assert validate_plan(plan, problem, sample_mm=2.0) == []

@@ -70,16 +70,16 @@ class BaselineSpace:
         self.points = shapely.points(self.px, self.py)
         self.parts = footprint.obstacle_parts(world)
         self.selfcheck = patterns.SelfCollision(robot)
+        self._square: NDArray[np.bool_] | None = None
+        self._state: dict[tuple[int, int], NDArray[np.bool_]] = {}
+        self._base: dict[int, list[Manoeuvre]] = {}
+        self._out: dict[tuple[int, int], list[Edge]] = {}
         self.shapes: list[tuple[int, ...]] = []
         self.shape_names: list[str] = []
         for name, q in robot.shapes.items():
             kq = self._shape_keys(q)
             if kq is not None:
                 self.add_shape(kq, name)
-        self._square: dict[tuple[float, float, float], NDArray[np.bool_]] = {}
-        self._state: dict[tuple[int, int], NDArray[np.bool_]] = {}
-        self._base: dict[int, list[Manoeuvre]] = {}
-        self._out: dict[tuple[int, int], list[Edge]] = {}
         self.grids = 0
         self.grid_time = 0.0
 
@@ -100,6 +100,8 @@ class BaselineSpace:
             return self.shapes.index(k)
         self.shapes.append(k)
         self.shape_names.append(name)
+        self._base.clear()  # every shape now has one more transition
+        self._out.clear()
         return len(self.shapes) - 1
 
     def q_of(self, h: int, s: int) -> NDArray[np.float64]:
@@ -144,12 +146,11 @@ class BaselineSpace:
 
     def _aligned_square(self) -> NDArray[np.bool_]:
         """Where an axis-aligned module square centred on the grid position is valid."""
-        got = self._square.get((0.0, 0.0, 0.0))
-        if got is None:
+        if self._square is None:
             h = self.robot.side / 2.0
             sq = np.array([[[-h, -h], [h, -h], [h, h], [-h, h]]])
-            got = self._square[(0.0, 0.0, 0.0)] = self._free(patterns.pad(sq), None)
-        return got
+            self._square = self._free(patterns.pad(sq), None)
+        return self._square
 
     def state_free(self, h: int, s: int) -> NDArray[np.bool_]:
         """Grid of the positions where shape ``s`` at heading ``h`` is valid.
