@@ -191,6 +191,29 @@ def _why_invalid(bad: Sequence[Result]) -> str:
     return "; ".join(f"{r.case} {r.method}: {r.validation.split('; ')[0]}" for r in bad)
 
 
+def summary_table(results: Sequence[Result]) -> str:
+    """One row per case: each method's module travel (or 'no path') and time; the baseline's extra travel."""
+    by = {(r.case, r.method): r for r in results}
+    cases = list(dict.fromkeys(r.case for r in results))
+    methods = list(dict.fromkeys(r.method for r in results))
+    head = "| case | " + " | ".join(METHOD_NAMES.get(m, m) for m in methods) + " | baseline's extra travel |"
+    rows = [head, "|---|" + "---:|" * len(methods) + "---:|"]
+    for case in cases:
+        cells = []
+        for m in methods:
+            r = by.get((case, m))
+            if r is None:
+                cells.append("")
+            elif r.solved:
+                cells.append(f"{r.module_travel:.0f} cm, {r.time_s:.1f} s" + ("" if r.valid else " (invalid)"))
+            else:
+                cells.append(("no path" if r.status == "no_path" else r.status) + f", {r.time_s:.1f} s")
+        d, b = by.get((case, "drina")), by.get((case, "baseline"))
+        extra = f"{_pct(b.module_travel, d.module_travel):+.1f} %" if d and b and d.solved and b.solved else "-"
+        rows.append(f"| {case} | " + " | ".join(cells) + f" | {extra} |")
+    return "\n".join(rows)
+
+
 def render(results: Sequence[Result], *, elapsed: float, jobs: int, quick: bool = False,
            time_limit: float | None = None) -> str:
     """The Markdown report."""
@@ -212,6 +235,11 @@ def render(results: Sequence[Result], *, elapsed: float, jobs: int, quick: bool 
       "All cases at 1 cm, 5 degrees, 2 cm inflation. module_travel is the paper's navigation cost "
       "(the distance travelled by all module centres, cm); time is the planner's own time.\n")
 
+    w("## Summary\n")
+    w("Module travel (the paper's navigation cost) and planning time of each method; "
+      "\"baseline's extra travel\" is how much more the baseline used than DRiNA*.\n")
+    w(summary_table(results))
+    w("")
     w("## Table I, reproduced\n")
     w("| case | method | path found | module_travel | paper_g | time (s) | expansions | valid |")
     w("|---|---|---|---:|---:|---:|---:|---|")
