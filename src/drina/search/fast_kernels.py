@@ -24,7 +24,7 @@ import numpy as np
 from drina.world.fast_geometry import I_N, I_T, centres_of, fk, parent_bounds, state_clear, step_clear
 
 # node flags
-CHECKED, VALID, CLOSED, INCONS, UNVERIFIED = 1, 2, 4, 8, 16
+CHECKED, VALID, CLOSED, INCONS, UNVERIFIED, HAVE = 1, 2, 4, 8, 16, 32
 # ctr slots
 C_NODES, C_HEAP, C_EXP, C_GEN, C_GOAL, C_NINC, C_STATUS, C_HEAP2, C_QUEUES, C_STATE_TESTS, C_STEP_TESTS = range(11)
 # fv slots
@@ -278,7 +278,7 @@ def add_start(st, spec, geo, w, start_key, h0, h2):  # noqa: ANN001, ANN201
     st.ng[node] = 0.0
     st.nh[node] = h0
     st.npar[node] = -1
-    st.nflag[node] = CHECKED | VALID
+    st.nflag[node] = CHECKED | VALID | HAVE
     n = geo.ip[I_N]
     T = geo.ip[I_T]
     comps = np.zeros(n + 2, dtype=np.int64)
@@ -383,7 +383,9 @@ def _repair(st, spec, geo, w, u, comps, cc, m, corners, hinges, cen, dk):  # noq
 def run(st, spec, geo, w, exp_limit, anytime):  # noqa: ANN001, ANN201
     """Expand until solved, exhausted, ``exp_limit`` total expansions, or out of room; returns the reason.
 
-    Outside the anytime mode, steps are checked lazily: a child is queued on
+    States are tested when they leave the queue (most generated states never
+    do); a state found invalid then is dropped.  Outside the anytime mode,
+    steps are checked lazily too: a child is queued on
     the strength of its state test, and the step that reached it is checked
     when it comes out of the queue (or, for the goal, before it is accepted);
     a node whose step is not free falls back to its best free step from an
@@ -468,6 +470,20 @@ def run(st, spec, geo, w, exp_limit, anytime):  # noqa: ANN001, ANN201
             st.ctr[C_HEAP2] = heap_pop(st.heap2_f, st.heap2_g, st.heap2_n, st.ctr[C_HEAP2])
         else:
             st.ctr[C_HEAP] = heap_pop(st.heap_f, st.heap_g, st.heap_n, st.ctr[C_HEAP])
+        if not (st.nflag[u] & CHECKED):
+            st.nflag[u] |= CHECKED
+            st.ctr[C_STATE_TESTS] += 1
+            decode(spec, st.nkey[u], t_comps)
+            acc = 0
+            for i in range(n):
+                acc += t_comps[2 + i]
+                t_m[i] = acc % T
+            fk(geo, fp[P_X0] + (t_comps[0] - spec.lo[0]) * res, fp[P_Y0] + (t_comps[1] - spec.lo[1]) * res, t_m,
+               t_corners, t_hinges)
+            centres_of(t_corners, t_cen)
+            if not state_clear(geo, t_corners, t_cen):
+                continue
+            st.nflag[u] |= VALID
         if st.nflag[u] & UNVERIFIED:
             if _edge_ok(st, spec, geo, w, st.npar[u], st.nmove[u], t_comps, t_m, t_corners, t_hinges, t_cen, t_dk):
                 st.nflag[u] &= ~np.uint8(UNVERIFIED)
@@ -514,7 +530,7 @@ def run(st, spec, geo, w, exp_limit, anytime):  # noqa: ANN001, ANN201
             yb = ya + spec.moves[mi, 1] * res
             for i in range(n):
                 dk[i] = spec.moves[mi, 2 + i]
-            known = v >= 0 and (st.nflag[v] & CHECKED)
+            known = v >= 0 and (st.nflag[v] & HAVE)
             if known:
                 # a valid state seen before: its centres and h are cached, no kinematics needed
                 if spec.ckind == COST_TRAVEL:
@@ -550,12 +566,11 @@ def run(st, spec, geo, w, exp_limit, anytime):  # noqa: ANN001, ANN201
                 st.ng[v] = math.inf
                 st.npar[v] = -1
                 st.nflag[v] = 0
-            if not (st.nflag[v] & CHECKED):
-                st.nflag[v] |= CHECKED
-                st.ctr[C_STATE_TESTS] += 1
-                if not state_clear(geo, corners_b, cen_b):
-                    continue
-                st.nflag[v] |= VALID
+            if not (st.nflag[v] & HAVE):
+                # the state test waits until the state leaves the queue; centres and h are needed now
+                st.nflag[v] |= HAVE
+                if key == spec.goal_key:
+                    st.nflag[v] |= CHECKED | VALID  # the planner checked the goal
                 for i in range(n):
                     st.ncen[v, i, 0] = cen_b[i, 0]
                     st.ncen[v, i, 1] = cen_b[i, 1]
@@ -648,7 +663,7 @@ def recompute_h(st, spec, geo):  # noqa: ANN001, ANN201
     fp = spec.fparams
     res = fp[P_RES]
     for u in range(st.ctr[C_NODES]):
-        if not (st.nflag[u] & VALID) or st.nkey[u] == spec.goal_key:
+        if ((st.nflag[u] & CHECKED) and not (st.nflag[u] & VALID)) or st.nkey[u] == spec.goal_key:
             continue
         decode(spec, st.nkey[u], comps)
         acc = 0
