@@ -27,7 +27,7 @@ from typing import Any, TextIO
 
 import numpy as np
 
-import drina.baseline  # noqa: F401 - registers the baseline engines (drina plan --engine baseline)
+from drina.baseline import plan_baseline  # importing it registers the engines (drina plan --engine baseline)
 from drina.cli import register_command
 from drina.errors import InputError
 
@@ -114,7 +114,6 @@ def warm_up() -> None:
 def run_case(case: str, methods: Sequence[str], out: str, time_limit: float | None = None,
              figures: bool = True) -> list[Result]:
     """Plan one case with each method in turn, validate, and write plan files and figures (one worker's job)."""
-    import drina.baseline as baseline
     from drina.planner import plan as drina_plan
     from drina.problem import Limits
     from drina.scenario import load_scenario
@@ -132,7 +131,7 @@ def run_case(case: str, methods: Sequence[str], out: str, time_limit: float | No
         if method == "drina":
             plan = drina_plan(problem)
         else:
-            plan = baseline.plan_baseline(problem, method)
+            plan = plan_baseline(problem, method)
         wall = time.perf_counter() - t0
         problems = validate_plan(plan, problem) if plan.solved else []
         plan_file = out_dir / "plans" / f"{case}--{method}.json"
