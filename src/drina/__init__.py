@@ -7,6 +7,7 @@ Three lines from a scenario to a plan file::
     plan.save("narrow-gap.plan.json")
 """
 
+import drina.baseline  # noqa: F401  (registers the baseline engines)
 from drina.errors import DrinaError, InputError
 from drina.plan import Plan
 from drina.planner import ENGINES, plan, register_engine

@@ -116,7 +116,7 @@ def plan(
         current = goal
     elapsed = time.perf_counter() - t0
     stats: dict[str, Any] = {
-        "planner": "drina",
+        "planner": getattr(eng, "planner", "drina"),
         "engine": name,
         "expansions": expansions,
         "generated": generated,

@@ -44,25 +44,25 @@ from drina.problem import Problem
 VARIANTS: dict[str, str] = {"baseline": "paper", "baseline-energy": "travel"}
 
 
-def _factory(cost: str):  # noqa: ANN202 - an engine factory
+def _factory(name: str, cost: str):  # noqa: ANN202 - an engine factory
     def make(heading_step: float = 90.0, **_ignored: Any) -> BaselineEngine:
         # options meant for DRiNA*'s engines (weight, heuristic, ...) do not apply here
-        return BaselineEngine(cost=cost, heading_step=heading_step)
+        engine = BaselineEngine(cost=cost, heading_step=heading_step)
+        engine.planner = name  # what the plan's stats.planner says
+        return engine
 
     return make
 
 
 for _name, _cost in VARIANTS.items():
-    register_engine(_name, _factory(_cost))
+    register_engine(_name, _factory(_name, _cost))
 
 
 def plan_baseline(problem: Problem, variant: str = "baseline", **options: Any) -> Plan:
     """Plan ``problem`` with a baseline variant; the plan's ``stats.planner`` names the variant."""
     if variant not in VARIANTS:
         raise ValueError(f"unknown baseline variant {variant!r} (known: {', '.join(VARIANTS)})")
-    result = _plan(problem, engine=variant, **options)
-    result.stats["planner"] = variant
-    return result
+    return _plan(problem, engine=variant, **options)
 
 
 __all__ = ["VARIANTS", "BaselineEngine", "plan_baseline"]
