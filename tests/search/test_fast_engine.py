@@ -52,11 +52,12 @@ def small_problems(draw: st.DrawFn) -> Problem:
 
 
 @settings(max_examples=8, deadline=None, suppress_health_check=[HealthCheck.filter_too_much, HealthCheck.too_slow])
-@given(small_problems())
-def test_both_engines_find_the_same_optimal_cost(problem: Problem) -> None:
-    """Same cost model (eq. 6), weight 1, the consistent eq. (8) heuristic: equal optimal costs."""
+@given(small_problems(), st.booleans())
+def test_both_engines_find_the_same_optimal_cost(problem: Problem, lazy: bool) -> None:
+    """Same cost model (eq. 6), weight 1, the consistent eq. (8) heuristic: equal optimal costs (eager or lazy steps)."""
     paper = drina.plan(problem, engine="paper", weight=1.0)
-    fast = drina.plan(problem, engine="fast", weight=1.0, heuristic="paper", cost="paper", successors="paper")
+    fast = drina.plan(problem, engine="fast", weight=1.0, heuristic="paper", cost="paper", successors="paper",
+                      lazy_steps=lazy)
     assume(paper.status != "limit_reached")
     assert fast.status == paper.status
     if paper.solved:
@@ -81,10 +82,11 @@ def test_engines_agree_on_a_case_with_a_wall() -> None:
 
 
 # -- confined cases at 1 cm and 5 degrees ------------------------------------------------
-@pytest.mark.parametrize("name", ["case1-like", "five-module", "eight-module"])
-def test_confined_cases_are_solved_with_valid_plans(name: str) -> None:
+@pytest.mark.parametrize(("name", "lazy"), [("case1-like", False), ("case1-like", True), ("five-module", False),
+                                            ("eight-module", False)])
+def test_confined_cases_are_solved_with_valid_plans(name: str, lazy: bool) -> None:
     problem = drina.load_scenario(SCENARIOS / f"{name}.yaml")
-    plan = drina.plan(problem)
+    plan = drina.plan(problem, lazy_steps=lazy)
     assert plan.solved, plan.message
     # (the validator samples each step; 2 mm apart keeps this test short, the compiled
     # step tests themselves are compared with the reference in tests/world/test_fast_geometry.py)

@@ -107,6 +107,7 @@ class FastEngine:
         straight_queue: bool | None = None,
         straight_weight: float = 25.0,
         align_weight: float = 5.0,
+        lazy_steps: bool = False,
         max_memory_gb: float = 1.5,
     ) -> None:
         if isinstance(weight, bool) or not isinstance(weight, (int, float)) or not math.isfinite(weight) or weight <= 0:
@@ -128,6 +129,7 @@ class FastEngine:
         self.straight_queue = straight_queue
         self.straight_weight = float(straight_weight)
         self.align_weight = float(align_weight)
+        self.lazy_steps = bool(lazy_steps)
         self.max_memory = float(max_memory_gb) * 1e9
         self._prepared: dict[int, tuple[Lattice, _Prepared]] = {}
 
@@ -267,7 +269,7 @@ class FastEngine:
                 budget.on_progress(Progress(int(st.ctr[K.C_EXP]), int(st.ctr[K.C_GEN]), float(st.fv[K.V_BEST_H]),
                                             now - budget.started, segment))
             before = int(st.ctr[K.C_EXP])
-            code = K.run(st, spec, geo, work, min(limit, before + chunk), self.anytime)
+            code = K.run(st, spec, geo, work, min(limit, before + chunk), self.anytime, self.lazy_steps)
             took = time.perf_counter() - now
             done = int(st.ctr[K.C_EXP]) - before
             if done and took > 0:

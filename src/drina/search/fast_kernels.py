@@ -335,9 +335,10 @@ def _repair(st, spec, geo, w, u, comps, cc, m, corners, hinges, cen, dk):  # noq
     bad_move = st.nmove[u]
     decode(spec, st.nkey[u], cc)
     ucomps = cc.copy()
-    best = math.inf
-    bp = -1
-    bm = -1
+    cand_g = np.empty(M)
+    cand_p = np.empty(M, dtype=np.int64)
+    cand_m = np.empty(M, dtype=np.int64)
+    k = 0
     for mi in range(M):
         ok = True
         for t in range(dims):
@@ -360,12 +361,22 @@ def _repair(st, spec, geo, w, u, comps, cc, m, corners, hinges, cen, dk):  # noq
                 ex = st.ncen[u, i, 0] - st.ncen[p, i, 0]
                 ey = st.ncen[u, i, 1] - st.ncen[p, i, 1]
                 g += math.sqrt(ex * ex + ey * ey)
-        if g >= best:
-            continue
-        if _edge_ok(st, spec, geo, w, p, mi, comps, m, corners, hinges, cen, dk):
-            best = g
-            bp = p
-            bm = mi
+        cand_g[k] = g
+        cand_p[k] = p
+        cand_m[k] = mi
+        k += 1
+    # cheapest candidate first: usually the first one checked is free
+    order = np.argsort(cand_g[:k])
+    best = math.inf
+    bp = -1
+    bm = -1
+    for t in range(k):
+        c = order[t]
+        if _edge_ok(st, spec, geo, w, cand_p[c], cand_m[c], comps, m, corners, hinges, cen, dk):
+            best = cand_g[c]
+            bp = cand_p[c]
+            bm = cand_m[c]
+            break
     st.ng[u] = best
     st.npar[u] = bp
     st.nmove[u] = bm
@@ -380,7 +391,7 @@ def _repair(st, spec, geo, w, u, comps, cc, m, corners, hinges, cen, dk):  # noq
 
 
 @nb.njit(cache=True)
-def run(st, spec, geo, w, exp_limit, anytime):  # noqa: ANN001, ANN201
+def run(st, spec, geo, w, exp_limit, anytime, lazy_steps):  # noqa: ANN001, ANN201
     """Expand until solved, exhausted, ``exp_limit`` total expansions, or out of room; returns the reason.
 
     States are tested when they leave the queue (most generated states never
@@ -393,7 +404,7 @@ def run(st, spec, geo, w, exp_limit, anytime):  # noqa: ANN001, ANN201
     states are ever checked, and every path of parent pointers from a closed
     state (or an accepted goal) consists of checked steps.
     """
-    lazy = not anytime
+    lazy = lazy_steps and not anytime
     n = geo.ip[I_N]
     T = geo.ip[I_T]
     dims = n + 2
@@ -531,6 +542,19 @@ def run(st, spec, geo, w, exp_limit, anytime):  # noqa: ANN001, ANN201
             for i in range(n):
                 dk[i] = spec.moves[mi, 2 + i]
             known = v >= 0 and (st.nflag[v] & HAVE)
+            if known and not (st.nflag[v] & CHECKED):
+                # offered again before it was tested: test it now, so that an invalid state is not queued twice
+                acc = 0
+                for i in range(n):
+                    acc += cc[2 + i]
+                    mb[i] = acc % T
+                fk(geo, xb, yb, mb, corners_b, hinges)
+                centres_of(corners_b, cen_b)
+                st.nflag[v] |= CHECKED
+                st.ctr[C_STATE_TESTS] += 1
+                if not state_clear(geo, corners_b, cen_b):
+                    continue
+                st.nflag[v] |= VALID
             if known:
                 # a valid state seen before: its centres and h are cached, no kinematics needed
                 if spec.ckind == COST_TRAVEL:
