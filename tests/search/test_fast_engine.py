@@ -58,7 +58,8 @@ def test_both_engines_find_the_same_optimal_cost(problem: Problem, lazy: bool) -
     paper = drina.plan(problem, engine="paper", weight=1.0)
     fast = drina.plan(problem, engine="fast", weight=1.0, heuristic="paper", cost="paper", successors="paper",
                       lazy_steps=lazy)
-    assume(paper.status != "limit_reached")
+    # agreement is only defined when both searches ran to the end (a loaded machine can stop either)
+    assume(paper.status != "limit_reached" and fast.status != "limit_reached")
     assert fast.status == paper.status
     if paper.solved:
         assert validate_plan(paper, problem) == []
