@@ -69,6 +69,11 @@ DEFAULTS: dict[str, Any] = {
     "anytime": False,
 }
 
+#: Lazy step checks are dropped for the rest of a search when, after this many expansions, ...
+LAZY_PROBATION = 2000
+#: ... they have cost more than this many step tests per expansion (repairs of blocked states).
+LAZY_MAX_STEPS_PER_EXPANSION = 30
+
 #: With ``successors="auto"``: the paper's set up to this many modules (1,214 moves for five), else ``local``.
 AUTO_PAPER_MAX_MODULES = 5
 
@@ -107,7 +112,7 @@ class FastEngine:
         straight_queue: bool | None = None,
         straight_weight: float = 25.0,
         align_weight: float = 5.0,
-        lazy_steps: bool = False,
+        lazy_steps: bool = True,
         max_memory_gb: float = 1.5,
     ) -> None:
         if isinstance(weight, bool) or not isinstance(weight, (int, float)) or not math.isfinite(weight) or weight <= 0:
@@ -255,6 +260,7 @@ class FastEngine:
         weight = self.weight
         best_path: NDArray[np.int64] | None = None
         seg_deadline = budget.deadline
+        lazy = self.lazy_steps
         status, message = NO_PATH, "the search space was exhausted"
         while True:
             now = time.perf_counter()
@@ -269,7 +275,10 @@ class FastEngine:
                 budget.on_progress(Progress(int(st.ctr[K.C_EXP]), int(st.ctr[K.C_GEN]), float(st.fv[K.V_BEST_H]),
                                             now - budget.started, segment))
             before = int(st.ctr[K.C_EXP])
-            code = K.run(st, spec, geo, work, min(limit, before + chunk), self.anytime, self.lazy_steps)
+            if lazy and before >= LAZY_PROBATION and st.ctr[K.C_STEP_TESTS] > LAZY_MAX_STEPS_PER_EXPANSION * before:
+                lazy = False  # repairs cost more than the lazy checks save here: check steps when generated
+                stats["lazy_steps_dropped_at"] = before
+            code = K.run(st, spec, geo, work, min(limit, before + chunk), self.anytime, lazy)
             took = time.perf_counter() - now
             done = int(st.ctr[K.C_EXP]) - before
             if done and took > 0:

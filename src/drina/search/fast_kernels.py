@@ -24,7 +24,7 @@ import numpy as np
 from drina.world.fast_geometry import I_N, I_T, centres_of, fk, parent_bounds, state_clear, step_clear
 
 # node flags
-CHECKED, VALID, CLOSED, INCONS, UNVERIFIED, HAVE = 1, 2, 4, 8, 16, 32
+CHECKED, VALID, CLOSED, INCONS, UNVERIFIED, HAVE, EAGER = 1, 2, 4, 8, 16, 32, 64
 # ctr slots
 C_NODES, C_HEAP, C_EXP, C_GEN, C_GOAL, C_NINC, C_STATUS, C_HEAP2, C_QUEUES, C_STATE_TESTS, C_STEP_TESTS = range(11)
 # fv slots
@@ -381,6 +381,8 @@ def _repair(st, spec, geo, w, u, comps, cc, m, corners, hinges, cen, dk):  # noq
     st.npar[u] = bp
     st.nmove[u] = bm
     st.nflag[u] &= ~np.uint8(UNVERIFIED)
+    # from now on this state's steps are checked when offered: it never needs another repair
+    st.nflag[u] |= EAGER
     if best < math.inf:
         weight = st.fv[V_WEIGHT]
         _push(st, best + weight * st.nh[u], best, u)
@@ -608,7 +610,7 @@ def run(st, spec, geo, w, exp_limit, anytime, lazy_steps):  # noqa: ANN001, ANN2
             hv = st.nh[v]
             if hv == math.inf:
                 continue
-            if lazy:
+            if lazy and not (st.nflag[v] & EAGER):
                 st.nflag[v] |= UNVERIFIED
             else:
                 st.ctr[C_STEP_TESTS] += 1
