@@ -17,7 +17,8 @@ The tests give the same answers as :class:`drina.world.collision.CollisionChecke
   changed hinge in chain order; each moving module's swept region is the
   convex hull of its corners at both ends of the phase (plus the tangent
   "apex" points for a rotation), tested against walls and obstacles, and
-  against the fixed modules by intersection area (``> EPS * L`` rejects).
+  against the fixed modules (overlap when the hull meets the square shrunk
+  by ``EPS``, as the reference's robust ``intersects`` test).
 
 Cheap exact bounds come first and decide most tests: a clearance field holds
 the exact distance from points of a fine grid to the nearest raw obstacle
@@ -420,6 +421,54 @@ def clip_area(poly, k, sq, buf_a, buf_b):  # noqa: ANN001, ANN201
         j = i + 1 if i + 1 < cnt else 0
         a += src[i, 0] * src[j, 1] - src[j, 0] * src[i, 1]
     return 0.5 * abs(a)
+
+
+@nb.njit(cache=True)
+def hull_meets_inset_square(hull, k, sq, L):  # noqa: ANN001, ANN201
+    """Whether a convex ccw polygon (k vertices) meets the square shrunk by EPS on every side (touching counts).
+
+    The reference's overlap test (``intersects`` of the square buffered by
+    ``-EPS`` with the hull), by separating axes; rounding is resolved towards
+    "meets" so that this never accepts what the reference rejects.
+    """
+    cx = 0.25 * (sq[0, 0] + sq[1, 0] + sq[2, 0] + sq[3, 0])
+    cy = 0.25 * (sq[0, 1] + sq[1, 1] + sq[2, 1] + sq[3, 1])
+    f = (L - 2.0 * EPS) / L
+    ins = np.empty((4, 2))
+    for v in range(4):
+        ins[v, 0] = cx + (sq[v, 0] - cx) * f
+        ins[v, 1] = cy + (sq[v, 1] - cy) * f
+    for s_ in range(2):
+        cnt = 4 if s_ == 0 else k
+        for e in range(cnt):
+            if s_ == 0:
+                f1 = e + 1 if e < 3 else 0
+                ex = ins[f1, 0] - ins[e, 0]
+                ey = ins[f1, 1] - ins[e, 1]
+            else:
+                f1 = e + 1 if e + 1 < k else 0
+                ex = hull[f1, 0] - hull[e, 0]
+                ey = hull[f1, 1] - hull[e, 1]
+            nrm = math.sqrt(ex * ex + ey * ey)
+            if nrm == 0.0:
+                continue
+            ax = -ey / nrm
+            ay = ex / nrm
+            amin = math.inf
+            amax = -math.inf
+            for v in range(4):
+                pv = ax * ins[v, 0] + ay * ins[v, 1]
+                amin = min(amin, pv)
+                amax = max(amax, pv)
+            bmin = math.inf
+            bmax = -math.inf
+            for v in range(k):
+                pv = ax * hull[v, 0] + ay * hull[v, 1]
+                bmin = min(bmin, pv)
+                bmax = max(bmax, pv)
+            if amax < bmin - 1e-12 or bmax < amin - 1e-12:
+                return False
+    return True
 
 
 @nb.njit(cache=True)
@@ -827,7 +876,7 @@ def step_clear(geo, w, xa, ya, ma, corners_a, cen_a, xb, yb, dk):  # noqa: ANN00
                         pts[8 + v, 0] = ccx + (0.5 * (c0[i, v, 0] + c1[i, v, 0]) - ccx) * scale
                         pts[8 + v, 1] = ccy + (0.5 * (c0[i, v, 1] + c1[i, v, 1]) - ccy) * scale
                     hk = convex_hull(pts, 12, hull)
-                if clip_area(hull, hk, c0[a], w.clip_a, w.clip_b) > EPS * L:
+                if hull_meets_inset_square(hull, hk, c0[a], L):
                     return False
         # the configuration after this phase becomes the next phase's start
         for i in range(n):
