@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import inspect
 import time
 from collections.abc import Callable
 from typing import Any, Protocol
@@ -48,6 +49,17 @@ def register_engine(name: str, factory: Callable[..., Engine]) -> None:
     ENGINES[name] = factory
 
 
+def _accepted_options(factory: Callable[..., Engine]) -> set[str] | None:
+    """The keyword options an engine factory takes, or None when it takes any."""
+    try:
+        params = inspect.signature(factory).parameters.values()
+    except (TypeError, ValueError):
+        return None
+    if any(p.kind is inspect.Parameter.VAR_KEYWORD for p in params):
+        return None
+    return {p.name for p in params if p.kind in (inspect.Parameter.KEYWORD_ONLY, inspect.Parameter.POSITIONAL_OR_KEYWORD)}
+
+
 def check_problem(problem: Problem) -> tuple[CollisionChecker, Lattice, list[tuple[int, ...]]]:
     """Validate start and goals against the map and the lattice; raise InputError if bad."""
     checker = CollisionChecker(problem.robot, problem.world)
@@ -79,13 +91,23 @@ def plan(
     engine (for example ``weight``).  The time and expansion limits apply to
     the whole mission.
     """
-    opts = dict(problem.options)
-    name = engine or opts.pop("engine", None) or DEFAULT_ENGINE
-    opts.pop("engine", None)
-    opts.update(options)
+    from_scenario = dict(problem.options)
+    name = engine or from_scenario.pop("engine", None) or DEFAULT_ENGINE
+    from_scenario.pop("engine", None)
     if name not in ENGINES:
         raise InputError(f"unknown engine {name!r} (known: {', '.join(sorted(ENGINES))})", field="engine")
-    eng = ENGINES[name](**opts)
+    factory = ENGINES[name]
+    accepted = _accepted_options(factory)
+    # A scenario's options may be meant for another engine: those this one does not take are left out (and noted);
+    # options given here, for this engine, must be ones it takes.
+    ignored = sorted(k for k in from_scenario if accepted is not None and k not in accepted and k not in options)
+    unknown = sorted(k for k in options if accepted is not None and k not in accepted)
+    if unknown:
+        raise InputError(f"engine {name!r} takes no option {', '.join(unknown)} (it takes: {', '.join(sorted(accepted))})",
+                         field="engine")
+    opts = {k: v for k, v in from_scenario.items() if k not in ignored}
+    opts.update(options)
+    eng = factory(**opts)
     t0 = time.perf_counter()
     checker, lattice, goal_keys = check_problem(problem)
     budget = Budget.of(problem.limits.time_limit, problem.limits.max_expansions, on_progress)
@@ -125,6 +147,8 @@ def plan(
         "angle_step": problem.angle_step,
         "segments": seg_stats,
     }
+    if ignored:
+        stats["ignored_options"] = ignored
     if status == SOLVED:
         keys = np.concatenate(paths, axis=0)
         xs, ys, qs = lattice.states(keys)

@@ -114,3 +114,11 @@ def test_progress_callback_is_called():
     assert len(seen) >= 30
     assert [p.expansions for p in seen] == sorted(p.expansions for p in seen)
     assert seen[-1].expansions <= 60 and seen[-1].elapsed > 0
+
+
+def test_scenario_options_for_other_engines_are_left_out_and_noted():
+    problem = drina.load_scenario("open-space").with_settings(options={"cost": "travel", "weight": 2.0})
+    plan = drina.plan(problem, engine="paper")
+    assert plan.solved and plan.stats["ignored_options"] == ["cost"]
+    with pytest.raises(drina.InputError, match="takes no option heuristic"):
+        drina.plan(problem, engine="paper", heuristic="modules")
