@@ -11,6 +11,7 @@ import pytest
 
 from drina.bench.runner import Outcome, Task, peak_rss_kb, row_of, vm_hwm_kb, wait_with_deadline, warmup_problem
 from drina.bench.specs import parse_spec
+from drina.errors import InputError
 from drina.planner import check_problem
 from drina.scenario import load_scenario, shipped_scenarios
 
@@ -94,5 +95,5 @@ def test_scenario_options_an_engine_does_not_take_are_left_out(tiny_scenario: Pa
     assert res["status"] == "solved" and res["verified"] is True
     assert res["effective_options"] == {"weight": 2}
     assert "cost=travel not taken by engine paper" in res["message"]
-    with pytest.raises(TypeError):  # an option written in the spec is passed as it is
+    with pytest.raises(InputError, match="takes no option cost"):  # an option written in the spec must be one the engine takes
         execute(Task(str(path), "paper:cost=travel", 0, 1, 20.0, warmup=False))
