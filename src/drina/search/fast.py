@@ -249,7 +249,7 @@ class FastEngine:
         queues = 2 if self._use_straight_queue(robot) else 1
         stats["queues"] = queues
         h2 = float(K.shape_heuristic(spec, start_c, s_centres)) if queues > 1 else 0.0
-        nodes0 = 1 << 16
+        nodes0 = 1 << 13
         st = K.new_state(nodes0, 2 * nodes0, 4 * nodes0, self.weight, queues, n)
         K.add_start(st, spec, geo, work, start_key, h0, h2)
         limit = budget.expansions

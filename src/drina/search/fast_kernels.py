@@ -21,7 +21,7 @@ from collections import namedtuple
 import numba as nb
 import numpy as np
 
-from drina.world.fast_geometry import I_N, I_T, centres_of, fk, parent_bounds, state_clear, step_clear
+from drina.world.fast_geometry import I_N, I_T, centres_of, fk, fk_centres, parent_bounds, state_clear, step_clear
 
 # node flags
 CHECKED, VALID, CLOSED, INCONS, UNVERIFIED, HAVE, EAGER = 1, 2, 4, 8, 16, 32, 64
@@ -201,60 +201,84 @@ def _bilinear(fld, gx, gy, res):  # noqa: ANN001, ANN201
 
 
 @nb.njit(cache=True)
-def heuristic(spec, comps, cen, T):  # noqa: ANN001, ANN201
-    """h of a state (its lattice components and module centres), unweighted; inf when hopeless."""
-    fp = spec.fparams
+def angle_term(spec, comps, T):  # noqa: ANN001, ANN201
+    """The heuristics' angle term: ``coef * (|dk1| the short way + sum |dk_i|)``."""
     g = spec.goal
-    ang = 0.0
     d = abs(comps[2] - g[2])
     if T - d < d:
         d = T - d
-    ang += d
+    ang = float(d)
     for t in range(3, len(comps)):
         ang += abs(comps[t] - g[t])
-    ang *= fp[P_ANGLE_COEF]
-    if spec.hkind == H_PAPER:
-        v = spec.field4[comps[0] - spec.lo[0], comps[1] - spec.lo[1]]
-        return v + ang
-    return module_sum(spec, cen) + ang
+    return ang * spec.fparams[P_ANGLE_COEF]
 
 
 @nb.njit(cache=True)
-def shape_heuristic(spec, comps, cen):  # noqa: ANN001, ANN201
-    """The second queue's h: the module sum plus the distance of the hinge angles to the straight shape."""
-    d = 0.0
-    for t in range(3, len(comps)):
-        d += abs(comps[t] - spec.shape_k[t - 3])
-    h = module_sum(spec, cen) + spec.fparams[P_SHAPE_COEF] * d
-    if spec.fparams[P_ALIGN] > 0.0:
-        # a chain that lies along its way has neighbours one side apart in distance-to-go
-        fp = spec.fparams
-        res = fp[P_RES]
-        prev = 0.0
-        pen = 0.0
-        for i in range(cen.shape[0]):
-            v = _bilinear(spec.mfields[i], (cen[i, 0] - fp[P_X0]) / res, (cen[i, 1] - fp[P_Y0]) / res, res)
-            if i > 0:
-                gap = fp[P_SIDE] - abs(v - prev)
-                if gap > 0.0:
-                    pen += gap
-            prev = v
-        h += fp[P_ALIGN] * pen
-    return h
-
-
-@nb.njit(cache=True)
-def module_sum(spec, cen):  # noqa: ANN001, ANN201
-    """Sum over modules of the centre's field distance to its goal centre (inf if one cannot reach it)."""
+def module_values(spec, cen, vals):  # noqa: ANN001, ANN201
+    """Each module centre's field distance to its goal centre into ``vals``; returns their sum (inf if one is inf)."""
     fp = spec.fparams
     res = fp[P_RES]
     s = 0.0
     for i in range(cen.shape[0]):
         v = _bilinear(spec.mfields[i], (cen[i, 0] - fp[P_X0]) / res, (cen[i, 1] - fp[P_Y0]) / res, res)
-        if v == math.inf:
-            return math.inf
+        vals[i] = v
         s += v
     return s
+
+
+@nb.njit(cache=True)
+def heuristic_of(spec, comps, msum, T):  # noqa: ANN001, ANN201
+    """h of a state from its lattice components and its module sum (unused by the paper heuristic)."""
+    ang = angle_term(spec, comps, T)
+    if spec.hkind == H_PAPER:
+        return spec.field4[comps[0] - spec.lo[0], comps[1] - spec.lo[1]] + ang
+    return msum + ang
+
+
+@nb.njit(cache=True)
+def shape_heuristic_of(spec, comps, vals, msum):  # noqa: ANN001, ANN201
+    """The second queue's h: the module sum plus the distance of the hinge angles to the straight shape.
+
+    With ``align_weight > 0`` it adds a penalty for neighbours whose distances
+    to go differ by less than a side: a chain that lies along its way has
+    neighbours one side apart.
+    """
+    d = 0.0
+    for t in range(3, len(comps)):
+        d += abs(comps[t] - spec.shape_k[t - 3])
+    fp = spec.fparams
+    h = msum + fp[P_SHAPE_COEF] * d
+    if fp[P_ALIGN] > 0.0:
+        pen = 0.0
+        for i in range(1, len(vals)):
+            gap = fp[P_SIDE] - abs(vals[i] - vals[i - 1])
+            if gap > 0.0:
+                pen += gap
+        h += fp[P_ALIGN] * pen
+    return h
+
+
+@nb.njit(cache=True)
+def heuristic(spec, comps, cen, T):  # noqa: ANN001, ANN201
+    """h of a state (its lattice components and module centres), unweighted; inf when hopeless."""
+    vals = np.empty(cen.shape[0])
+    msum = module_values(spec, cen, vals) if spec.hkind == H_MODULES else 0.0
+    return heuristic_of(spec, comps, msum, T)
+
+
+@nb.njit(cache=True)
+def shape_heuristic(spec, comps, cen):  # noqa: ANN001, ANN201
+    """:func:`shape_heuristic_of` from the module centres."""
+    vals = np.empty(cen.shape[0])
+    msum = module_values(spec, cen, vals)
+    return shape_heuristic_of(spec, comps, vals, msum)
+
+
+@nb.njit(cache=True)
+def module_sum(spec, cen):  # noqa: ANN001, ANN201
+    """Sum over modules of the centre's field distance to its goal centre (inf if one cannot reach it)."""
+    vals = np.empty(cen.shape[0])
+    return module_values(spec, cen, vals)
 
 
 # -- the loop -----------------------------------------------------------------------
@@ -419,8 +443,8 @@ def run(st, spec, geo, w, exp_limit, anytime, lazy_steps):  # noqa: ANN001, ANN2
     corners_a = np.zeros((n, 4, 2))
     hinges = np.zeros((n, 2))
     cen_a = np.zeros((n, 2))
-    corners_b = np.zeros((n, 4, 2))
     cen_b = np.zeros((n, 2))
+    mvals = np.zeros(n)
     t_comps = np.zeros(dims, dtype=np.int64)
     t_cc = np.zeros(dims, dtype=np.int64)
     t_m = np.zeros(n, dtype=np.int64)
@@ -434,6 +458,10 @@ def run(st, spec, geo, w, exp_limit, anytime, lazy_steps):  # noqa: ANN001, ANN2
     N = len(st.nkey)
     Q = len(st.heap_f)
     H = len(st.htab)
+    # module centres of new states: for the module heuristic, the second queue and the travel cost
+    # (the paper's heuristic and cost need none)
+    need_sum = spec.hkind == H_MODULES or st.ctr[C_QUEUES] > 1
+    need_cen = need_sum or spec.ckind == COST_TRAVEL
     while True:
         if st.ctr[C_EXP] >= exp_limit:
             return CHUNK_DONE
@@ -497,6 +525,8 @@ def run(st, spec, geo, w, exp_limit, anytime, lazy_steps):  # noqa: ANN001, ANN2
             if not state_clear(geo, t_corners, t_cen):
                 continue
             st.nflag[u] |= VALID
+        elif not (st.nflag[u] & VALID):
+            continue  # tested (and found invalid) when it was popped before
         if st.nflag[u] & UNVERIFIED:
             if _edge_ok(st, spec, geo, w, st.npar[u], st.nmove[u], t_comps, t_m, t_corners, t_hinges, t_cen, t_dk):
                 st.nflag[u] &= ~np.uint8(UNVERIFIED)
@@ -544,19 +574,6 @@ def run(st, spec, geo, w, exp_limit, anytime, lazy_steps):  # noqa: ANN001, ANN2
             for i in range(n):
                 dk[i] = spec.moves[mi, 2 + i]
             known = v >= 0 and (st.nflag[v] & HAVE)
-            if known and not (st.nflag[v] & CHECKED):
-                # offered again before it was tested: test it now, so that an invalid state is not queued twice
-                acc = 0
-                for i in range(n):
-                    acc += cc[2 + i]
-                    mb[i] = acc % T
-                fk(geo, xb, yb, mb, corners_b, hinges)
-                centres_of(corners_b, cen_b)
-                st.nflag[v] |= CHECKED
-                st.ctr[C_STATE_TESTS] += 1
-                if not state_clear(geo, corners_b, cen_b):
-                    continue
-                st.nflag[v] |= VALID
             if known:
                 # a valid state seen before: its centres and h are cached, no kinematics needed
                 if spec.ckind == COST_TRAVEL:
@@ -568,13 +585,12 @@ def run(st, spec, geo, w, exp_limit, anytime, lazy_steps):  # noqa: ANN001, ANN2
                     gn = gu + tr
                     if gn >= st.ng[v]:
                         continue
-            else:
+            elif need_cen:
                 acc = 0
                 for i in range(n):
                     acc += cc[2 + i]
                     mb[i] = acc % T
-                fk(geo, xb, yb, mb, corners_b, hinges)
-                centres_of(corners_b, cen_b)
+                fk_centres(geo, xb, yb, mb, cen_b)
                 if spec.ckind == COST_TRAVEL:
                     tr = 0.0
                     for i in range(n):
@@ -604,9 +620,10 @@ def run(st, spec, geo, w, exp_limit, anytime, lazy_steps):  # noqa: ANN001, ANN2
                     st.nh[v] = 0.0
                     st.nh2[v] = 0.0
                 else:
-                    st.nh[v] = heuristic(spec, cc, cen_b, T)
+                    msum = module_values(spec, cen_b, mvals) if need_sum else 0.0
+                    st.nh[v] = heuristic_of(spec, cc, msum, T)
                     if two:
-                        st.nh2[v] = shape_heuristic(spec, cc, cen_b)
+                        st.nh2[v] = shape_heuristic_of(spec, cc, mvals, msum)
             hv = st.nh[v]
             if hv == math.inf:
                 continue

@@ -277,6 +277,36 @@ def fk(geo, x, y, m, corners, hinges):  # noqa: ANN001, ANN201
         py = ny_
 
 
+@nb.njit(cache=True)
+def fk_centres(geo, x, y, m, cen):  # noqa: ANN001, ANN201
+    """Module centres (n, 2) of the state (x, y, m): :func:`fk` without the corners (for the heuristic and costs)."""
+    n = geo.ip[I_N]
+    L = geo.fp[F_SIDE]
+    half = geo.fp[F_HALF]
+    c = geo.cos_t[0, m[0]]
+    s = geo.sin_t[0, m[0]]
+    if geo.diag[0]:
+        px = x - (L / _SQ2) * c
+        py = y - (L / _SQ2) * s
+    else:
+        px = x - half * (c - s)
+        py = y - half * (s + c)
+    for i in range(n):
+        c = geo.cos_t[i, m[i]]
+        s = geo.sin_t[i, m[i]]
+        if geo.diag[i]:
+            # the centre is the middle of the diagonal from P_i to P_i + L sqrt2 u(t)
+            cen[i, 0] = px + (L / _SQ2) * c
+            cen[i, 1] = py + (L / _SQ2) * s
+            px += L * _SQ2 * c
+            py += L * _SQ2 * s
+        else:
+            cen[i, 0] = px + half * (c - s)
+            cen[i, 1] = py + half * (s + c)
+            px += L * c
+            py += L * s
+
+
 # -- primitives -------------------------------------------------------------------
 @nb.njit(cache=True, inline="always")
 def _pt_seg_d2(px, py, ax, ay, bx, by):  # noqa: ANN001, ANN202
