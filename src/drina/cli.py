@@ -26,7 +26,8 @@ def register_command(
     COMMANDS[name] = (help, arguments, run)
 
 
-def _positive_float(text: str) -> float:
+def positive_float(text: str) -> float:
+    """argparse type: a finite number above 0."""
     try:
         v = float(text)
     except ValueError:
@@ -36,7 +37,8 @@ def _positive_float(text: str) -> float:
     return v
 
 
-def _positive_int(text: str) -> int:
+def positive_int(text: str) -> int:
+    """argparse type: an integer of at least 1."""
     try:
         v = int(text)
     except ValueError:
@@ -46,14 +48,25 @@ def _positive_int(text: str) -> int:
     return v
 
 
+def non_negative_int(text: str) -> int:
+    """argparse type: an integer of at least 0."""
+    try:
+        v = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"must be an integer, got {text!r}") from None
+    if v < 0:
+        raise argparse.ArgumentTypeError(f"must be 0 or more, got {text!r}")
+    return v
+
+
 def add_planning_options(p: argparse.ArgumentParser) -> None:
     """Options shared by every command that plans: limits, grid, angle step, engine."""
     p.add_argument("--engine", help="search engine (default: the scenario's, else the library default)")
-    p.add_argument("--time-limit", type=_positive_float, help="seconds for the whole mission")
-    p.add_argument("--max-expansions", type=_positive_int, help="node expansions for the whole mission")
-    p.add_argument("--resolution", type=_positive_float, help="grid cell size (map units)")
-    p.add_argument("--angle-step", type=_positive_float, help="hinge step in degrees (must divide 360)")
-    p.add_argument("--weight", type=_positive_float, help="heuristic weight w (f = g + w h)")
+    p.add_argument("--time-limit", type=positive_float, help="seconds for the whole mission")
+    p.add_argument("--max-expansions", type=positive_int, help="node expansions for the whole mission")
+    p.add_argument("--resolution", type=positive_float, help="grid cell size (map units)")
+    p.add_argument("--angle-step", type=positive_float, help="hinge step in degrees (must divide 360)")
+    p.add_argument("--weight", type=positive_float, help="heuristic weight w (f = g + w h)")
 
 
 def problem_from_args(args: argparse.Namespace):  # noqa: ANN201 - returns drina.problem.Problem

@@ -49,8 +49,10 @@ def register_engine(name: str, factory: Callable[..., Engine]) -> None:
     ENGINES[name] = factory
 
 
-def _accepted_options(factory: Callable[..., Engine]) -> set[str] | None:
-    """The keyword options an engine factory takes, or None when it takes any."""
+def accepted_options(factory: Callable[..., Engine] | None) -> set[str] | None:
+    """The keyword options an engine factory takes, or None when it takes any (``**options``) or cannot tell."""
+    if factory is None:
+        return None
     try:
         params = inspect.signature(factory).parameters.values()
     except (TypeError, ValueError):
@@ -97,7 +99,7 @@ def plan(
     if name not in ENGINES:
         raise InputError(f"unknown engine {name!r} (known: {', '.join(sorted(ENGINES))})", field="engine")
     factory = ENGINES[name]
-    accepted = _accepted_options(factory)
+    accepted = accepted_options(factory)
     # A scenario's options may be meant for another engine: those this one does not take are left out (and noted);
     # options given here, for this engine, must be ones it takes.
     ignored = sorted(k for k in from_scenario if accepted is not None and k not in accepted and k not in options)

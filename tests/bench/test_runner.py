@@ -86,8 +86,8 @@ def test_a_plan_that_fails_validation_is_not_solved() -> None:
 
 
 def test_scenario_options_an_engine_does_not_take_are_left_out(tiny_scenario: Path) -> None:
-    from drina.bench.runner import accepted_options, execute
-    from drina.planner import ENGINES
+    from drina.bench.runner import execute
+    from drina.planner import ENGINES, accepted_options
 
     assert accepted_options(ENGINES["paper"]) == {"weight"}
     path = tiny_scenario.parent / "tiny-travel.yaml"

@@ -18,7 +18,7 @@ from typing import Any
 from drina.bench.report import markdown_report, summarize, write_csv, write_ompl_logs
 from drina.bench.runner import BenchPlan, known_engines, run_bench
 from drina.bench.specs import DEFAULT_DRINA, DEFAULT_OMPL, PlannerSpec, parse_spec, parse_specs
-from drina.cli import EXIT_BAD_INPUT, _positive_float, _positive_int, register_command
+from drina.cli import EXIT_BAD_INPUT, positive_float, positive_int, register_command
 from drina.errors import InputError
 
 QUICK_PLANNERS = ("fast", "paper", "ompl:RRTConnect")
@@ -34,9 +34,9 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         help="planner specs such as fast fast:w=2,h=modules paper ompl:RRTConnect (default: fast at a few settings, "
         "paper, and OMPL's RRTConnect, RRT*, BIT*, PRM* when ompl is installed); put scenarios before this option",
     )
-    p.add_argument("--reps", type=_positive_int, help="repetitions per scenario and planner (default 3; 1 with --quick)")
-    p.add_argument("--ompl-reps", type=_positive_int, help="repetitions for OMPL planners (default: --reps)")
-    p.add_argument("--time-limit", type=_positive_float,
+    p.add_argument("--reps", type=positive_int, help="repetitions per scenario and planner (default 3; 1 with --quick)")
+    p.add_argument("--ompl-reps", type=positive_int, help="repetitions for OMPL planners (default: --reps)")
+    p.add_argument("--time-limit", type=positive_float,
                    help=f"seconds per run, the same for every planner (default {DEFAULT_TIME_LIMIT:g}; "
                    f"{QUICK_TIME_LIMIT:g} with --quick)")
     p.add_argument("--seed", type=int, default=1, help="random seed of the first repetition (then seed+1, ...) for OMPL")

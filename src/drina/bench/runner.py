@@ -222,7 +222,7 @@ def execute(task: Task, pre_file: Path | None = None) -> dict[str, Any]:
         import drina.planner as planner_mod
 
         _ensure_engine(spec.name)
-        accepted = accepted_options(planner_mod.ENGINES.get(spec.name))
+        accepted = planner_mod.accepted_options(planner_mod.ENGINES.get(spec.name))
         inherited = {k: v for k, v in problem.options.items() if k != "engine" and k not in spec.options}
         dropped = {k: v for k, v in inherited.items() if accepted is not None and k not in accepted}
         if dropped:
@@ -337,22 +337,6 @@ def _solution_length(plan: Any) -> float:
         return 0.0
     d = np.concatenate((np.diff(plan.xs)[:, None], np.diff(plan.ys)[:, None], angle_deltas(plan.qs)), axis=1)
     return float(np.linalg.norm(d, axis=1).sum())
-
-
-def accepted_options(factory: Any) -> set[str] | None:
-    """The keyword options an engine factory takes, or None when it takes any (``**options``) or cannot tell."""
-    import inspect
-
-    if factory is None:
-        return None
-    try:
-        sig = inspect.signature(factory)
-    except (TypeError, ValueError):
-        return None
-    params = sig.parameters.values()
-    if any(p.kind is inspect.Parameter.VAR_KEYWORD for p in params):
-        return None
-    return {p.name for p in params if p.kind in (inspect.Parameter.POSITIONAL_OR_KEYWORD, inspect.Parameter.KEYWORD_ONLY)}
 
 
 #: Modules that register further engines when imported.

@@ -44,6 +44,7 @@ from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
+from scipy import ndimage
 
 from drina.costs import module_travel, paper_g
 from drina.errors import InputError
@@ -94,6 +95,8 @@ class _Prepared:
     geo: Geo
     free1: NDArray[np.bool_]
     relaxed: NDArray[np.bool_]
+    #: 8-connected components of ``relaxed`` (0: blocked), for the reachability test
+    labels: NDArray[np.int32]
 
 
 class FastEngine:
@@ -154,11 +157,13 @@ class FastEngine:
         free1 = clearance >= robot.side / 2.0 - EPS
         # every module centre of a valid state lies within res/sqrt2 of a grid point of this mask
         relaxed = clearance >= robot.side / 2.0 - lattice.resolution / math.sqrt(2.0) - EPS
-        prep = _Prepared(geo, free1, relaxed)
+        labels, _ = ndimage.label(relaxed, structure=np.ones((3, 3), dtype=bool))
+        prep = _Prepared(geo, free1, relaxed, labels)
         self._prepared = {id(lattice): (lattice, prep)}
         return prep
 
-    def _spec(self, lattice: Lattice, prep: _Prepared, goal: tuple[int, ...]) -> tuple[K.Spec, NDArray[np.float64]]:
+    def _spec(self, lattice: Lattice, prep: _Prepared, goal: tuple[int, ...],
+              need_fields: bool = True) -> tuple[K.Spec, NDArray[np.float64]]:
         robot = lattice.robot
         n = robot.modules
         T = lattice.heading_steps
@@ -188,8 +193,12 @@ class FastEngine:
         centres = module_centres(robot, gx_[0], gy_[0], gq[0])
         x0 = lattice.origin.x + lattice.ix_min * res
         y0 = lattice.origin.y + lattice.iy_min * res
-        mfields = np.zeros((n, nx, ny))
-        for i, (cx, cy) in enumerate(centres):
+        if not need_fields:
+            # the paper's heuristic with one queue reads no module field (reachability uses prep.labels)
+            mfields = np.full((n, 2, 2), np.inf)
+        else:
+            mfields = np.zeros((n, nx, ny))
+        for i, (cx, cy) in enumerate(centres if need_fields else ()):
             fi, fj = (cx - x0) / res, (cy - y0) / res
             si, sj, sd = [], [], []
             for a in range(int(math.floor(fi)) - 1, int(math.floor(fi)) + 3):
@@ -222,7 +231,8 @@ class FastEngine:
         robot = lattice.robot
         n = robot.modules
         prep = self._prepare(lattice)
-        spec, _ = self._spec(lattice, prep, goal)
+        queues = 2 if self._use_straight_queue(robot) else 1
+        spec, goal_centres = self._spec(lattice, prep, goal, need_fields=self.heuristic == "modules" or queues > 1)
         geo = prep.geo
         work = make_work(n)
         stats: dict[str, Any] = {
@@ -241,12 +251,11 @@ class FastEngine:
         h0 = float(K.heuristic(spec, start_c, s_centres, lattice.heading_steps)) if start_key != spec.goal_key else 0.0
         stats["h_start"] = h0
         # a single module's relaxation: no path for it means no path for the robot
-        blocked = self._unreachable(lattice, spec, start_c, s_centres)
+        blocked = self._unreachable(lattice, spec, prep, s_centres, goal_centres)
         stats["prepare_s"] = round(time.perf_counter() - t0, 6)
         empty = np.zeros((0, lattice.dims), dtype=np.int64)
         if blocked:
             return SegmentResult(NO_PATH, empty, 0, 0, f"a single module cannot reach the goal: {blocked}", stats)
-        queues = 2 if self._use_straight_queue(robot) else 1
         stats["queues"] = queues
         h2 = float(K.shape_heuristic(spec, start_c, s_centres)) if queues > 1 else 0.0
         nodes0 = 1 << 13
@@ -371,20 +380,47 @@ class FastEngine:
         # default: on, except where it would void an optimality claim
         return not (admissible(self.heuristic, self.cost) and self.weight <= 1.0)
 
-    def _unreachable(self, lattice: Lattice, spec: K.Spec, start_c: NDArray[np.int64], centres: NDArray[np.float64]) -> str:
-        """Which module (if any) cannot reach its goal even alone; '' when all can."""
-        i, j = start_c[0] - lattice.ix_min, start_c[1] - lattice.iy_min
+    def _unreachable(self, lattice: Lattice, spec: K.Spec, prep: _Prepared, centres: NDArray[np.float64],
+                     goal_centres: NDArray[np.float64]) -> str:
+        """Which module (if any) cannot reach its goal even alone; '' when all can.
+
+        Module 1 by the paper's inner search (its 4-connected field); every
+        module by the 8-connected components of the relaxed mask, which are
+        exactly the cells its 16-connected field reaches from the goal.
+        """
+        i, j = lattice_cell(lattice, centres[0])
         if not math.isfinite(spec.field4[i, j]):
             return "module 1"
-        res = lattice.resolution
-        x0, y0 = spec.fparams[K.P_X0], spec.fparams[K.P_Y0]
-        for m, (cx, cy) in enumerate(centres):
-            nx, ny = spec.mfields[m].shape
-            fi = min(max(int(round((cx - x0) / res)), 0), nx - 1)
-            fj = min(max(int(round((cy - y0) / res)), 0), ny - 1)
-            if not math.isfinite(spec.mfields[m][fi, fj]):
+        labels = prep.labels
+        for m, (c, g) in enumerate(zip(centres, goal_centres, strict=True)):
+            si, sj = lattice_cell(lattice, c)
+            here = labels[si, sj]
+            if here == 0 or here not in _goal_labels(lattice, labels, g):
                 return f"module {m + 1}"
         return ""
+
+
+def lattice_cell(lattice: Lattice, point: NDArray[np.float64]) -> tuple[int, int]:
+    """The grid cell (array indices) nearest to a point, clamped to the grid."""
+    nx, ny = lattice.grid_shape
+    res = lattice.resolution
+    fi = (point[0] - lattice.origin.x) / res - lattice.ix_min
+    fj = (point[1] - lattice.origin.y) / res - lattice.iy_min
+    return min(max(int(round(fi)), 0), nx - 1), min(max(int(round(fj)), 0), ny - 1)
+
+
+def _goal_labels(lattice: Lattice, labels: NDArray[np.int32], point: NDArray[np.float64]) -> set[int]:
+    """The components of the seed cells of a goal centre's field (the 4 x 4 cells about it)."""
+    nx, ny = lattice.grid_shape
+    res = lattice.resolution
+    fi = (point[0] - lattice.origin.x) / res - lattice.ix_min
+    fj = (point[1] - lattice.origin.y) / res - lattice.iy_min
+    out = set()
+    for a in range(int(math.floor(fi)) - 1, int(math.floor(fi)) + 3):
+        for b in range(int(math.floor(fj)) - 1, int(math.floor(fj)) + 3):
+            if 0 <= a < nx and 0 <= b < ny and labels[a, b] > 0:
+                out.add(int(labels[a, b]))
+    return out
 
 
 def straight_shape(robot: Robot) -> tuple[float, ...] | None:
@@ -418,9 +454,10 @@ def _grow(st: K.SearchState) -> K.SearchState | None:
         newN, newQ, newH = 2 * N, 2 * Q, 2 * H
 
     def ext(a: NDArray, size: int, fill: float | int) -> NDArray:
+        # the loop initialises every node and heap entry it creates: the new tail needs no fill
         if size == len(a):
             return a
-        out = np.full((size, *a.shape[1:]), fill, dtype=a.dtype)
+        out = np.empty((size, *a.shape[1:]), dtype=a.dtype)
         out[: len(a)] = a
         return out
 

@@ -607,6 +607,7 @@ def run(st, spec, geo, w, exp_limit, anytime, lazy_steps):  # noqa: ANN001, ANN2
                 st.nkey[v] = key
                 st.ng[v] = math.inf
                 st.npar[v] = -1
+                st.nmove[v] = -1
                 st.nflag[v] = 0
             if not (st.nflag[v] & HAVE):
                 # the state test waits until the state leaves the queue; centres and h are needed now
@@ -750,52 +751,119 @@ def grid_dijkstra(free, seeds_i, seeds_j, seeds_d, res, neighbourhood):  # noqa:
     """Shortest path lengths over ``free`` cells from the seeds (map units).
 
     ``neighbourhood``: 4 (unit moves, each costing ``res``), 8 (plus diagonals)
-    or 16 (plus knight moves, whose two cells crossed must be free).
+    or 16 (plus knight moves, whose two cells crossed must be free).  The grid
+    is padded by two blocked cells on every side and flattened, so that a
+    neighbour is one offset away and needs no bounds test.
     """
     nx, ny = free.shape
-    dist = np.full((nx, ny), np.inf)
-    cap = nx * ny + 16
-    hf = np.zeros(cap)
-    hg = np.zeros(cap)
-    hn = np.zeros(cap, dtype=np.int64)
-    size = 0
-    for s in range(len(seeds_i)):
-        i, j = seeds_i[s], seeds_j[s]
-        if 0 <= i < nx and 0 <= j < ny and free[i, j] and seeds_d[s] < dist[i, j]:
-            dist[i, j] = seeds_d[s]
-            size = heap_push(hf, hg, hn, size, seeds_d[s], 0.0, i * ny + j)
+    P = 2
+    W = ny + 2 * P
+    NP = (nx + 2 * P) * W
+    ok = np.zeros(NP, dtype=np.bool_)
+    for i in range(nx):
+        base = (i + P) * W + P
+        for j in range(ny):
+            ok[base + j] = free[i, j]
+    dist = np.full(NP, np.inf)
     di = np.array([1, -1, 0, 0, 1, 1, -1, -1, 1, 2, 2, 1, -1, -2, -2, -1])
     dj = np.array([0, 0, 1, -1, 1, -1, 1, -1, 2, 1, -1, -2, -2, -1, 1, 2])
     k = 4 if neighbourhood == 4 else (8 if neighbourhood == 8 else 16)
-    while size > 0:
-        d = hf[0]
-        c = hn[0]
-        size = heap_pop(hf, hg, hn, size)
-        i = c // ny
-        j = c % ny
-        if d > dist[i, j]:
-            continue
-        for t in range(k):
-            a = i + di[t]
-            b = j + dj[t]
-            if a < 0 or b < 0 or a >= nx or b >= ny or not free[a, b]:
-                continue
-            if t >= 8:
-                # knight move: the two cells its segment crosses
-                sa = i + (di[t] // 2 if abs(di[t]) == 2 else 0)
-                sb = j + (dj[t] // 2 if abs(dj[t]) == 2 else 0)
-                ta = i + di[t] - (di[t] // 2 if abs(di[t]) == 2 else 0)
-                tb = j + dj[t] - (dj[t] // 2 if abs(dj[t]) == 2 else 0)
-                if not free[sa, sb] or not free[ta, tb]:
-                    continue
-            step = res * math.sqrt(di[t] * di[t] + dj[t] * dj[t])
-            nd = d + step
-            if nd < dist[a, b]:
-                dist[a, b] = nd
+    off = np.zeros(k, dtype=np.int64)
+    via1 = np.zeros(k, dtype=np.int64)
+    via2 = np.zeros(k, dtype=np.int64)
+    cost = np.zeros(k)
+    for t in range(k):
+        off[t] = di[t] * W + dj[t]
+        cost[t] = res * math.sqrt(di[t] * di[t] + dj[t] * dj[t])
+        if t >= 8:
+            # a knight move crosses two cells: the half-step along its long axis, and the rest
+            ha = di[t] // 2 if abs(di[t]) == 2 else 0
+            hb = dj[t] // 2 if abs(dj[t]) == 2 else 0
+            via1[t] = ha * W + hb
+            via2[t] = (di[t] - ha) * W + (dj[t] - hb)
+    cap = 1024
+    hd = np.zeros(cap)
+    hc = np.zeros(cap, dtype=np.int64)
+    size = 0
+    for s in range(len(seeds_i)):
+        i, j = seeds_i[s], seeds_j[s]
+        if 0 <= i < nx and 0 <= j < ny and free[i, j]:
+            c = (i + P) * W + j + P
+            if seeds_d[s] < dist[c]:
+                dist[c] = seeds_d[s]
                 if size >= cap:
                     cap *= 2
-                    hf = np.concatenate((hf, np.zeros(cap - len(hf))))
-                    hg = np.concatenate((hg, np.zeros(cap - len(hg))))
-                    hn = np.concatenate((hn, np.zeros(cap - len(hn), dtype=np.int64)))
-                size = heap_push(hf, hg, hn, size, nd, 0.0, a * ny + b)
-    return dist
+                    hd = np.concatenate((hd, np.zeros(cap - len(hd))))
+                    hc = np.concatenate((hc, np.zeros(cap - len(hc), dtype=np.int64)))
+                size = _dpush(hd, hc, size, seeds_d[s], c)
+    while size > 0:
+        d = hd[0]
+        c = hc[0]
+        size = _dpop(hd, hc, size)
+        if d > dist[c]:
+            continue
+        for t in range(k):
+            a = c + off[t]
+            if not ok[a]:
+                continue
+            if t >= 8 and (not ok[c + via1[t]] or not ok[c + via2[t]]):
+                continue
+            nd = d + cost[t]
+            if nd < dist[a]:
+                dist[a] = nd
+                if size >= cap:
+                    cap *= 2
+                    hd = np.concatenate((hd, np.zeros(cap - len(hd))))
+                    hc = np.concatenate((hc, np.zeros(cap - len(hc), dtype=np.int64)))
+                size = _dpush(hd, hc, size, nd, a)
+    return _crop(dist, nx, ny, P, W)
+
+
+@nb.njit(cache=True)
+def _crop(dist, nx, ny, P, W):  # noqa: ANN001, ANN202
+    out = np.empty((nx, ny))
+    for i in range(nx):
+        base = (i + P) * W + P
+        for j in range(ny):
+            out[i, j] = dist[base + j]
+    return out
+
+
+@nb.njit(cache=True, inline="always")
+def _dpush(hd, hc, size, d, c):  # noqa: ANN001, ANN202
+    i = size
+    while i > 0:
+        p = (i - 1) >> 1
+        if d < hd[p]:
+            hd[i] = hd[p]
+            hc[i] = hc[p]
+            i = p
+        else:
+            break
+    hd[i] = d
+    hc[i] = c
+    return size + 1
+
+
+@nb.njit(cache=True, inline="always")
+def _dpop(hd, hc, size):  # noqa: ANN001, ANN202
+    size -= 1
+    d = hd[size]
+    c = hc[size]
+    i = 0
+    while True:
+        ch = 2 * i + 1
+        if ch >= size:
+            break
+        if ch + 1 < size and hd[ch + 1] < hd[ch]:
+            ch += 1
+        if hd[ch] < d:
+            hd[i] = hd[ch]
+            hc[i] = hc[ch]
+            i = ch
+        else:
+            break
+    if size > 0:
+        hd[i] = d
+        hc[i] = c
+    return size

@@ -8,6 +8,7 @@ heading is free); the other ``k_i`` are bounded by the joint ranges.
 
 from __future__ import annotations
 
+import functools
 import itertools
 import math
 
@@ -93,6 +94,12 @@ def successor_moves(name: str, modules: int) -> NDArray[np.int64]:
     if name not in SUCCESSOR_SETS:
         known = ", ".join(sorted(SUCCESSOR_SETS))
         raise InputError(f"unknown successor set {name!r} (known: {known})", field="planner.successors")
+    return _moves(name, modules).copy()
+
+
+@functools.lru_cache(maxsize=64)
+def _moves(name: str, modules: int) -> NDArray[np.int64]:
+    # built once per set and size (the paper's set for eight modules has 32,804 rows)
     return SUCCESSOR_SETS[name](modules)
 
 class Lattice:

@@ -14,32 +14,8 @@ import warnings
 from collections.abc import Callable
 from pathlib import Path
 
-from drina.cli import register_command
+from drina.cli import non_negative_int, positive_float, positive_int, register_command
 from drina.viz.scene import VizWarning
-
-
-def _positive(kind: type) -> Callable[[str], float]:
-    def parse(text: str) -> float:
-        try:
-            v = kind(text)
-        except ValueError:
-            what = "whole number" if kind is int else "number"
-            raise argparse.ArgumentTypeError(f"must be a {what}, got {text!r}") from None
-        if not v > 0 or v == float("inf"):
-            raise argparse.ArgumentTypeError(f"must be positive, got {text!r}")
-        return v
-
-    return parse
-
-
-def _count(text: str) -> int:
-    try:
-        v = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"must be a whole number, got {text!r}") from None
-    if v < 0:
-        raise argparse.ArgumentTypeError(f"must be 0 or more, got {text!r}")
-    return v
 
 
 def _common(p: argparse.ArgumentParser, default_suffix: str, formats: str) -> None:
@@ -74,10 +50,10 @@ def _run(args: argparse.Namespace, make: Callable[[], Path], what: Callable[[Pat
 
 def _plot_arguments(p: argparse.ArgumentParser) -> None:
     _common(p, ".png", "PNG, SVG or PDF by its suffix")
-    p.add_argument("--spacing", type=_positive(float), help="average module travel (cm) between footprints drawn "
+    p.add_argument("--spacing", type=positive_float, help="average module travel (cm) between footprints drawn "
                                                  "(default: 1.5 module sides, or a twelfth of the way if longer)")
-    p.add_argument("--width", type=_positive(float), default=8.0, help="figure width in inches (default 8)")
-    p.add_argument("--dpi", type=_positive(float), default=150.0, help="pixels per inch of a PNG (default 150)")
+    p.add_argument("--width", type=positive_float, default=8.0, help="figure width in inches (default 8)")
+    p.add_argument("--dpi", type=positive_float, default=150.0, help="pixels per inch of a PNG (default 150)")
 
 
 def run_plot(args: argparse.Namespace) -> int:
@@ -93,11 +69,11 @@ def run_plot(args: argparse.Namespace) -> int:
 
 def _animate_arguments(p: argparse.ArgumentParser) -> None:
     _common(p, ".gif", "GIF, or MP4 with the video extra")
-    p.add_argument("--fps", type=_positive(float),
+    p.add_argument("--fps", type=positive_float,
                    help="frames per second (default: about 8 s in all, 4 to 25 for GIF, 4 to 30 for MP4)")
-    p.add_argument("--max-frames", type=_count, help="subsample longer plans to about this many frames, "
+    p.add_argument("--max-frames", type=non_negative_int, help="subsample longer plans to about this many frames, "
                                                   "waypoints kept; 0 = every state (default 300 GIF, 1800 MP4)")
-    p.add_argument("--width", type=_positive(int), default=800, help="width in pixels (default 800)")
+    p.add_argument("--width", type=positive_int, default=800, help="width in pixels (default 800)")
 
 
 def run_animate(args: argparse.Namespace) -> int:
