@@ -54,3 +54,19 @@ def test_every_returned_plan_is_valid(problem, engine):
         assert np.isclose(plan.to_dict()["cost"]["module_travel"], plan.cost["module_travel"], atol=1e-5)
     else:
         assert len(plan) == 0
+
+
+@settings(max_examples=10, deadline=None,
+          suppress_health_check=[HealthCheck.filter_too_much, HealthCheck.too_slow, HealthCheck.data_too_large])
+@given(problems(), st.sampled_from(["modules", "paper"]), st.booleans())
+def test_anytime_and_shortcut_plans_are_valid(problem, heuristic, lazy):
+    """The fast engine's anytime mode re-parents states after the first solution, and shortcutting rewrites
+    the path: the returned plan must still pass the independent check, at the cost it reports."""
+    problem = problem.with_settings(limits=Limits(1.0, 3000))
+    plan = drina.plan(problem, engine="fast", weight=3.0, heuristic=heuristic, anytime=True, lazy_steps=lazy)
+    event(plan.status)
+    if plan.solved:
+        assert validate_plan(plan, problem) == []
+        for seg in plan.stats["segments"]:
+            if "shortcut" in seg:
+                assert seg["shortcut"]["cost_after"] <= seg["shortcut"]["cost_before"] + 1e-9

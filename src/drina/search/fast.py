@@ -53,6 +53,7 @@ from drina.robot import Robot
 from drina.search import fast_kernels as K
 from drina.search.base import LIMIT_REACHED, NO_PATH, SOLVED, Budget, Progress, SegmentResult
 from drina.search.lattice import Lattice, successor_moves
+from drina.search.shortcut import shortcut
 from drina.world.collision import EPS, CollisionChecker
 from drina.world.fast_geometry import Geo, build_geo, grid_clearance, make_work
 
@@ -117,6 +118,7 @@ class FastEngine:
         align_weight: float = 5.0,
         lazy_steps: bool = True,
         max_memory_gb: float = 1.5,
+        shortcut: bool = True,
     ) -> None:
         if isinstance(weight, bool) or not isinstance(weight, (int, float)) or not math.isfinite(weight) or weight <= 0:
             raise InputError(f"must be a positive number, got {weight!r}", field="planner.weight")
@@ -126,6 +128,8 @@ class FastEngine:
             raise InputError(f"unknown cost {cost!r} (known: {', '.join(COSTS)})", field="planner.cost")
         if not isinstance(anytime, bool):
             raise InputError(f"must be true or false, got {anytime!r}", field="planner.anytime")
+        if not isinstance(shortcut, bool):
+            raise InputError(f"must be true or false, got {shortcut!r}", field="planner.shortcut")
         if successors != "auto":
             successor_moves(successors, 2)  # validates the name
         self.weight = float(weight)
@@ -139,6 +143,7 @@ class FastEngine:
         self.align_weight = float(align_weight)
         self.lazy_steps = bool(lazy_steps)
         self.max_memory = float(max_memory_gb) * 1e9
+        self.shortcut = shortcut
         self._prepared: dict[int, tuple[Lattice, _Prepared]] = {}
 
     # -- preparation (once per lattice, then once per goal) --------------------------
@@ -287,7 +292,9 @@ class FastEngine:
             if lazy and before >= LAZY_PROBATION and st.ctr[K.C_STEP_TESTS] > LAZY_MAX_STEPS_PER_EXPANSION * before:
                 lazy = False  # repairs cost more than the lazy checks save here: check steps when generated
                 stats["lazy_steps_dropped_at"] = before
-            code = K.run(st, spec, geo, work, min(limit, before + chunk), self.anytime, lazy)
+            # lazy step checks until the first solution; the anytime mode's later iterations re-parent states
+            # whose descendants may lie on the returned path, so they check every step when they offer it
+            code = K.run(st, spec, geo, work, min(limit, before + chunk), self.anytime, lazy and not completed)
             took = time.perf_counter() - now
             done = int(st.ctr[K.C_EXP]) - before
             if done and took > 0:
@@ -358,10 +365,30 @@ class FastEngine:
         if status != SOLVED or best_path is None:
             return SegmentResult(status, empty, expansions, int(st.ctr[K.C_GEN]), message, stats)
         keys = K.decode_many(spec, best_path)
+        if self.shortcut and stats["successors"] == "paper" and len(keys) > 2:
+            keys = self._shortcut(lattice, geo, work, keys, stats, budget.deadline)
         return SegmentResult(SOLVED, keys, expansions, int(st.ctr[K.C_GEN]), "", stats)
 
-    def _path_cost(self, lattice: Lattice, spec: K.Spec, path: NDArray[np.int64]) -> float:
-        x, y, q = lattice.states(K.decode_many(spec, path))
+    def _shortcut(self, lattice: Lattice, geo: Geo, work: Any, keys: NDArray[np.int64], stats: dict[str, Any],
+                  deadline: float) -> NDArray[np.int64]:
+        """The found path with its wiggles cut out (:mod:`drina.search.shortcut`); the stats say what it saved."""
+        t0 = time.perf_counter()
+        before = self._path_cost(lattice, None, keys)
+        out, passes = shortcut(geo, work, keys, (lattice.origin.x, lattice.origin.y), lattice.resolution,
+                               COSTS[self.cost], lattice.robot.side * math.radians(lattice.angle_step),
+                               deadline=deadline)
+        after = self._path_cost(lattice, None, out)
+        if not after < before:
+            out, after = keys, before
+        stats["shortcut"] = {"cost_before": before, "cost_after": after, "states_before": int(len(keys)),
+                             "states_after": int(len(out)), "passes": passes,
+                             "time_s": round(time.perf_counter() - t0, 6)}
+        stats["cost_value"] = after
+        return out
+
+    def _path_cost(self, lattice: Lattice, spec: K.Spec | None, path: NDArray[np.int64]) -> float:
+        """The cost of a path of node keys (with ``spec``) or of lattice coordinates (``spec=None``)."""
+        x, y, q = lattice.states(path if spec is None else K.decode_many(spec, path))
         if self.cost == "travel":
             return module_travel(lattice.robot, x, y, q)
         return paper_g(lattice.robot, x, y, q)

@@ -421,8 +421,10 @@ def run(st, spec, geo, w, exp_limit, anytime, lazy_steps):  # noqa: ANN001, ANN2
     """Expand until solved, exhausted, ``exp_limit`` total expansions, or out of room; returns the reason.
 
     States are tested when they leave the queue (most generated states never
-    do); a state found invalid then is dropped.  Outside the anytime mode,
-    steps are checked lazily too: a child is queued on
+    do); a state found invalid then is dropped.  With ``lazy_steps`` steps
+    are checked lazily too (except a step that improves an already closed
+    state, in the anytime mode; the engine passes ``lazy_steps`` only until
+    the first solution): a child is queued on
     the strength of its state test, and the step that reached it is checked
     when it comes out of the queue (or, for the goal, before it is accepted);
     a node whose step is not free falls back to its best free step from an
@@ -430,7 +432,7 @@ def run(st, spec, geo, w, exp_limit, anytime, lazy_steps):  # noqa: ANN001, ANN2
     states are ever checked, and every path of parent pointers from a closed
     state (or an accepted goal) consists of checked steps.
     """
-    lazy = lazy_steps and not anytime
+    lazy = lazy_steps
     n = geo.ip[I_N]
     T = geo.ip[I_T]
     dims = n + 2
@@ -628,7 +630,9 @@ def run(st, spec, geo, w, exp_limit, anytime, lazy_steps):  # noqa: ANN001, ANN2
             hv = st.nh[v]
             if hv == math.inf:
                 continue
-            if lazy and not (st.nflag[v] & EAGER):
+            if lazy and not (st.nflag[v] & (EAGER | CLOSED)):
+                # (a closed state improved in the anytime mode is checked at once: it is not popped again
+                # before a path through it may be returned)
                 st.nflag[v] |= UNVERIFIED
             else:
                 st.ctr[C_STEP_TESTS] += 1

@@ -1,0 +1,256 @@
+"""Shortcutting a lattice path: replace stretches of it by straighter lattice paths that cost less.
+
+A weighted search returns a path that is valid but wiggles: a hinge turns
+one way and back, the robot side-steps and returns.  :func:`shortcut_path`
+tries, for each state ``i`` and each later state ``j`` (at most ``max_span``
+steps on), the most direct lattice path from ``i`` to ``j``: every hinge
+turns monotonically, spread evenly over the steps, and module 1 moves on a
+staircase that interleaves its x and y cells evenly.  Each of its steps is
+one of the paper's moves (one cell along one axis or none, each hinge by at
+most one angle step), so the result is still a path of the paper's lattice.
+A replacement is kept only when it is cheaper under the search's cost model
+and every one of its states and steps passes the same compiled tests as the
+search's (:mod:`drina.world.fast_geometry`).  Start and end never change.
+
+The direct path from ``i`` to ``j`` has ``S = max(|dx| + |dy|, max_t |dk_t|)``
+steps, never more than the ``j - i`` steps it replaces, so a path only gets
+shorter.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numba as nb
+import numpy as np
+from numpy.typing import NDArray
+
+from drina.world.fast_geometry import I_N, I_T, centres_of, fk, fk_centres, parent_bounds, state_clear, step_clear
+
+COST_PAPER, COST_TRAVEL = 0, 1
+
+
+@nb.njit(cache=True)
+def _direct(a, b, T, out):  # noqa: ANN001, ANN202
+    """The direct lattice path from a to b into out[0..S]; returns S (0 when a == b)."""
+    d = len(a)
+    dx = b[0] - a[0]
+    dy = b[1] - a[1]
+    nx = abs(dx)
+    ny = abs(dy)
+    nlin = nx + ny
+    S = nlin
+    for t in range(2, d):
+        dk = b[t] - a[t]
+        if t == 2:
+            dk = (dk + T // 2) % T - T // 2
+        if abs(dk) > S:
+            S = abs(dk)
+    for t in range(d):
+        out[0, t] = a[t]
+    if S == 0:
+        return 0
+    sx = 1 if dx > 0 else -1
+    sy = 1 if dy > 0 else -1
+    ex = 0
+    ey = 0
+    done = 0
+    for s in range(1, S + 1):
+        for t in range(d):
+            out[s, t] = out[s - 1, t]
+        # linear moves: ceil-spread over the steps, alternating the axis that lags its share
+        want = (nlin * s + S - 1) // S
+        if done < want:
+            if ey >= ny or (ex < nx and ex * ny <= ey * nx):
+                out[s, 0] += sx
+                ex += 1
+            else:
+                out[s, 1] += sy
+                ey += 1
+            done += 1
+        for t in range(2, d):
+            dk = b[t] - a[t]
+            if t == 2:
+                dk = (dk + T // 2) % T - T // 2
+            # round(dk * s / S), half away from zero: consecutive values differ by at most one
+            if dk >= 0:
+                v = (2 * dk * s + S) // (2 * S)
+            else:
+                v = -((2 * -dk * s + S) // (2 * S))
+            val = a[t] + v
+            if t == 2:
+                val = val % T
+            out[s, t] = val
+    return S
+
+
+@nb.njit(cache=True)
+def _cum(geo, row, m):  # noqa: ANN001, ANN202
+    n = geo.ip[I_N]
+    T = geo.ip[I_T]
+    acc = 0
+    for i in range(n):
+        acc += row[2 + i]
+        m[i] = acc % T
+
+
+@nb.njit(cache=True)
+def _step_cost(ckind, cen_a, cen_b, a, b, T, res, ang_cost):  # noqa: ANN001, ANN202
+    if ckind == COST_TRAVEL:
+        c = 0.0
+        for i in range(cen_a.shape[0]):
+            ex = cen_b[i, 0] - cen_a[i, 0]
+            ey = cen_b[i, 1] - cen_a[i, 1]
+            c += math.sqrt(ex * ex + ey * ey)
+        return c
+    c = res * (abs(b[0] - a[0]) + abs(b[1] - a[1]))
+    for t in range(2, len(a)):
+        dk = b[t] - a[t]
+        if t == 2:
+            dk = (dk + T // 2) % T - T // 2
+        c += ang_cost * abs(dk)
+    return c
+
+
+@nb.njit(cache=True)
+def _direct_valid(geo, w, cand, S, ox, oy, res, corners, hinges, cen, m, dk):  # noqa: ANN001, ANN202
+    """Every state after the first and every step of cand[0..S] passes the compiled tests."""
+    n = geo.ip[I_N]
+    T = geo.ip[I_T]
+    # states first (cheaper, and most rejections), in bisection order: an obstacle that the
+    # direct path cuts through is usually met half-way, not at its ends
+    step = 1
+    while step < S:
+        step *= 2
+    first = True
+    while step >= 1:
+        for s in range(step, S, step):
+            if not first and (s // step) % 2 == 0:
+                continue  # tested at a coarser level
+            _cum(geo, cand[s], m)
+            fk(geo, ox + cand[s, 0] * res, oy + cand[s, 1] * res, m, corners, hinges)
+            centres_of(corners, cen)
+            if not state_clear(geo, corners, cen):
+                return False
+        first = False
+        step //= 2
+    for s in range(S):
+        _cum(geo, cand[s], m)
+        xa = ox + cand[s, 0] * res
+        ya = oy + cand[s, 1] * res
+        fk(geo, xa, ya, m, corners, hinges)
+        centres_of(corners, cen)
+        parent_bounds(geo, w, corners, cen, hinges)
+        for i in range(n):
+            v = cand[s + 1, 2 + i] - cand[s, 2 + i]
+            if i == 0:
+                v = (v + T // 2) % T - T // 2
+            dk[i] = v
+        if not step_clear(geo, w, xa, ya, m, corners, cen, ox + cand[s + 1, 0] * res, oy + cand[s + 1, 1] * res, dk):
+            return False
+    return True
+
+
+@nb.njit(cache=True)
+def shortcut_path(geo, w, path, mark, ox, oy, res, ckind, ang_cost, max_span, max_tries):  # noqa: ANN001, ANN201
+    """One pass of shortcutting over ``path`` (rows ``ix, iy, k1..kn``, k1 in [0, T)).
+
+    Only stretches that contain a state with ``mark`` set are tried (all of
+    them in a first pass; in later passes, those near the last pass's
+    changes).  Returns (path, marks of the states this pass changed,
+    improved).  ``ox, oy``: the position of cell (0, 0); ``ang_cost``: the
+    paper cost of one angle step (L * step in radians); ``max_tries``: a cap
+    on the candidate replacements evaluated in this pass (each costs
+    O(span * n)).
+    """
+    n = geo.ip[I_N]
+    T = geo.ip[I_T]
+    d = path.shape[1]
+    P = path.copy()
+    cnt = P.shape[0]
+    M = mark.copy()
+    out_mark = np.zeros(cnt, dtype=np.bool_)
+    cen = np.zeros((cnt, n, 2))
+    m = np.zeros(n, dtype=np.int64)
+    for s in range(cnt):
+        _cum(geo, P[s], m)
+        fk_centres(geo, ox + P[s, 0] * res, oy + P[s, 1] * res, m, cen[s])
+    # prefix sums of the step costs
+    pre = np.zeros(cnt)
+    for s in range(1, cnt):
+        pre[s] = pre[s - 1] + _step_cost(ckind, cen[s - 1], cen[s], P[s - 1], P[s], T, res, ang_cost)
+    cand = np.zeros((max_span + 1, d), dtype=np.int64)
+    ccen = np.zeros((max_span + 1, n, 2))
+    corners = np.zeros((n, 4, 2))
+    hinges = np.zeros((n, 2))
+    scen = np.zeros((n, 2))
+    dk = np.zeros(n, dtype=np.int64)
+    improved = False
+    tries = 0
+    i = 0
+    while i < cnt - 2 and tries < max_tries:
+        hi = min(cnt - 1, i + max_span)
+        live = False
+        for s in range(i, hi + 1):
+            if M[s]:
+                live = True
+                break
+        if not live:
+            i += 1
+            continue
+        for j in range(hi, i + 1, -1):
+            tries += 1
+            S = _direct(P[i], P[j], T, cand)
+            if S == 0 or S > j - i:
+                continue
+            old = pre[j] - pre[i]
+            c = 0.0
+            for s in range(S + 1):
+                _cum(geo, cand[s], m)
+                fk_centres(geo, ox + cand[s, 0] * res, oy + cand[s, 1] * res, m, ccen[s])
+                if s > 0:
+                    c += _step_cost(ckind, ccen[s - 1], ccen[s], cand[s - 1], cand[s], T, res, ang_cost)
+                if c >= old - 1e-9 * max(1.0, old):
+                    break
+            if c >= old - 1e-9 * max(1.0, old):
+                continue
+            if not _direct_valid(geo, w, cand, S, ox, oy, res, corners, hinges, scen, m, dk):
+                continue
+            # splice: P[i..j] <- cand[0..S]
+            shift = (j - i) - S
+            for s in range(j, cnt):
+                P[s - shift] = P[s]
+                cen[s - shift] = cen[s]
+                M[s - shift] = M[s]
+                out_mark[s - shift] = out_mark[s]
+            for s in range(1, S):
+                P[i + s] = cand[s]
+                cen[i + s] = ccen[s]
+            for s in range(S + 1):
+                out_mark[i + s] = True
+            cnt -= shift
+            for s in range(i + 1, cnt):
+                pre[s] = pre[s - 1] + _step_cost(ckind, cen[s - 1], cen[s], P[s - 1], P[s], T, res, ang_cost)
+            improved = True
+            break
+        i += 1
+    return P[:cnt].copy(), out_mark[:cnt].copy(), improved
+
+
+def shortcut(geo: object, work: object, path: NDArray[np.int64], origin: tuple[float, float], resolution: float,
+             cost_kind: int, angle_cost: float, *, max_span: int = 20, max_passes: int = 8,
+             max_tries: int = 200_000, deadline: float = math.inf) -> tuple[NDArray[np.int64], int]:
+    """Shortcut ``path`` (rows ``ix, iy, k1..kn``) in passes until one finds nothing, or the limits; (path, passes)."""
+    import time
+
+    out = np.ascontiguousarray(path, dtype=np.int64)
+    mark = np.ones(len(out), dtype=np.bool_)
+    passes = 0
+    while passes < max_passes and time.perf_counter() < deadline and len(out) > 2:
+        out, mark, improved = shortcut_path(geo, work, out, mark, float(origin[0]), float(origin[1]),
+                                            float(resolution), int(cost_kind), float(angle_cost), int(max_span),
+                                            int(max_tries))
+        passes += 1
+        if not improved:
+            break
+    return out, passes

@@ -1,0 +1,117 @@
+"""Shortcutting: direct lattice paths are paper moves, a shortcut path is cheaper, valid and ends where it did."""
+
+from __future__ import annotations
+
+import numpy as np
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from shapely.geometry import box
+
+import drina
+from drina.problem import Limits, Pose, Problem
+from drina.robot import Robot
+from drina.search.fast import COSTS, FastEngine
+from drina.search.lattice import Lattice
+from drina.search.shortcut import _direct, shortcut
+from drina.validate import validate_plan
+from drina.world.fast_checker import FastChecker
+from drina.world.fast_geometry import build_geo, make_work
+from drina.world.map import Map
+
+
+def _moves_ok(path: np.ndarray, T: int) -> bool:
+    d = np.diff(path, axis=0)
+    d[:, 2] = (d[:, 2] + T // 2) % T - T // 2
+    lin = np.abs(d[:, :2]).sum(axis=1)
+    return bool((lin <= 1).all() and (np.abs(d[:, 2:]) <= 1).all() and (np.abs(d).sum(axis=1) > 0).all())
+
+
+@settings(max_examples=300, deadline=None)
+@given(st.integers(2, 6), st.data())
+def test_the_direct_path_is_made_of_paper_moves_and_reaches_its_end(n: int, data: st.DataObject) -> None:
+    T = 72
+    a = np.array([data.draw(st.integers(0, 50)), data.draw(st.integers(0, 50)), data.draw(st.integers(0, T - 1)),
+                  *[data.draw(st.integers(-18, 18)) for _ in range(n - 1)]], dtype=np.int64)
+    b = np.array([a[0] + data.draw(st.integers(-15, 15)), a[1] + data.draw(st.integers(-15, 15)),
+                  data.draw(st.integers(0, T - 1)), *[data.draw(st.integers(-18, 18)) for _ in range(n - 1)]],
+                 dtype=np.int64)
+    out = np.zeros((200, n + 2), dtype=np.int64)
+    S = _direct(a, b, T, out)
+    dk1 = (b[2] - a[2] + T // 2) % T - T // 2
+    assert S == max(abs(b[0] - a[0]) + abs(b[1] - a[1]), abs(dk1), *np.abs(b[3:] - a[3:]))
+    path = out[: S + 1]
+    assert (path[0] == a).all() and (path[-1] == b).all()
+    if S:
+        assert _moves_ok(path, T)
+        # monotone in every coordinate: nothing is undone
+        d = np.diff(path, axis=0)
+        d[:, 2] = (d[:, 2] + T // 2) % T - T // 2
+        assert all((np.sign(d[:, t]) * np.sign((b - a)[t] if t != 2 else dk1) >= 0).all() for t in range(n + 2))
+
+
+def _wiggly_problem() -> tuple[Problem, Lattice]:
+    robot = Robot(3, 6.0)
+    world = Map(100.0, 40.0, (box(36.0, 0.0, 44.0, 14.0),), resolution=2.0, inflation=1.0)
+    problem = Problem(robot, world, Pose(10.0, 30.0, (0.0, 0.0, 0.0)), (Pose(70.0, 30.0, (0.0, 0.0, 0.0)),),
+                      Limits(20.0, 100000), 15.0, "wiggly")
+    return problem, Lattice(robot, world, problem.start, problem.angle_step)
+
+
+def test_a_wiggly_path_is_straightened_and_stays_valid() -> None:
+    problem, lat = _wiggly_problem()
+    T = lat.heading_steps
+    # start -> goal along y = 30 with detours: a hinge turned and back, a side-step and back
+    row = [lat.key_of(problem.start, field="start")]
+    cur = np.array(row[0])
+    # (hinges bend the negative way: joint ranges [-180, 0])
+    plan_moves = [(1, 0, 0, -1, 0)] * 3 + [(1, 0, 0, 1, 0)] * 3 + [(0, 1, 0, 0, 0)] * 2 + [(1, 0, 0, 0, -1)] * 2 + \
+        [(1, 0, 0, 0, 1)] * 2 + [(0, -1, 0, 0, 0)] * 2 + [(1, 0, 0, 0, 0)] * 20
+    for mv in plan_moves:
+        cur = cur + np.array(mv)
+        row.append(cur.copy())
+    path = np.array(row, dtype=np.int64)
+    assert tuple(path[-1]) == lat.key_of(problem.goals[0], field="goal")
+    fc = FastChecker(lat)
+    assert fc.states_valid(path).all() and fc.steps_valid(path[:-1], path[1:]).all()
+    geo = build_geo(lat.robot, lat.world, np.cumsum(np.asarray(lat.q0, dtype=float)), lat.angle_step,
+                    (lat.origin.x, lat.origin.y), lat.resolution)
+    eng = FastEngine()
+    before = eng._path_cost(lat, None, path)
+    out, passes = shortcut(geo, make_work(3), path, (lat.origin.x, lat.origin.y), lat.resolution,
+                           COSTS["travel"], lat.robot.side * np.radians(lat.angle_step))
+    after = eng._path_cost(lat, None, out)
+    assert passes >= 1
+    assert after < before - 1.0
+    assert (out[0] == path[0]).all() and (out[-1] == path[-1]).all()
+    assert _moves_ok(out, T)
+    assert fc.states_valid(out).all() and fc.steps_valid(out[:-1], out[1:]).all()
+    # the straight run from start to goal is the cheapest path here: 30 linear moves, no turn
+    assert len(out) == 31 and (out[:, 2:] == path[0, 2:]).all()
+
+
+def test_shortcut_never_cuts_through_an_obstacle() -> None:
+    """A detour round a wall must stay: the direct line through it is rejected by the state and step tests."""
+    robot = Robot(2, 6.0)
+    world = Map(80.0, 60.0, (box(36.0, 0.0, 44.0, 45.0),), resolution=2.0, inflation=1.0)
+    problem = Problem(robot, world, Pose(10.0, 10.0, (0.0, 0.0)), (Pose(70.0, 10.0, (0.0, 0.0)),),
+                      Limits(20.0, 200000), 90.0, "wall")
+    for sc in (False, True):
+        plan = drina.plan(problem, engine="fast", shortcut=sc)
+        assert plan.solved
+        assert validate_plan(plan, problem) == []
+        assert max(plan.ys) > 45.0  # it goes over the wall's top end
+    seg = plan.stats["segments"][0]["shortcut"]
+    assert seg["cost_after"] <= seg["cost_before"]
+    assert abs(plan.cost["module_travel"] - seg["cost_after"]) < 1e-6
+
+
+def test_the_engine_reports_what_shortcutting_saved_and_can_skip_it() -> None:
+    problem, _ = _wiggly_problem()
+    on = drina.plan(problem, engine="fast", weight=5.0)
+    off = drina.plan(problem, engine="fast", weight=5.0, shortcut=False)
+    assert on.solved and off.solved
+    assert "shortcut" not in off.stats["segments"][0]
+    sc = on.stats["segments"][0]["shortcut"]
+    assert abs(sc["cost_before"] - off.cost["module_travel"]) < 1e-6
+    assert on.cost["module_travel"] <= off.cost["module_travel"] + 1e-9
+    assert validate_plan(on, problem) == []
