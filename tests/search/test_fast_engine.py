@@ -153,7 +153,10 @@ def test_anytime_keeps_a_valid_plan_until_the_time_limit() -> None:
     assert seg["improvements"][0]["bound"] is None  # the modules heuristic proves no bound
     costs = [i["cost"] for i in seg["improvements"]]
     assert costs == sorted(costs, reverse=True)
-    assert math.isclose(costs[-1], plan.cost["module_travel"], rel_tol=1e-6)
+    # the last improvement is the path that was shortcut into the plan
+    assert math.isclose(seg["shortcut"]["cost_before"], costs[-1], rel_tol=1e-6)
+    assert math.isclose(seg["shortcut"]["cost_after"], plan.cost["module_travel"], rel_tol=1e-6)
+    assert plan.cost["module_travel"] <= costs[-1] + 1e-9
 
 
 # -- options, successor sets, lower bound ----------------------------------------------------

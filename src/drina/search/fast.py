@@ -33,6 +33,9 @@ scenario's ``planner:`` section; ``docs/engines.md`` has the details):
     After the first solution, lower the weight and continue (ARA*) until the
     time limit; each improvement is reported in the stats with the bound it
     proves when the heuristic is admissible for the cost.
+``shortcut`` (default True)
+    Replace stretches of the found path by cheaper direct lattice paths
+    (:mod:`drina.search.shortcut`; paper successor set only).
 """
 
 from __future__ import annotations
@@ -75,6 +78,11 @@ DEFAULTS: dict[str, Any] = {
 LAZY_PROBATION = 2000
 #: ... they have cost more than this many step tests per expansion (repairs of blocked states).
 LAZY_MAX_STEPS_PER_EXPANSION = 30
+
+#: The anytime mode stops improving this share of its time (at most SHORTCUT_RESERVE_MAX_S) before its
+#: deadline, for shortcutting the final path.
+SHORTCUT_RESERVE = 0.05
+SHORTCUT_RESERVE_MAX_S = 1.0
 
 #: With ``successors="auto"``: the paper's set up to this many modules (1,214 moves for five), else ``local``.
 AUTO_PAPER_MAX_MODULES = 5
@@ -335,6 +343,10 @@ class FastEngine:
                     # the improvement phase gets this segment's share of the remaining time
                     left = max(1, int(getattr(budget, "segments_left", 1)))
                     seg_deadline = now + (budget.deadline - now) / left
+                    if self.shortcut:
+                        # leave the shortcutting of the final path some of that time
+                        share = seg_deadline - now
+                        seg_deadline -= min(SHORTCUT_RESERVE_MAX_S, SHORTCUT_RESERVE * share)
                     if self.heuristic == "modules" and spec.fparams[K.P_ANGLE_COEF] > 0:
                         # the angle term overestimates module travel: improve without it
                         spec.fparams[K.P_ANGLE_COEF] = 0.0
