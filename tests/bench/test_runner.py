@@ -75,6 +75,14 @@ def test_warmup_problem_is_valid_and_small(name: str) -> None:
     assert not small.world.obstacles
 
 
+def test_the_warm_up_runs_the_fast_engine_s_shortcutting() -> None:
+    import drina
+
+    plan = drina.plan(warmup_problem(load_scenario("narrow-gap")), engine="fast")
+    assert plan.solved and len(plan) >= 4
+    assert "shortcut" in plan.stats["segments"][0]
+
+
 def test_a_plan_that_fails_validation_is_not_solved() -> None:
     spec = parse_spec("paper")
     task = Task("tiny", "paper", 0, 1, 5.0)

@@ -290,11 +290,13 @@ def execute(task: Task, pre_file: Path | None = None) -> dict[str, Any]:
 
 
 def warmup_problem(problem: Any) -> Any:
-    """A tiny problem with ``problem``'s robot, shape, lattice and options: one grid step on an empty map.
+    """A tiny problem with ``problem``'s robot, shape, lattice and options: three grid steps on an empty map.
 
     Running an engine on it first loads its compiled code (numba's disk cache)
     without touching anything of the benchmarked map, so the timed run
-    measures planning, not loading.
+    measures planning, not loading.  Three steps, so that the fast engine's
+    path has inner states and its shortcutting (loaded separately, about
+    0.06 s) runs too.
     """
     from drina.problem import Limits, Pose
     from drina.world.map import Map
@@ -307,7 +309,7 @@ def warmup_problem(problem: Any) -> Any:
     small = Map(size, size, (), res, world.inflation)
     q = tuple(problem.start.q)
     start = Pose(cells * res, cells * res, q)
-    goal = Pose(cells * res + res, cells * res, q)
+    goal = Pose(cells * res + 3 * res, cells * res, q)
     return problem.with_settings(world=small, start=start, goals=(goal,), limits=Limits(10.0, 100_000), name="warm-up")
 
 
