@@ -197,3 +197,22 @@ def test_lower_bound_goes_round_a_wall_and_is_infinite_when_blocked() -> None:
     assert lb > 2 * (2 * math.hypot(25.0 - c, 40.0 - 20.0) * 0.99)
     blocked = Problem(robot, Map(100.0, 60.0, (box(45, 0, 55, 60),)), problem.start, problem.goals)
     assert module_travel_lower_bound(blocked) == math.inf
+
+
+def test_loading_the_compiled_kernels_does_not_count_against_the_time_limit() -> None:
+    """A fresh process spends a second or more loading (or, after installing, compiling) the kernels:
+    the engine does that when it is created, before the mission's clock starts."""
+    import subprocess
+    import sys
+
+    code = (
+        "import drina\n"
+        "from drina.problem import Limits\n"
+        "p = drina.load_scenario('narrow-gap').with_settings(limits=Limits(0.5, 10**6))\n"
+        "r = drina.plan(p)\n"
+        "print(r.status, r.stats['time_s'])\n"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=600, check=True)
+    status, took = out.stdout.split()
+    assert status == "solved"
+    assert float(took) < 0.5

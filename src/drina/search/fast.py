@@ -153,6 +153,9 @@ class FastEngine:
         self.max_memory = float(max_memory_gb) * 1e9
         self.shortcut = shortcut
         self._prepared: dict[int, tuple[Lattice, _Prepared]] = {}
+        # before any budget starts: compiling (first run after installing) or loading the kernels
+        # from numba's disk cache must not eat the caller's time limit
+        warm_up()
 
     # -- preparation (once per lattice, then once per goal) --------------------------
     def _prepare(self, lattice: Lattice) -> _Prepared:
@@ -460,6 +463,37 @@ def _goal_labels(lattice: Lattice, labels: NDArray[np.int32], point: NDArray[np.
             if 0 <= a < nx and 0 <= b < ny and labels[a, b] > 0:
                 out.add(int(labels[a, b]))
     return out
+
+
+_WARM = False
+
+
+def warm_up() -> None:
+    """Compile, or load from numba's disk cache, every kernel of the engine: once per process.
+
+    A tiny anytime search (two modules, three grid steps past a box) runs the
+    search loop, its restarts, the heuristic fields, the collision tests and
+    the shortcutting.  :class:`FastEngine` calls it when it is created, which
+    :func:`drina.plan` does before the mission's time limit starts: the first
+    plan after installing spends a minute or two compiling, later processes
+    about a second loading, and neither counts against the limit.
+    """
+    global _WARM
+    if _WARM:
+        return
+    _WARM = True  # first: the warm-up's own engine must not warm up again
+    from shapely.geometry import box
+
+    from drina.problem import Pose
+    from drina.world.map import Map
+
+    robot = Robot(2, 10.0)
+    world = Map(100.0, 60.0, (box(45.0, 0.0, 55.0, 15.0),), resolution=5.0, inflation=1.0)
+    start, goal = Pose(20.0, 30.0, (0.0, 0.0)), Pose(35.0, 30.0, (0.0, 0.0))
+    lattice = Lattice(robot, world, start, 90.0)
+    engine = FastEngine(weight=2.0, anytime=True)
+    engine.search(CollisionChecker(robot, world), lattice, lattice.key_of(start, field="start"),
+                  lattice.key_of(goal, field="goal"), Budget.of(60.0, 100_000))
 
 
 def straight_shape(robot: Robot) -> tuple[float, ...] | None:
