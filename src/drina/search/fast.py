@@ -442,21 +442,23 @@ class FastEngine:
         return ""
 
 
+def _grid_position(lattice: Lattice, point: NDArray[np.float64]) -> tuple[float, float]:
+    """A point's fractional position in the grid's array indices."""
+    res = lattice.resolution
+    return (point[0] - lattice.origin.x) / res - lattice.ix_min, (point[1] - lattice.origin.y) / res - lattice.iy_min
+
+
 def lattice_cell(lattice: Lattice, point: NDArray[np.float64]) -> tuple[int, int]:
     """The grid cell (array indices) nearest to a point, clamped to the grid."""
     nx, ny = lattice.grid_shape
-    res = lattice.resolution
-    fi = (point[0] - lattice.origin.x) / res - lattice.ix_min
-    fj = (point[1] - lattice.origin.y) / res - lattice.iy_min
+    fi, fj = _grid_position(lattice, point)
     return min(max(int(round(fi)), 0), nx - 1), min(max(int(round(fj)), 0), ny - 1)
 
 
 def _goal_labels(lattice: Lattice, labels: NDArray[np.int32], point: NDArray[np.float64]) -> set[int]:
     """The components of the seed cells of a goal centre's field (the 4 x 4 cells about it)."""
     nx, ny = lattice.grid_shape
-    res = lattice.resolution
-    fi = (point[0] - lattice.origin.x) / res - lattice.ix_min
-    fj = (point[1] - lattice.origin.y) / res - lattice.iy_min
+    fi, fj = _grid_position(lattice, point)
     out = set()
     for a in range(int(math.floor(fi)) - 1, int(math.floor(fi)) + 3):
         for b in range(int(math.floor(fj)) - 1, int(math.floor(fj)) + 3):

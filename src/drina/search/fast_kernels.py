@@ -21,7 +21,17 @@ from collections import namedtuple
 import numba as nb
 import numpy as np
 
-from drina.world.fast_geometry import I_N, I_T, centres_of, fk, fk_centres, parent_bounds, state_clear, step_clear
+from drina.world.fast_geometry import (
+    I_N,
+    I_T,
+    centres_of,
+    cumulative,
+    fk,
+    fk_centres,
+    parent_bounds,
+    state_clear,
+    step_clear,
+)
 
 # node flags
 CHECKED, VALID, CLOSED, INCONS, UNVERIFIED, HAVE, EAGER = 1, 2, 4, 8, 16, 32, 64
@@ -304,14 +314,10 @@ def add_start(st, spec, geo, w, start_key, h0, h2):  # noqa: ANN001, ANN201
     st.npar[node] = -1
     st.nflag[node] = CHECKED | VALID | HAVE
     n = geo.ip[I_N]
-    T = geo.ip[I_T]
     comps = np.zeros(n + 2, dtype=np.int64)
     decode(spec, start_key, comps)
     m = np.zeros(n, dtype=np.int64)
-    acc = 0
-    for i in range(n):
-        acc += comps[2 + i]
-        m[i] = acc % T
+    cumulative(geo, comps, m)
     corners = np.zeros((n, 4, 2))
     hinges = np.zeros((n, 2))
     fp = spec.fparams
@@ -331,16 +337,13 @@ def add_start(st, spec, geo, w, start_key, h0, h2):  # noqa: ANN001, ANN201
 def _edge_ok(st, spec, geo, w, parent, mi, comps, m, corners, hinges, cen, dk):  # noqa: ANN001, ANN202
     """Whether the step from node ``parent`` by move ``mi`` is free along its motion."""
     n = geo.ip[I_N]
-    T = geo.ip[I_T]
     fp = spec.fparams
     res = fp[P_RES]
     decode(spec, st.nkey[parent], comps)
     x = fp[P_X0] + (comps[0] - spec.lo[0]) * res
     y = fp[P_Y0] + (comps[1] - spec.lo[1]) * res
-    acc = 0
+    cumulative(geo, comps, m)
     for i in range(n):
-        acc += comps[2 + i]
-        m[i] = acc % T
         dk[i] = spec.moves[mi, 2 + i]
     fk(geo, x, y, m, corners, hinges)
     centres_of(corners, cen)
@@ -517,10 +520,7 @@ def run(st, spec, geo, w, exp_limit, anytime, lazy_steps):  # noqa: ANN001, ANN2
             st.nflag[u] |= CHECKED
             st.ctr[C_STATE_TESTS] += 1
             decode(spec, st.nkey[u], t_comps)
-            acc = 0
-            for i in range(n):
-                acc += t_comps[2 + i]
-                t_m[i] = acc % T
+            cumulative(geo, t_comps, t_m)
             fk(geo, fp[P_X0] + (t_comps[0] - spec.lo[0]) * res, fp[P_Y0] + (t_comps[1] - spec.lo[1]) * res, t_m,
                t_corners, t_hinges)
             centres_of(t_corners, t_cen)
@@ -540,10 +540,7 @@ def run(st, spec, geo, w, exp_limit, anytime, lazy_steps):  # noqa: ANN001, ANN2
         decode(spec, st.nkey[u], comps)
         xa = fp[P_X0] + (comps[0] - spec.lo[0]) * res
         ya = fp[P_Y0] + (comps[1] - spec.lo[1]) * res
-        acc = 0
-        for i in range(n):
-            acc += comps[2 + i]
-            ma[i] = acc % T
+        cumulative(geo, comps, ma)
         fk(geo, xa, ya, ma, corners_a, hinges)
         centres_of(corners_a, cen_a)
         parent_bounds(geo, w, corners_a, cen_a, hinges)
@@ -588,10 +585,7 @@ def run(st, spec, geo, w, exp_limit, anytime, lazy_steps):  # noqa: ANN001, ANN2
                     if gn >= st.ng[v]:
                         continue
             elif need_cen:
-                acc = 0
-                for i in range(n):
-                    acc += cc[2 + i]
-                    mb[i] = acc % T
+                cumulative(geo, cc, mb)
                 fk_centres(geo, xb, yb, mb, cen_b)
                 if spec.ckind == COST_TRAVEL:
                     tr = 0.0
@@ -714,10 +708,7 @@ def recompute_h(st, spec, geo):  # noqa: ANN001, ANN201
         if ((st.nflag[u] & CHECKED) and not (st.nflag[u] & VALID)) or st.nkey[u] == spec.goal_key:
             continue
         decode(spec, st.nkey[u], comps)
-        acc = 0
-        for i in range(n):
-            acc += comps[2 + i]
-            m[i] = acc % T
+        cumulative(geo, comps, m)
         fk(geo, fp[P_X0] + (comps[0] - spec.lo[0]) * res, fp[P_Y0] + (comps[1] - spec.lo[1]) * res, m, corners, hinges)
         centres_of(corners, cen)
         st.nh[u] = heuristic(spec, comps, cen, T)

@@ -25,7 +25,17 @@ import numba as nb
 import numpy as np
 from numpy.typing import NDArray
 
-from drina.world.fast_geometry import I_N, I_T, centres_of, fk, fk_centres, parent_bounds, state_clear, step_clear
+from drina.world.fast_geometry import (
+    I_N,
+    I_T,
+    centres_of,
+    cumulative,
+    fk,
+    fk_centres,
+    parent_bounds,
+    state_clear,
+    step_clear,
+)
 
 COST_PAPER, COST_TRAVEL = 0, 1
 
@@ -85,16 +95,6 @@ def _direct(a, b, T, out):  # noqa: ANN001, ANN202
 
 
 @nb.njit(cache=True)
-def _cum(geo, row, m):  # noqa: ANN001, ANN202
-    n = geo.ip[I_N]
-    T = geo.ip[I_T]
-    acc = 0
-    for i in range(n):
-        acc += row[2 + i]
-        m[i] = acc % T
-
-
-@nb.njit(cache=True)
 def _step_cost(ckind, cen_a, cen_b, a, b, T, res, ang_cost):  # noqa: ANN001, ANN202
     if ckind == COST_TRAVEL:
         c = 0.0
@@ -127,7 +127,7 @@ def _direct_valid(geo, w, cand, S, ox, oy, res, corners, hinges, cen, m, dk):  #
         for s in range(step, S, step):
             if not first and (s // step) % 2 == 0:
                 continue  # tested at a coarser level
-            _cum(geo, cand[s], m)
+            cumulative(geo, cand[s], m)
             fk(geo, ox + cand[s, 0] * res, oy + cand[s, 1] * res, m, corners, hinges)
             centres_of(corners, cen)
             if not state_clear(geo, corners, cen):
@@ -135,7 +135,7 @@ def _direct_valid(geo, w, cand, S, ox, oy, res, corners, hinges, cen, m, dk):  #
         first = False
         step //= 2
     for s in range(S):
-        _cum(geo, cand[s], m)
+        cumulative(geo, cand[s], m)
         xa = ox + cand[s, 0] * res
         ya = oy + cand[s, 1] * res
         fk(geo, xa, ya, m, corners, hinges)
@@ -173,7 +173,7 @@ def shortcut_path(geo, w, path, mark, ox, oy, res, ckind, ang_cost, max_span, ma
     cen = np.zeros((cnt, n, 2))
     m = np.zeros(n, dtype=np.int64)
     for s in range(cnt):
-        _cum(geo, P[s], m)
+        cumulative(geo, P[s], m)
         fk_centres(geo, ox + P[s, 0] * res, oy + P[s, 1] * res, m, cen[s])
     # prefix sums of the step costs
     pre = np.zeros(cnt)
@@ -206,7 +206,7 @@ def shortcut_path(geo, w, path, mark, ox, oy, res, ckind, ang_cost, max_span, ma
             old = pre[j] - pre[i]
             c = 0.0
             for s in range(S + 1):
-                _cum(geo, cand[s], m)
+                cumulative(geo, cand[s], m)
                 fk_centres(geo, ox + cand[s, 0] * res, oy + cand[s, 1] * res, m, ccen[s])
                 if s > 0:
                     c += _step_cost(ckind, ccen[s - 1], ccen[s], cand[s - 1], cand[s], T, res, ang_cost)

@@ -231,16 +231,7 @@ def fk(geo, x, y, m, corners, hinges):  # noqa: ANN001, ANN201
     """Corners (n, 4, 2) and hinge points P_i (n, 2) of the state (x, y, m)."""
     n = geo.ip[I_N]
     L = geo.fp[F_SIDE]
-    half = geo.fp[F_HALF]
-    c = geo.cos_t[0, m[0]]
-    s = geo.sin_t[0, m[0]]
-    if geo.diag[0]:
-        # module 1's centre is the middle of its diagonal link
-        px = x - (L / _SQ2) * c
-        py = y - (L / _SQ2) * s
-    else:
-        px = x - half * (c - s)
-        py = y - half * (s + c)
+    px, py = _first_hinge(geo, x, y, m)
     for i in range(n):
         c = geo.cos_t[i, m[i]]
         s = geo.sin_t[i, m[i]]
@@ -277,20 +268,35 @@ def fk(geo, x, y, m, corners, hinges):  # noqa: ANN001, ANN201
         py = ny_
 
 
+@nb.njit(cache=True, inline="always")
+def _first_hinge(geo, x, y, m):  # noqa: ANN001, ANN202
+    """P_1, module 1's first corner, from its centre (x, y): for a diagonal link the centre is the link's middle."""
+    L = geo.fp[F_SIDE]
+    c = geo.cos_t[0, m[0]]
+    s = geo.sin_t[0, m[0]]
+    if geo.diag[0]:
+        return x - (L / _SQ2) * c, y - (L / _SQ2) * s
+    half = geo.fp[F_HALF]
+    return x - half * (c - s), y - half * (s + c)
+
+
+@nb.njit(cache=True)
+def cumulative(geo, comps, m):  # noqa: ANN001, ANN201
+    """Each module's cumulative angle index ``m_i = (k_1 + .. + k_i) mod T`` from lattice components ``ix, iy, k1..kn``."""
+    T = geo.ip[I_T]
+    acc = 0
+    for i in range(geo.ip[I_N]):
+        acc += comps[2 + i]
+        m[i] = acc % T
+
+
 @nb.njit(cache=True)
 def fk_centres(geo, x, y, m, cen):  # noqa: ANN001, ANN201
     """Module centres (n, 2) of the state (x, y, m): :func:`fk` without the corners (for the heuristic and costs)."""
     n = geo.ip[I_N]
     L = geo.fp[F_SIDE]
     half = geo.fp[F_HALF]
-    c = geo.cos_t[0, m[0]]
-    s = geo.sin_t[0, m[0]]
-    if geo.diag[0]:
-        px = x - (L / _SQ2) * c
-        py = y - (L / _SQ2) * s
-    else:
-        px = x - half * (c - s)
-        py = y - half * (s + c)
+    px, py = _first_hinge(geo, x, y, m)
     for i in range(n):
         c = geo.cos_t[i, m[i]]
         s = geo.sin_t[i, m[i]]
