@@ -12,7 +12,7 @@ from drina.problem import Limits, Pose, Problem
 from drina.robot import Robot
 from drina.search.fast import COSTS, FastEngine
 from drina.search.lattice import Lattice
-from drina.search.shortcut import _direct, shortcut
+from drina.search.shortcut import _direct, _partial, shortcut
 from drina.validate import validate_plan
 from drina.world.fast_checker import FastChecker
 from drina.world.fast_geometry import build_geo, make_work
@@ -115,3 +115,82 @@ def test_the_engine_reports_what_shortcutting_saved_and_can_skip_it() -> None:
     assert abs(sc["cost_before"] - off.cost["module_travel"]) < 1e-6
     assert on.cost["module_travel"] <= off.cost["module_travel"] + 1e-9
     assert validate_plan(on, problem) == []
+
+
+def _walk(data: st.DataObject, n: int, T: int, length: int) -> np.ndarray:
+    """A random lattice path of paper moves (no null step)."""
+    cur = np.array([20, 20, data.draw(st.integers(0, T - 1)), *[0] * (n - 1)], dtype=np.int64)
+    rows = [cur.copy()]
+    for _ in range(length):
+        lin = data.draw(st.sampled_from([(0, 0), (1, 0), (-1, 0), (0, 1), (0, -1)]))
+        ang = [data.draw(st.integers(-1, 1)) for _ in range(n)]
+        if not any(lin) and not any(ang):
+            ang[0] = 1
+        cur = cur + np.array([*lin, *ang])
+        cur[2] %= T
+        rows.append(cur.copy())
+    return np.array(rows, dtype=np.int64)
+
+
+@settings(max_examples=300, deadline=None)
+@given(st.integers(1, 5), st.data())
+def test_a_partial_shortcut_is_made_of_paper_moves_and_keeps_the_other_dimensions(n: int, data: st.DataObject) -> None:
+    T = 72
+    P = _walk(data, n, T, data.draw(st.integers(2, 14)))
+    i = data.draw(st.integers(0, len(P) - 3))
+    j = data.draw(st.integers(i + 2, len(P) - 1))
+    d = n + 2
+    lo, hi = data.draw(st.sampled_from([(0, 2), (2, d), *[(t, t + 1) for t in range(2, d)]]))
+    out = np.zeros((j - i + 1, d), dtype=np.int64)
+    S = _partial(P, i, j, T, lo, hi, out)
+    if S == 0:
+        return
+    path = out[: S + 1]
+    assert S <= j - i
+    assert (path[0] == P[i]).all() and (path[-1] == P[j]).all()
+    assert _moves_ok(path, T)
+    # the chosen dimensions are monotone
+    dd = np.diff(path, axis=0)
+    dd[:, 2] = (dd[:, 2] + T // 2) % T - T // 2
+    net = P[j] - P[i]
+    net[2] = (net[2] + T // 2) % T - T // 2
+    for t in range(lo, hi):
+        assert (np.sign(dd[:, t]) * np.sign(net[t]) >= 0).all()
+    # the others follow the original stretch, state by state, in order
+    others = [t for t in range(d) if not lo <= t < hi]
+    s = i
+    for row in path:
+        while s <= j and not (P[s, others] == row[others]).all():
+            s += 1
+        assert s <= j
+
+
+def test_partial_shortcuts_straighten_what_direct_ones_cannot() -> None:
+    """On `narrow-gap` the direct phase leaves detours that only partial replacements remove."""
+    problem = drina.load_scenario("narrow-gap")
+    raw = drina.plan(problem, engine="fast", shortcut=False)
+    assert raw.solved
+    lat = Lattice(problem.robot, problem.world, problem.start, problem.angle_step)
+    keys = np.array([lat.key_of(Pose(x, y, tuple(q)), field="state") for x, y, q in zip(raw.xs, raw.ys, raw.qs,
+                                                                                     strict=True)])
+    geo = build_geo(lat.robot, lat.world, np.cumsum(np.asarray(lat.q0, dtype=float)), lat.angle_step,
+                    (lat.origin.x, lat.origin.y), lat.resolution)
+    eng = FastEngine()
+    fc = FastChecker(lat)
+    costs = {}
+    for partial in (False, True):
+        out, _ = shortcut(geo, make_work(problem.robot.modules), keys, (lat.origin.x, lat.origin.y), lat.resolution,
+                          COSTS["travel"], lat.robot.side * np.radians(lat.angle_step), partial=partial)
+        assert (out[0] == keys[0]).all() and (out[-1] == keys[-1]).all()
+        assert _moves_ok(out, lat.heading_steps)
+        assert fc.states_valid(out).all() and fc.steps_valid(out[:-1], out[1:]).all()
+        costs[partial] = eng._path_cost(lat, None, out)
+    assert costs[True] < costs[False] - 1.0
+
+
+def test_the_anytime_mode_uses_partial_shortcuts() -> None:
+    problem = drina.load_scenario("narrow-gap").with_settings(limits=Limits(time_limit=1.0))
+    plan = drina.plan(problem, engine="fast", anytime=True)
+    assert plan.solved and validate_plan(plan, problem) == []
+    assert plan.stats["segments"][0]["shortcut"]["partial"] is True
+    assert drina.plan(problem, engine="fast").stats["segments"][0]["shortcut"]["partial"] is False

@@ -391,11 +391,12 @@ class FastEngine:
         before = self._path_cost(lattice, None, keys)
         out, passes = shortcut(geo, work, keys, (lattice.origin.x, lattice.origin.y), lattice.resolution,
                                COSTS[self.cost], lattice.robot.side * math.radians(lattice.angle_step),
-                               deadline=deadline)
+                               deadline=deadline, partial=self.anytime)
         after = self._path_cost(lattice, None, out)
         if not after < before:
             out, after = keys, before
-        stats["shortcut"] = {"cost_before": before, "cost_after": after, "states_before": int(len(keys)),
+        stats["shortcut"] = {"partial": self.anytime, "cost_before": before, "cost_after": after,
+                             "states_before": int(len(keys)),
                              "states_after": int(len(out)), "passes": passes,
                              "time_s": round(time.perf_counter() - t0, 6)}
         stats["cost_value"] = after

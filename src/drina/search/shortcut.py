@@ -15,6 +15,16 @@ search's (:mod:`drina.world.fast_geometry`).  Start and end never change.
 The direct path from ``i`` to ``j`` has ``S = max(|dx| + |dy|, max_t |dk_t|)``
 steps, never more than the ``j - i`` steps it replaces, so a path only gets
 shorter.
+
+Partial shortcuts (Geraerts and Overmars' "partial shortcut", on the
+lattice) come second, once the direct ones find nothing more: over at most
+``PARTIAL_SPAN`` steps, only some dimensions are made direct (the position;
+all angles; or one angle) while the others keep their values state by
+state.  This straightens, say, a hinge that turns one way and back while the
+robot rounds a corner, where the direct path would cut the corner through a
+wall; it also re-times moves so that the modules travel less.  It costs two
+to three times as much as the direct phase, so the fast engine runs it in
+its anytime mode (``partial=True``), where time is set aside for it.
 """
 
 from __future__ import annotations
@@ -39,17 +49,15 @@ from drina.world.fast_geometry import (
 
 COST_PAPER, COST_TRAVEL = 0, 1
 
+#: Partial shortcuts (some dimensions made direct, the others kept) are tried over at most this many steps.
+PARTIAL_SPAN = 10
+
 
 @nb.njit(cache=True)
 def _direct(a, b, T, out):  # noqa: ANN001, ANN202
     """The direct lattice path from a to b into out[0..S]; returns S (0 when a == b)."""
     d = len(a)
-    dx = b[0] - a[0]
-    dy = b[1] - a[1]
-    nx = abs(dx)
-    ny = abs(dy)
-    nlin = nx + ny
-    S = nlin
+    S = abs(b[0] - a[0]) + abs(b[1] - a[1])
     for t in range(2, d):
         dk = b[t] - a[t]
         if t == 2:
@@ -60,28 +68,49 @@ def _direct(a, b, T, out):  # noqa: ANN001, ANN202
         out[0, t] = a[t]
     if S == 0:
         return 0
-    sx = 1 if dx > 0 else -1
-    sy = 1 if dy > 0 else -1
-    ex = 0
-    ey = 0
-    done = 0
-    for s in range(1, S + 1):
-        for t in range(d):
-            out[s, t] = out[s - 1, t]
-        # linear moves: ceil-spread over the steps, alternating the axis that lags its share
-        want = (nlin * s + S - 1) // S
-        if done < want:
-            if ey >= ny or (ex < nx and ex * ny <= ey * nx):
-                out[s, 0] += sx
-                ex += 1
-            else:
-                out[s, 1] += sy
-                ey += 1
-            done += 1
-        for t in range(2, d):
-            dk = b[t] - a[t]
-            if t == 2:
-                dk = (dk + T // 2) % T - T // 2
+    _interpolate(a, b, T, S, out, 0, d)
+    return S
+
+
+@nb.njit(cache=True)
+def _interpolate(a, b, T, S, out, lo, hi):  # noqa: ANN001, ANN202
+    """Fill dimensions lo..hi-1 of out[1..S] with the direct moves from a to b over S steps.
+
+    Position (dimensions 0 and 1, both or neither): a staircase whose cells are
+    ceil-spread over the steps, alternating the axis that lags its share (at
+    most one cell per step, so ``S >= |dx| + |dy|`` is required).  Hinges:
+    ``round(dk * s / S)``, so each turns at most one angle step per step
+    (``S >= |dk|``).  The other dimensions of out are left as they are.
+    """
+    if lo == 0:
+        dx = b[0] - a[0]
+        dy = b[1] - a[1]
+        nx = abs(dx)
+        ny = abs(dy)
+        nlin = nx + ny
+        sx = 1 if dx > 0 else -1
+        sy = 1 if dy > 0 else -1
+        ex = 0
+        ey = 0
+        done = 0
+        for s in range(1, S + 1):
+            out[s, 0] = out[s - 1, 0] if s > 1 else a[0]
+            out[s, 1] = out[s - 1, 1] if s > 1 else a[1]
+            want = (nlin * s + S - 1) // S
+            if done < want:
+                if ey >= ny or (ex < nx and ex * ny <= ey * nx):
+                    out[s, 0] += sx
+                    ex += 1
+                else:
+                    out[s, 1] += sy
+                    ey += 1
+                done += 1
+        lo = 2
+    for t in range(lo, hi):
+        dk = b[t] - a[t]
+        if t == 2:
+            dk = (dk + T // 2) % T - T // 2
+        for s in range(1, S + 1):
             # round(dk * s / S), half away from zero: consecutive values differ by at most one
             if dk >= 0:
                 v = (2 * dk * s + S) // (2 * S)
@@ -91,7 +120,38 @@ def _direct(a, b, T, out):  # noqa: ANN001, ANN202
             if t == 2:
                 val = val % T
             out[s, t] = val
-    return S
+
+
+@nb.njit(cache=True)
+def _partial(P, i, j, T, lo, hi, out):  # noqa: ANN001, ANN202
+    """P[i..j] with only dimensions lo..hi-1 made direct, into out[0..S']; returns S' (0: not possible).
+
+    The other dimensions keep their values state by state, so every step is
+    still one paper move.  Steps that no longer move are dropped.
+    """
+    d = P.shape[1]
+    S = j - i
+    for s in range(S + 1):
+        for t in range(d):
+            out[s, t] = P[i + s, t]
+    if lo == 0:
+        if abs(P[j, 0] - P[i, 0]) + abs(P[j, 1] - P[i, 1]) > S:
+            return 0
+    _interpolate(P[i], P[j], T, S, out, lo, hi)
+    # drop null steps
+    k = 0
+    for s in range(1, S + 1):
+        same = True
+        for t in range(d):
+            if out[s, t] != out[k, t]:
+                same = False
+                break
+        if not same:
+            k += 1
+            if k != s:
+                for t in range(d):
+                    out[k, t] = out[s, t]
+    return k
 
 
 @nb.njit(cache=True)
@@ -110,6 +170,13 @@ def _step_cost(ckind, cen_a, cen_b, a, b, T, res, ang_cost):  # noqa: ANN001, AN
             dk = (dk + T // 2) % T - T // 2
         c += ang_cost * abs(dk)
     return c
+
+
+@nb.njit(cache=True)
+def old_cost(pre, i, j):  # noqa: ANN001, ANN201
+    """The cost of P[i..j] from the prefix sums, less a relative tolerance (a replacement must beat it)."""
+    old = pre[j] - pre[i]
+    return old - 1e-9 * max(1.0, old)
 
 
 @nb.njit(cache=True)
@@ -152,7 +219,7 @@ def _direct_valid(geo, w, cand, S, ox, oy, res, corners, hinges, cen, m, dk):  #
 
 
 @nb.njit(cache=True)
-def shortcut_path(geo, w, path, mark, ox, oy, res, ckind, ang_cost, max_span, max_tries):  # noqa: ANN001, ANN201
+def shortcut_path(geo, w, path, mark, ox, oy, res, ckind, ang_cost, max_span, max_tries, partial):  # noqa: ANN001, ANN201
     """One pass of shortcutting over ``path`` (rows ``ix, iy, k1..kn``, k1 in [0, T)).
 
     Only stretches that contain a state with ``mark`` set are tried (all of
@@ -198,24 +265,40 @@ def shortcut_path(geo, w, path, mark, ox, oy, res, ckind, ang_cost, max_span, ma
         if not live:
             i += 1
             continue
+        found = False
         for j in range(hi, i + 1, -1):
-            tries += 1
-            S = _direct(P[i], P[j], T, cand)
-            if S == 0 or S > j - i:
-                continue
-            old = pre[j] - pre[i]
-            c = 0.0
-            for s in range(S + 1):
-                cumulative(geo, cand[s], m)
-                fk_centres(geo, ox + cand[s, 0] * res, oy + cand[s, 1] * res, m, ccen[s])
-                if s > 0:
-                    c += _step_cost(ckind, ccen[s - 1], ccen[s], cand[s - 1], cand[s], T, res, ang_cost)
-                if c >= old - 1e-9 * max(1.0, old):
-                    break
-            if c >= old - 1e-9 * max(1.0, old):
-                continue
-            if not _direct_valid(geo, w, cand, S, ox, oy, res, corners, hinges, scen, m, dk):
-                continue
+            # the direct path first, then partial ones: only the position, only the angles, one angle
+            for g in range(-1, d + 1):
+                if g >= 0 and (not partial or g == 1 or j - i > PARTIAL_SPAN):
+                    continue
+                tries += 1
+                if g == -1:
+                    S = _direct(P[i], P[j], T, cand)
+                elif g == 0:
+                    S = _partial(P, i, j, T, 0, 2, cand)
+                elif g == d:
+                    S = _partial(P, i, j, T, 2, d, cand)
+                else:
+                    S = _partial(P, i, j, T, g, g + 1, cand)
+                if S == 0 or S > j - i:
+                    continue
+                c = 0.0
+                for s in range(S + 1):
+                    cumulative(geo, cand[s], m)
+                    fk_centres(geo, ox + cand[s, 0] * res, oy + cand[s, 1] * res, m, ccen[s])
+                    if s > 0:
+                        c += _step_cost(ckind, ccen[s - 1], ccen[s], cand[s - 1], cand[s], T, res, ang_cost)
+                    if c >= old_cost(pre, i, j):
+                        break
+                if c >= old_cost(pre, i, j):
+                    continue
+                if not _direct_valid(geo, w, cand, S, ox, oy, res, corners, hinges, scen, m, dk):
+                    continue
+                found = True
+                break
+            if found:
+                break
+        if found:
             # splice: P[i..j] <- cand[0..S]
             shift = (j - i) - S
             for s in range(j, cnt):
@@ -232,25 +315,35 @@ def shortcut_path(geo, w, path, mark, ox, oy, res, ckind, ang_cost, max_span, ma
             for s in range(i + 1, cnt):
                 pre[s] = pre[s - 1] + _step_cost(ckind, cen[s - 1], cen[s], P[s - 1], P[s], T, res, ang_cost)
             improved = True
-            break
         i += 1
     return P[:cnt].copy(), out_mark[:cnt].copy(), improved
 
 
 def shortcut(geo: object, work: object, path: NDArray[np.int64], origin: tuple[float, float], resolution: float,
              cost_kind: int, angle_cost: float, *, max_span: int = 20, max_passes: int = 8,
-             max_tries: int = 200_000, deadline: float = math.inf) -> tuple[NDArray[np.int64], int]:
-    """Shortcut ``path`` (rows ``ix, iy, k1..kn``) in passes until one finds nothing, or the limits; (path, passes)."""
+             max_tries: int = 200_000, deadline: float = math.inf,
+             partial: bool = True) -> tuple[NDArray[np.int64], int]:
+    """Shortcut ``path`` (rows ``ix, iy, k1..kn``) in passes until one finds nothing, or the limits; (path, passes).
+
+    Direct replacements over at most ``max_span`` steps first; then, with
+    ``partial``, partial ones (see the module's description).  ``max_passes``
+    bounds each phase, ``max_tries`` the candidates of one pass, ``deadline``
+    (a ``time.perf_counter`` value) the whole.
+    """
     import time
 
     out = np.ascontiguousarray(path, dtype=np.int64)
-    mark = np.ones(len(out), dtype=np.bool_)
     passes = 0
-    while passes < max_passes and time.perf_counter() < deadline and len(out) > 2:
-        out, mark, improved = shortcut_path(geo, work, out, mark, float(origin[0]), float(origin[1]),
-                                            float(resolution), int(cost_kind), float(angle_cost), int(max_span),
-                                            int(max_tries))
-        passes += 1
-        if not improved:
-            break
+    for phase in (False, True) if partial else (False,):
+        # direct replacements first (cheap, and they shorten the path), then partial ones on what is left
+        mark = np.ones(len(out), dtype=np.bool_)
+        rounds = 0
+        while rounds < max_passes and time.perf_counter() < deadline and len(out) > 2:
+            out, mark, improved = shortcut_path(geo, work, out, mark, float(origin[0]), float(origin[1]),
+                                                float(resolution), int(cost_kind), float(angle_cost), int(max_span),
+                                                int(max_tries), phase)
+            rounds += 1
+            if not improved:
+                break
+        passes += rounds
     return out, passes
