@@ -8,6 +8,7 @@ from typing import Any
 
 import pytest
 
+from drina.bench.commands import cpu_times, steal_share
 from drina.bench.report import read_csv
 from drina.cli import EXIT_BAD_INPUT, main
 from drina.errors import InputError
@@ -43,6 +44,19 @@ def test_tiny_bench_paper_end_to_end(tiny_scenario: Path, tmp_path: Path, read_l
     assert log["experiment_properties"]["modules"] == ("INTEGER", 2.0)
     meta = json.loads((out / "meta.json").read_text())
     assert meta["runs"] == 1 and meta["cores"] >= 1
+    if Path("/proc/stat").exists():
+        assert 0.0 <= meta["cpu_steal"] <= 1.0
+        assert "CPU steal" in md
+
+
+def test_steal_share_is_the_steal_column_over_all_time() -> None:
+    before = [100, 0, 50, 800, 0, 0, 0, 50, 0, 0]
+    after = [300, 0, 100, 1000, 0, 0, 0, 250, 0, 0]  # +200 user, +50 system, +200 idle, +200 steal
+    assert steal_share(before, after) == pytest.approx(200 / 650, abs=1e-3)
+    assert steal_share(None, after) is None
+    assert steal_share(before, before) is None
+    times = cpu_times()
+    assert times is None or (len(times) >= 4 and all(v >= 0 for v in times))
 
 
 @pytest.mark.parametrize(

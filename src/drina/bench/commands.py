@@ -188,9 +188,11 @@ def run(args: argparse.Namespace) -> int:
 
     t0 = time.perf_counter()
     meta["load_start"] = _load()
+    cpu0 = cpu_times()
     rows = run_bench(bench, on_run=progress)
     meta["total_s"] = round(time.perf_counter() - t0, 3)
     meta["load_end"] = _load()
+    meta["cpu_steal"] = steal_share(cpu0, cpu_times())
     meta["runs"] = len(rows)
     csv_path = write_csv(rows, out / "results.csv")
     md = markdown_report(rows, meta, bench.notes)
@@ -203,6 +205,33 @@ def run(args: argparse.Namespace) -> int:
         print(md)
         print(f"wrote {csv_path}, {md_path}, {len(logs)} OMPL log(s) in {out / 'ompl'}", file=sys.stderr)
     return 0
+
+
+def cpu_times() -> list[int] | None:
+    """The machine's cumulative CPU times (``/proc/stat``'s ``cpu`` line, in clock ticks), or None off Linux."""
+    try:
+        with open("/proc/stat") as fh:
+            head = fh.readline().split()
+    except OSError:
+        return None
+    if not head or head[0] != "cpu":
+        return None
+    return [int(v) for v in head[1:]]
+
+
+def steal_share(before: list[int] | None, after: list[int] | None) -> float | None:
+    """The share of all CPU time that the hypervisor gave to other guests between two :func:`cpu_times`.
+
+    On a virtual machine, "steal" time slows every timed run without showing
+    in the load average: 0.4 means that 40 % of the cores' time went
+    elsewhere.  None when unknown (not Linux, or no steal column).
+    """
+    if before is None or after is None or len(before) < 8 or len(after) < 8:
+        return None
+    # user nice system idle iowait irq softirq steal (guest time is already in user)
+    delta = [b - a for a, b in zip(before[:8], after[:8], strict=True)]
+    total = sum(delta)
+    return round(delta[7] / total, 3) if total > 0 else None
 
 
 def _load() -> str:

@@ -291,7 +291,9 @@ def markdown_report(rows: Sequence[dict[str, Any]], meta: dict[str, Any], notes:
         "",
         f"Started {meta.get('started', '')}; {meta.get('runs', len(rows))} runs in {_f(meta.get('total_s'))} s; "
         f"budget {_f(meta.get('time_limit'))} s per run; repetitions: {meta.get('reps_text', '')}; "
-        f"load average (1, 5, 15 min) {meta.get('load_start', '?')} at the start, {meta.get('load_end', '?')} at the end.",
+        f"load average (1, 5, 15 min) {meta.get('load_start', '?')} at the start, {meta.get('load_end', '?')} at the end"
+        + (f"; CPU steal (time the hypervisor gave to other guests) {meta['cpu_steal']:.0%} of the run"
+           if meta.get("cpu_steal") is not None else "") + ".",
         "",
         "Medians over the repetitions (module travel and its ratio over solved runs only). "
         "`paper ÷ this` is the paper engine's median time per expansion on the same scenario, in this run, "
