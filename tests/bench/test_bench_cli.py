@@ -8,8 +8,8 @@ from typing import Any
 
 import pytest
 
-from drina.bench.commands import cpu_times, steal_share
 from drina.bench.report import read_csv
+from drina.bench.runner import cpu_times, steal_share
 from drina.cli import EXIT_BAD_INPUT, main
 from drina.errors import InputError
 from drina.planner import plan
@@ -47,6 +47,7 @@ def test_tiny_bench_paper_end_to_end(tiny_scenario: Path, tmp_path: Path, read_l
     if Path("/proc/stat").exists():
         assert 0.0 <= meta["cpu_steal"] <= 1.0
         assert "CPU steal" in md
+        assert 0.0 <= float(r["cpu_steal"]) <= 1.0
 
 
 def test_steal_share_is_the_steal_column_over_all_time() -> None:

@@ -16,7 +16,7 @@ from pathlib import Path
 from typing import Any
 
 from drina.bench.report import markdown_report, summarize, write_csv, write_ompl_logs
-from drina.bench.runner import BenchPlan, known_engines, run_bench
+from drina.bench.runner import BenchPlan, cpu_times, known_engines, run_bench, steal_share
 from drina.bench.specs import DEFAULT_DRINA, DEFAULT_OMPL, PlannerSpec, parse_spec, parse_specs
 from drina.cli import EXIT_BAD_INPUT, positive_float, positive_int, register_command
 from drina.errors import InputError
@@ -205,33 +205,6 @@ def run(args: argparse.Namespace) -> int:
         print(md)
         print(f"wrote {csv_path}, {md_path}, {len(logs)} OMPL log(s) in {out / 'ompl'}", file=sys.stderr)
     return 0
-
-
-def cpu_times() -> list[int] | None:
-    """The machine's cumulative CPU times (``/proc/stat``'s ``cpu`` line, in clock ticks), or None off Linux."""
-    try:
-        with open("/proc/stat") as fh:
-            head = fh.readline().split()
-    except OSError:
-        return None
-    if not head or head[0] != "cpu":
-        return None
-    return [int(v) for v in head[1:]]
-
-
-def steal_share(before: list[int] | None, after: list[int] | None) -> float | None:
-    """The share of all CPU time that the hypervisor gave to other guests between two :func:`cpu_times`.
-
-    On a virtual machine, "steal" time slows every timed run without showing
-    in the load average: 0.4 means that 40 % of the cores' time went
-    elsewhere.  None when unknown (not Linux, or no steal column).
-    """
-    if before is None or after is None or len(before) < 8 or len(after) < 8:
-        return None
-    # user nice system idle iowait irq softirq steal (guest time is already in user)
-    delta = [b - a for a, b in zip(before[:8], after[:8], strict=True)]
-    total = sum(delta)
-    return round(delta[7] / total, 3) if total > 0 else None
 
 
 def _load() -> str:

@@ -43,7 +43,7 @@ STARTUP_MARGIN = 60.0
 #: The columns of one run, in CSV order (see docs/bench.md for their meaning).
 RUN_FIELDS = (
     "scenario", "planner", "family", "name", "options", "rep", "seed", "time_limit",
-    "status", "solved", "time_s", "solve_s", "simplify_s", "prepare_s", "shortcut_s", "wall_s",
+    "status", "solved", "time_s", "solve_s", "simplify_s", "prepare_s", "shortcut_s", "wall_s", "cpu_steal",
     "warmup_s", "expansions", "generated", "us_per_expansion", "us_per_expansion_search",
     "peak_rss_mb", "plan_mem_mb",
     "module_travel", "module_travel_raw", "lower_bound", "travel_ratio", "paper_g", "solution_length",
@@ -78,6 +78,8 @@ class Outcome:
     stderr_tail: str = ""
     result: dict[str, Any] | None = None
     pre: dict[str, Any] | None = None
+    #: the machine's CPU steal share while the child ran (see :func:`steal_share`)
+    steal: float | None = None
 
 
 # ------------------------------------------------------------------ the parent side
@@ -131,6 +133,33 @@ def wait_with_deadline(proc: subprocess.Popen, deadline: float, poll: float = 0.
     return code, killed, int(hwm if hwm is not None else usage.ru_maxrss)
 
 
+def cpu_times() -> list[int] | None:
+    """The machine's cumulative CPU times (``/proc/stat``'s ``cpu`` line, in clock ticks), or None off Linux."""
+    try:
+        with open("/proc/stat") as fh:
+            head = fh.readline().split()
+    except OSError:
+        return None
+    if not head or head[0] != "cpu":
+        return None
+    return [int(v) for v in head[1:]]
+
+
+def steal_share(before: list[int] | None, after: list[int] | None) -> float | None:
+    """The share of all CPU time that the hypervisor gave to other guests between two :func:`cpu_times`.
+
+    On a virtual machine, "steal" time slows every timed run without showing
+    in the load average: 0.4 means that 40 % of the cores' time went
+    elsewhere.  None when unknown (not Linux, or no steal column).
+    """
+    if before is None or after is None or len(before) < 8 or len(after) < 8:
+        return None
+    # user nice system idle iowait irq softirq steal (guest time is already in user)
+    delta = [b - a for a, b in zip(before[:8], after[:8], strict=True)]
+    total = sum(delta)
+    return round(delta[7] / total, 3) if total > 0 else None
+
+
 def run_child(task: Task, *, kill_after: float | None = None, python: str | None = None) -> Outcome:
     """Run ``task`` in a fresh interpreter and collect what it reported."""
     limit = kill_after if kill_after is not None else KILL_FACTOR * task.time_limit + STARTUP_MARGIN
@@ -139,6 +168,7 @@ def run_child(task: Task, *, kill_after: float | None = None, python: str | None
         task_file, result_file = tdir / "task.json", tdir / "result.json"
         task_file.write_text(task.to_json())
         with open(tdir / "stdout", "wb") as out, open(tdir / "stderr", "wb") as err:
+            cpu0 = cpu_times()
             t0 = time.perf_counter()
             proc = subprocess.Popen(
                 [python or sys.executable, "-m", "drina.bench.runner", str(task_file), str(result_file)],
@@ -146,11 +176,12 @@ def run_child(task: Task, *, kill_after: float | None = None, python: str | None
             )
             code, killed, maxrss = wait_with_deadline(proc, t0 + limit)
             wall = time.perf_counter() - t0
+            steal = steal_share(cpu0, cpu_times())
         stderr = (tdir / "stderr").read_text(errors="replace")
         tail = _stderr_tail(stderr)
         result = _read_json(result_file)
         pre = _read_json(Path(str(result_file) + ".pre"))
-    return Outcome(code, killed, wall, maxrss, tail, result, pre)
+    return Outcome(code, killed, wall, maxrss, tail, result, pre, steal)
 
 
 def _stderr_tail(text: str, lines: int = 3) -> str:
@@ -172,7 +203,7 @@ def row_of(task: Task, spec: PlannerSpec, outcome: Outcome, lower_bound: float, 
         scenario=label or task.scenario, planner=spec.label, family=spec.family, name=spec.name,
         options=";".join(f"{k}={v}" for k, v in sorted(spec.options.items())),
         rep=task.rep, seed=task.seed, time_limit=task.time_limit, wall_s=round(outcome.wall_s, 4),
-        lower_bound=lower_bound,
+        lower_bound=lower_bound, cpu_steal="" if outcome.steal is None else outcome.steal,
     )
     res = outcome.result
     if res is None:
