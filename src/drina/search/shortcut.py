@@ -35,6 +35,7 @@ import numba as nb
 import numpy as np
 from numpy.typing import NDArray
 
+from drina.search.fast_kernels import COST_TRAVEL
 from drina.world.fast_geometry import (
     I_N,
     I_T,
@@ -46,8 +47,6 @@ from drina.world.fast_geometry import (
     state_clear,
     step_clear,
 )
-
-COST_PAPER, COST_TRAVEL = 0, 1
 
 #: Partial shortcuts (some dimensions made direct, the others kept) are tried over at most this many steps.
 PARTIAL_SPAN = 10
@@ -94,8 +93,8 @@ def _interpolate(a, b, T, S, out, lo, hi):  # noqa: ANN001, ANN202
         ey = 0
         done = 0
         for s in range(1, S + 1):
-            out[s, 0] = out[s - 1, 0] if s > 1 else a[0]
-            out[s, 1] = out[s - 1, 1] if s > 1 else a[1]
+            out[s, 0] = out[s - 1, 0]  # out[0] is a
+            out[s, 1] = out[s - 1, 1]
             want = (nlin * s + S - 1) // S
             if done < want:
                 if ey >= ny or (ex < nx and ex * ny <= ey * nx):
@@ -170,13 +169,6 @@ def _step_cost(ckind, cen_a, cen_b, a, b, T, res, ang_cost):  # noqa: ANN001, AN
             dk = (dk + T // 2) % T - T // 2
         c += ang_cost * abs(dk)
     return c
-
-
-@nb.njit(cache=True)
-def old_cost(pre, i, j):  # noqa: ANN001, ANN201
-    """The cost of P[i..j] from the prefix sums, less a relative tolerance (a replacement must beat it)."""
-    old = pre[j] - pre[i]
-    return old - 1e-9 * max(1.0, old)
 
 
 @nb.njit(cache=True)
@@ -282,15 +274,18 @@ def shortcut_path(geo, w, path, mark, ox, oy, res, ckind, ang_cost, max_span, ma
                     S = _partial(P, i, j, T, g, g + 1, cand)
                 if S == 0 or S > j - i:
                     continue
+                # a replacement must beat the stretch's cost by more than rounding
+                old = pre[j] - pre[i]
+                beat = old - 1e-9 * max(1.0, old)
                 c = 0.0
                 for s in range(S + 1):
                     cumulative(geo, cand[s], m)
                     fk_centres(geo, ox + cand[s, 0] * res, oy + cand[s, 1] * res, m, ccen[s])
                     if s > 0:
                         c += _step_cost(ckind, ccen[s - 1], ccen[s], cand[s - 1], cand[s], T, res, ang_cost)
-                    if c >= old_cost(pre, i, j):
+                    if c >= beat:
                         break
-                if c >= old_cost(pre, i, j):
+                if c >= beat:
                     continue
                 if not _direct_valid(geo, w, cand, S, ox, oy, res, corners, hinges, scen, m, dk):
                     continue
