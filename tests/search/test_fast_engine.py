@@ -145,6 +145,25 @@ def test_anytime_with_an_admissible_heuristic_proves_its_bound() -> None:
     assert math.isclose(plan.cost["paper_g"], optimum, rel_tol=1e-9)
 
 
+@settings(max_examples=8, deadline=None, suppress_health_check=[HealthCheck.filter_too_much, HealthCheck.too_slow])
+@given(small_problems(), st.sampled_from([1.5, 3.0]))
+def test_anytime_ends_at_the_paper_engines_optimum(problem: Problem, weight: float) -> None:
+    """With the consistent pair, the anytime mode's last iteration (weight 1, pruned by each incumbent) is optimal."""
+    paper = drina.plan(problem, engine="paper", weight=1.0)
+    fast = drina.plan(problem, engine="fast", weight=weight, heuristic="paper", cost="paper", successors="paper",
+                      anytime=True)
+    assume(paper.status != "limit_reached" and fast.status != "limit_reached")
+    assert fast.status == paper.status
+    if not paper.solved:
+        return
+    assert validate_plan(fast, problem) == []
+    seg = fast.stats["segments"][0]
+    assume(seg["optimal"])  # the schedule ran to its end (a loaded machine can stop it earlier)
+    assert math.isclose(fast.cost["paper_g"], paper.cost["paper_g"], rel_tol=1e-9, abs_tol=1e-9)
+    for imp in seg["improvements"]:
+        assert imp["cost"] <= imp["bound"] * paper.cost["paper_g"] * (1 + 1e-9) + 1e-9
+
+
 def test_anytime_keeps_a_valid_plan_until_the_time_limit() -> None:
     problem = drina.load_scenario(SCENARIOS / "case1-like.yaml").with_settings(limits=Limits(5.0, 10**8))
     plan = drina.plan(problem, anytime=True)

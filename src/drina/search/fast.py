@@ -317,45 +317,50 @@ class FastEngine:
                     break
                 st = grown
                 continue
-            if code == K.EXHAUSTED:
+            if code != K.SOLVED and code != K.EXHAUSTED:
+                continue
+            if code == K.EXHAUSTED and best_path is None:
                 break
+            # an iteration is over: a solution, or (after one) nothing cheaper than the incumbent
+            completed.append(weight)
+            bound = self._bound(st, weight, float(st.fv[K.V_GOAL_G]) if code == K.SOLVED
+                                else improvements[-1]["cost"]) if stats["admissible"] else None
             if code == K.SOLVED:
-                completed.append(weight)
-                cost = float(st.fv[K.V_GOAL_G])
-                lb = float(K.lower_bound_open(st))
-                bound = None
-                if stats["admissible"]:
-                    bound = 1.0 if lb >= cost else min(weight, cost / lb) if lb > 0 else weight
                 path = K.path_nodes(st, int(st.ctr[K.C_GOAL]))
                 # the path's own cost: an ancestor improved after the goal was reached makes it cheaper than g
-                cost = min(cost, self._path_cost(lattice, spec, path))
-                if not improvements or cost < improvements[-1]["cost"] - 1e-9 or (
-                        bound is not None and bound < (improvements[-1]["bound"] or math.inf)):
-                    best_path = path
-                    improvements.append({
-                        "time_s": round(time.perf_counter() - t0, 6),
-                        "weight": weight,
-                        "cost": cost,
-                        "bound": bound,
-                        "expansions": int(st.ctr[K.C_EXP]),
-                    })
-                status, message = SOLVED, ""
-                if not self.anytime or weight <= 1.0 or bound == 1.0:
-                    break
-                if len(completed) == 1:
-                    # the improvement phase gets this segment's share of the remaining time
-                    left = max(1, int(getattr(budget, "segments_left", 1)))
-                    seg_deadline = now + (budget.deadline - now) / left
-                    if self.shortcut:
-                        # leave the shortcutting of the final path some of that time
-                        share = seg_deadline - now
-                        seg_deadline -= min(SHORTCUT_RESERVE_MAX_S, SHORTCUT_RESERVE * share)
-                    if self.heuristic == "modules" and spec.fparams[K.P_ANGLE_COEF] > 0:
-                        # the angle term overestimates module travel: improve without it
-                        spec.fparams[K.P_ANGLE_COEF] = 0.0
-                        K.recompute_h(st, spec, geo)
-                weight = next_weight(weight)
-                K.ara_restart(st, weight)
+                cost = min(float(st.fv[K.V_GOAL_G]), self._path_cost(lattice, spec, path))
+            else:
+                path, cost = best_path, improvements[-1]["cost"]
+            if not improvements or cost < improvements[-1]["cost"] - 1e-9 or (
+                    bound is not None and bound < (improvements[-1]["bound"] or math.inf)):
+                best_path = path
+                improvements.append({
+                    "time_s": round(time.perf_counter() - t0, 6),
+                    "weight": weight,
+                    "cost": cost,
+                    "bound": bound,
+                    "expansions": int(st.ctr[K.C_EXP]),
+                })
+            status, message = SOLVED, ""
+            if not self.anytime or weight <= 1.0 or bound == 1.0:
+                break
+            if len(completed) == 1:
+                # the improvement phase gets this segment's share of the remaining time
+                left = max(1, int(getattr(budget, "segments_left", 1)))
+                seg_deadline = now + (budget.deadline - now) / left
+                if self.shortcut:
+                    # leave the shortcutting of the final path some of that time
+                    share = seg_deadline - now
+                    seg_deadline -= min(SHORTCUT_RESERVE_MAX_S, SHORTCUT_RESERVE * share)
+                if self.heuristic == "modules" and spec.fparams[K.P_ANGLE_COEF] > 0:
+                    # the angle term overestimates module travel: improve without it
+                    spec.fparams[K.P_ANGLE_COEF] = 0.0
+                    K.recompute_h(st, spec, geo)
+            if self._prunes():
+                # no state whose g + h reaches the incumbent's cost can lead to a cheaper path
+                st.fv[K.V_PRUNE] = improvements[-1]["cost"]
+            weight = next_weight(weight)
+            K.ara_restart(st, weight)
         if status == LIMIT_REACHED and best_path is not None:
             status, message = SOLVED, ""
             stats["stopped"] = "time limit" if time.perf_counter() >= seg_deadline else "expansion limit"
@@ -408,6 +413,22 @@ class FastEngine:
         if self.cost == "travel":
             return module_travel(lattice.robot, x, y, q)
         return paper_g(lattice.robot, x, y, q)
+
+    @staticmethod
+    def _bound(st: K.SearchState, weight: float, cost: float) -> float:
+        """The suboptimality bound that ARA*'s OPEN and INCONS prove for a path of ``cost`` (h consistent)."""
+        lb = float(K.lower_bound_open(st))
+        return 1.0 if lb >= cost else min(weight, cost / lb) if lb > 0 else weight
+
+    def _prunes(self) -> bool:
+        """Whether h (in the improvement phase) never overestimates the cost, so that states may be pruned by it.
+
+        The paper's pair is consistent; the module heuristic without its angle
+        term is the sum of each module's free-space distance to its goal, which
+        no path of the modules can beat (up to the field's 16-connected
+        discretisation, under 1 %%).
+        """
+        return admissible(self.heuristic, self.cost) or (self.heuristic, self.cost) == ("modules", "travel")
 
     def successor_set(self, modules: int) -> str:
         """The successor set used for a robot of ``modules`` modules (resolves ``auto``)."""

@@ -34,11 +34,12 @@ from drina.world.fast_geometry import (
 )
 
 # node flags
-CHECKED, VALID, CLOSED, INCONS, UNVERIFIED, HAVE, EAGER = 1, 2, 4, 8, 16, 32, 64
+CHECKED, VALID, CLOSED, INCONS, UNVERIFIED, HAVE, EAGER, EXPANDED = 1, 2, 4, 8, 16, 32, 64, 128
+# (CLOSED: expanded in this ARA* iteration; EXPANDED: in any iteration, so its own path is checked)
 # ctr slots
 C_NODES, C_HEAP, C_EXP, C_GEN, C_GOAL, C_NINC, C_STATUS, C_HEAP2, C_QUEUES, C_STATE_TESTS, C_STEP_TESTS = range(11)
 # fv slots
-V_WEIGHT, V_BEST_H, V_GOAL_G = range(3)
+V_WEIGHT, V_BEST_H, V_GOAL_G, V_PRUNE = range(4)
 # return codes
 RUNNING, SOLVED, EXHAUSTED, NEED_ROOM, CHUNK_DONE = range(5)
 # heuristic and cost kinds
@@ -68,7 +69,7 @@ def new_state(nodes: int, heap: int, hash_slots: int, weight: float, queues: int
         np.zeros(nodes, dtype=np.int64), np.full(nodes, np.inf), np.zeros(nodes), np.full(nodes, -1, dtype=np.int64),
         np.zeros(nodes, dtype=np.uint8), np.full(hash_slots, -1, dtype=np.int64),
         np.zeros(heap), np.zeros(heap), np.zeros(heap, dtype=np.int64), np.zeros(nodes, dtype=np.int64),
-        np.array([0, 0, 0, 0, -1, 0, RUNNING, 0, queues, 0, 0], dtype=np.int64), np.array([weight, np.inf, np.inf]),
+        np.array([0, 0, 0, 0, -1, 0, RUNNING, 0, queues, 0, 0], dtype=np.int64), np.array([weight, np.inf, np.inf, np.inf]),
         np.zeros(nodes), np.zeros(heap2), np.zeros(heap2), np.zeros(heap2, dtype=np.int64),
         np.zeros((nodes, modules, 2)), np.full(nodes, -1, dtype=np.int64),
     )
@@ -326,7 +327,7 @@ def add_start(st, spec, geo, w, start_key, h0, h2):  # noqa: ANN001, ANN201
     st.fv[V_BEST_H] = h0
     st.nh2[node] = h2
     _push(st, st.fv[V_WEIGHT] * h0, 0.0, node)
-    if st.ctr[C_QUEUES] > 1:
+    if st.ctr[C_QUEUES] > 1 and h2 < math.inf:
         _push2(st, st.fv[V_WEIGHT] * h2, 0.0, node)
     if start_key == spec.goal_key:
         st.ctr[C_GOAL] = node
@@ -354,7 +355,16 @@ def _edge_ok(st, spec, geo, w, parent, mi, comps, m, corners, hinges, cen, dk): 
 
 @nb.njit(cache=True)
 def _repair(st, spec, geo, w, u, comps, cc, m, corners, hinges, cen, dk):  # noqa: ANN001, ANN202
-    """Node u's (lazily accepted) edge is not free: give it its best free edge from a closed state, if any."""
+    """Node u's (lazily accepted) edge is not free: give it its best free edge from an expanded state, if any.
+
+    Expanded in any iteration, not only closed in this one: after an ARA*
+    restart the states expanded before are open no more, and those still
+    consistent will not offer their steps again, so leaving them out would
+    cut u off from its best parent for good (found by the property test
+    that the anytime mode ends at the optimum).  u itself was never expanded
+    (its step would have been checked then), so it has no descendants and
+    the new parent cannot close a cycle.
+    """
     T = geo.ip[I_T]
     dims = len(comps)
     M = spec.moves.shape[0]
@@ -378,7 +388,7 @@ def _repair(st, spec, geo, w, u, comps, cc, m, corners, hinges, cen, dk):  # noq
         if not ok:
             continue
         p, _ = hash_find(st.htab, st.nkey, encode(spec, cc))
-        if p < 0 or not (st.nflag[p] & CLOSED) or (p == bad_parent and mi == bad_move):
+        if p < 0 or not (st.nflag[p] & EXPANDED) or (p == bad_parent and mi == bad_move):
             continue
         if spec.ckind == COST_PAPER:
             g = st.ng[p] + spec.move_cost[mi]
@@ -414,7 +424,8 @@ def _repair(st, spec, geo, w, u, comps, cc, m, corners, hinges, cen, dk):  # noq
         weight = st.fv[V_WEIGHT]
         _push(st, best + weight * st.nh[u], best, u)
         if st.ctr[C_QUEUES] > 1:
-            _push2(st, best + weight * st.nh2[u], best, u)
+            if st.nh2[u] < math.inf:
+                _push2(st, best + weight * st.nh2[u], best, u)
     if st.nkey[u] == spec.goal_key:
         st.fv[V_GOAL_G] = best
 
@@ -503,7 +514,7 @@ def run(st, spec, geo, w, exp_limit, anytime, lazy_steps):  # noqa: ANN001, ANN2
             else:
                 st.ctr[C_HEAP] = heap_pop(st.heap_f, st.heap_g, st.heap_n, st.ctr[C_HEAP])
             continue
-        if st.fv[V_GOAL_G] <= fu:
+        if st.fv[V_GOAL_G] <= fu and st.fv[V_GOAL_G] < math.inf:
             gl = st.ctr[C_GOAL]
             if st.nflag[gl] & UNVERIFIED:
                 if _edge_ok(st, spec, geo, w, st.npar[gl], st.nmove[gl], t_comps, t_m, t_corners, t_hinges, t_cen, t_dk):
@@ -535,7 +546,7 @@ def run(st, spec, geo, w, exp_limit, anytime, lazy_steps):  # noqa: ANN001, ANN2
             else:
                 _repair(st, spec, geo, w, u, t_comps, t_cc, t_m, t_corners, t_hinges, t_cen, t_dk)
                 continue
-        st.nflag[u] |= CLOSED
+        st.nflag[u] |= CLOSED | EXPANDED
         st.ctr[C_EXP] += 1
         decode(spec, st.nkey[u], comps)
         xa = fp[P_X0] + (comps[0] - spec.lo[0]) * res
@@ -622,7 +633,8 @@ def run(st, spec, geo, w, exp_limit, anytime, lazy_steps):  # noqa: ANN001, ANN2
                     if two:
                         st.nh2[v] = shape_heuristic_of(spec, cc, mvals, msum)
             hv = st.nh[v]
-            if hv == math.inf:
+            if hv == math.inf or gn + hv >= st.fv[V_PRUNE]:
+                # (V_PRUNE: an incumbent's cost, set by the engine when h never overestimates the cost)
                 continue
             if lazy and not (st.nflag[v] & (EAGER | CLOSED)):
                 # (a closed state improved in the anytime mode is checked at once: it is not popped again
@@ -648,7 +660,9 @@ def run(st, spec, geo, w, exp_limit, anytime, lazy_steps):  # noqa: ANN001, ANN2
                     st.ctr[C_NINC] += 1
             else:
                 _push(st, gn + weight * hv, gn, v)
-                if two:
+                if two and st.nh2[v] < math.inf:
+                    # (a state the second queue's guidance cannot place stays in the first queue only: an
+                    # infinite f at the head of a queue would pass for "the goal is not worse than anything left")
                     _push2(st, gn + weight * st.nh2[v], gn, v)
 
 
