@@ -105,3 +105,14 @@ def test_scenario_options_an_engine_does_not_take_are_left_out(tiny_scenario: Pa
     assert "cost=travel not taken by engine paper" in res["message"]
     with pytest.raises(InputError, match="takes no option cost"):  # an option written in the spec must be one the engine takes
         execute(Task(str(path), "paper:cost=travel", 0, 1, 20.0, warmup=False))
+
+
+def test_an_anytime_run_reports_the_weight_its_plan_came_from(tiny_scenario: Path) -> None:
+    from drina.bench.runner import execute
+
+    res = execute(Task(str(tiny_scenario), "fast:a=true,w=3", 0, 1, 5.0, validate=True, warmup=False))
+    assert res["status"] == "solved" and res["verified"] is True
+    # the tiny case runs to the end of the schedule well within 5 s
+    assert res["weight_reached"] == 1.0
+    res = execute(Task(str(tiny_scenario), "fast:w=3", 0, 1, 5.0, warmup=False))
+    assert res["weight_reached"] == 3.0

@@ -48,6 +48,7 @@ RUN_FIELDS = (
     "peak_rss_mb", "plan_mem_mb",
     "module_travel", "module_travel_raw", "lower_bound", "travel_ratio", "paper_g", "solution_length",
     "path_states", "graph_states", "state_checks", "motion_checks", "verified", "ompl_status", "message",
+    "weight_reached",
 )
 
 
@@ -287,6 +288,10 @@ def execute(task: Task, pre_file: Path | None = None) -> dict[str, Any]:
         if segs:
             out["prepare_s"] = round(sum(float(seg["prepare_s"]) for seg in segs), 6)
             out["shortcut_s"] = round(sum(float(seg.get("shortcut", {}).get("time_s", 0.0)) for seg in segs), 6)
+            # the lowest weight whose iteration finished (the anytime mode: how far down its schedule it came)
+            weights = [min(seg.get("weights_completed") or [seg.get("final_weight", math.nan)]) for seg in segs]
+            if weights and all(isinstance(w, (int, float)) and math.isfinite(w) for w in weights):
+                out["weight_reached"] = float(max(weights))
         if plan.solved:
             out.update(
                 module_travel=round(cost["module_travel"], 6), paper_g=round(cost["paper_g"], 6),
