@@ -57,6 +57,31 @@ def test_catches_a_jump(solved):
     assert any("more than one grid step" in e for e in errs)
 
 
+def test_a_diagonal_step_is_one_grid_step_but_two_cells_along_an_axis_are_not(solved):
+    problem, d = solved
+    res = problem.world.resolution
+
+    def shift_from(k, dx, dy):
+        def f(d):
+            for s in d["states"][k:]:
+                s["x"] += dx
+                s["y"] += dy
+                for m in s["modules"]:
+                    for c in m:
+                        c[0] += dx
+                        c[1] += dy
+        return f
+
+    # a step that moved along x now moves one cell along y as well: the diagonal successor set's step
+    states = d["states"]
+    k = next(i for i in range(1, len(states)) if abs(states[i]["x"] - states[i - 1]["x"]) > 0
+             and abs(states[i]["y"] - states[i - 1]["y"]) < 1e-9)
+    errs = validate_plan(broken(d, shift_from(k, 0.0, res)), problem)
+    assert not any("grid step" in e for e in errs)
+    errs = validate_plan(broken(d, shift_from(k, 0.0, 2 * res)), problem)
+    assert any("more than one grid step" in e for e in errs)
+
+
 def test_catches_a_collision(solved):
     problem, d = solved
     # put an obstacle across the path

@@ -136,7 +136,7 @@ def validate_plan(plan: Plan | dict[str, Any], problem: Problem, *, sample_mm: f
         if prev is not None:
             dx, dy = s["x"] - prev["x"], s["y"] - prev["y"]
             dq = [(b - a + 180.0) % 360.0 - 180.0 if j == 0 else b - a for j, (a, b) in enumerate(zip(prev["q"], s["q"]))]
-            if abs(dx) + abs(dy) > res + 1e-6 or (abs(dx) > 1e-6 and abs(dy) > 1e-6):
+            if abs(dx) > res + 1e-6 or abs(dy) > res + 1e-6:
                 errors.append(f"step {k - 1}->{k}: moves ({dx:g}, {dy:g}), more than one grid step")
             if any(abs(v) > step + 1e-6 for v in dq):
                 errors.append(f"step {k - 1}->{k}: a hinge turns by more than the angle step {step:g}")

@@ -17,7 +17,7 @@ from drina.problem import Limits, Pose, Problem
 from drina.robot import Robot
 from drina.search.fast import FastEngine, admissible, next_weight
 from drina.search.heuristics import module_travel_lower_bound
-from drina.search.lattice import local_moves, paper_moves, single_joint_moves, successor_moves
+from drina.search.lattice import diagonal_moves, local_moves, paper_moves, single_joint_moves, successor_moves
 from drina.validate import validate_plan
 from drina.world.collision import CollisionChecker
 from drina.world.map import Map
@@ -194,9 +194,32 @@ def test_successor_sets(n: int) -> None:
         assert len(np.unique(moves, axis=0)) == size
         assert not np.any(np.all(moves == 0, axis=1))
         assert np.all(np.abs(moves[:, :2]).sum(axis=1) <= 1)
+    diag = diagonal_moves(n)
+    assert diag.shape == (9 * 3**n - 1, n + 2) and len(np.unique(diag, axis=0)) == len(diag)
+    assert not np.any(np.all(diag == 0, axis=1)) and np.abs(diag).max() == 1
+    # the paper's moves and the diagonal linear moves with every hinge move
+    assert {tuple(r) for r in paper_moves(n)} < {tuple(r) for r in diag}
     assert len(successor_moves("local", n)) == 30 * n - 16
     with pytest.raises(InputError):
         successor_moves("nope", n)
+
+
+def test_diagonal_moves_cut_the_staircase_and_stay_valid() -> None:
+    """Open space, a diagonal displacement: the paper's moves pay |dx| + |dy| per module, the diagonal set about
+    the straight line (its shortcut makes the run straight), and the plan passes the independent check."""
+    robot = Robot(3, 6.0)
+    world = Map(80.0, 60.0, (box(38, 0, 42, 12),), resolution=2.0, inflation=1.0)
+    q = (0.0, 0.0, 0.0)
+    problem = Problem(robot, world, Pose(10.0, 14.0, q), (Pose(50.0, 44.0, q),), Limits(30.0, 10**6), 45.0, "diag")
+    paper = drina.plan(problem, successors="paper")
+    diag = drina.plan(problem, successors="diagonal")
+    assert paper.solved and diag.solved
+    assert validate_plan(diag, problem) == []
+    states = diag.to_dict()["states"]
+    assert any(abs(b["x"] - a["x"]) > 0 and abs(b["y"] - a["y"]) > 0 for a, b in zip(states, states[1:]))
+    straight = 3 * math.hypot(40.0, 30.0)
+    assert paper.cost["module_travel"] >= 3 * 70.0 - 1e-6  # a staircase: |dx| + |dy| for each module
+    assert diag.cost["module_travel"] <= 1.1 * straight
 
 
 def test_lower_bound_is_the_straight_line_in_open_space() -> None:

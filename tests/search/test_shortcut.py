@@ -19,16 +19,18 @@ from drina.world.fast_geometry import build_geo, make_work
 from drina.world.map import Map
 
 
-def _moves_ok(path: np.ndarray, T: int) -> bool:
+def _moves_ok(path: np.ndarray, T: int, diagonal: bool = False) -> bool:
+    """Every step is one move of the paper's set (or, with ``diagonal``, of the diagonal set)."""
     d = np.diff(path, axis=0)
     d[:, 2] = (d[:, 2] + T // 2) % T - T // 2
-    lin = np.abs(d[:, :2]).sum(axis=1)
+    lin = np.abs(d[:, :2]).max(axis=1) if diagonal else np.abs(d[:, :2]).sum(axis=1)
     return bool((lin <= 1).all() and (np.abs(d[:, 2:]) <= 1).all() and (np.abs(d).sum(axis=1) > 0).all())
 
 
 @settings(max_examples=300, deadline=None)
-@given(st.integers(2, 6), st.data())
-def test_the_direct_path_is_made_of_paper_moves_and_reaches_its_end(n: int, data: st.DataObject) -> None:
+@given(st.integers(2, 6), st.data(), st.booleans())
+def test_the_direct_path_is_made_of_paper_moves_and_reaches_its_end(n: int, data: st.DataObject,
+                                                                    diagonal: bool) -> None:
     T = 72
     a = np.array([data.draw(st.integers(0, 50)), data.draw(st.integers(0, 50)), data.draw(st.integers(0, T - 1)),
                   *[data.draw(st.integers(-18, 18)) for _ in range(n - 1)]], dtype=np.int64)
@@ -36,13 +38,14 @@ def test_the_direct_path_is_made_of_paper_moves_and_reaches_its_end(n: int, data
                   data.draw(st.integers(0, T - 1)), *[data.draw(st.integers(-18, 18)) for _ in range(n - 1)]],
                  dtype=np.int64)
     out = np.zeros((200, n + 2), dtype=np.int64)
-    S = _direct(a, b, T, out)
+    S = _direct(a, b, T, out, diagonal)
     dk1 = (b[2] - a[2] + T // 2) % T - T // 2
-    assert S == max(abs(b[0] - a[0]) + abs(b[1] - a[1]), abs(dk1), *np.abs(b[3:] - a[3:]))
+    lin = max(abs(b[0] - a[0]), abs(b[1] - a[1])) if diagonal else abs(b[0] - a[0]) + abs(b[1] - a[1])
+    assert S == max(lin, abs(dk1), *np.abs(b[3:] - a[3:]))
     path = out[: S + 1]
     assert (path[0] == a).all() and (path[-1] == b).all()
     if S:
-        assert _moves_ok(path, T)
+        assert _moves_ok(path, T, diagonal)
         # monotone in every coordinate: nothing is undone
         d = np.diff(path, axis=0)
         d[:, 2] = (d[:, 2] + T // 2) % T - T // 2
@@ -133,8 +136,9 @@ def _walk(data: st.DataObject, n: int, T: int, length: int) -> np.ndarray:
 
 
 @settings(max_examples=300, deadline=None)
-@given(st.integers(1, 5), st.data())
-def test_a_partial_shortcut_is_made_of_paper_moves_and_keeps_the_other_dimensions(n: int, data: st.DataObject) -> None:
+@given(st.integers(1, 5), st.data(), st.booleans())
+def test_a_partial_shortcut_is_made_of_paper_moves_and_keeps_the_other_dimensions(n: int, data: st.DataObject,
+                                                                                  diagonal: bool) -> None:
     T = 72
     P = _walk(data, n, T, data.draw(st.integers(2, 14)))
     i = data.draw(st.integers(0, len(P) - 3))
@@ -142,13 +146,13 @@ def test_a_partial_shortcut_is_made_of_paper_moves_and_keeps_the_other_dimension
     d = n + 2
     lo, hi = data.draw(st.sampled_from([(0, 2), (2, d), *[(t, t + 1) for t in range(2, d)]]))
     out = np.zeros((j - i + 1, d), dtype=np.int64)
-    S = _partial(P, i, j, T, lo, hi, out)
+    S = _partial(P, i, j, T, lo, hi, out, diagonal)
     if S == 0:
         return
     path = out[: S + 1]
     assert S <= j - i
     assert (path[0] == P[i]).all() and (path[-1] == P[j]).all()
-    assert _moves_ok(path, T)
+    assert _moves_ok(path, T, diagonal)
     # the chosen dimensions are monotone
     dd = np.diff(path, axis=0)
     dd[:, 2] = (dd[:, 2] + T // 2) % T - T // 2

@@ -27,8 +27,9 @@ scenario's ``planner:`` section; ``docs/engines.md`` has the details):
     ``paper``: equation (6).  ``travel``: module travel, the distance moved by
     all module centres.
 ``successors`` (default ``paper``)
-    ``paper``: the 5 * 3^n - 1 moves; ``single``: 4 + 10 n moves that change at
-    most one hinge (see :mod:`drina.search.lattice`).
+    ``paper``: the 5 * 3^n - 1 moves; ``diagonal``: those and the diagonal
+    linear moves, 9 * 3^n - 1; ``local``: 30 n - 16 moves; ``single``: 4 + 10 n
+    moves that change at most one hinge (see :mod:`drina.search.lattice`).
 ``anytime`` (default False)
     After the first solution, lower the weight and continue (ARA*) until the
     time limit; each improvement is reported in the stats with the bound it
@@ -83,6 +84,9 @@ LAZY_MAX_STEPS_PER_EXPANSION = 30
 #: deadline, for shortcutting the final path.
 SHORTCUT_RESERVE = 0.05
 SHORTCUT_RESERVE_MAX_S = 1.0
+
+#: The successor sets whose paths are shortcut (by direct lattice paths of the same set).
+SHORTCUT_SETS = ("paper", "diagonal")
 
 #: With ``successors="auto"``: the paper's set up to this many modules (1,214 moves for five), else ``local``.
 AUTO_PAPER_MAX_MODULES = 5
@@ -385,7 +389,7 @@ class FastEngine:
         if status != SOLVED or best_path is None:
             return SegmentResult(status, empty, expansions, int(st.ctr[K.C_GEN]), message, stats)
         keys = K.decode_many(spec, best_path)
-        if self.shortcut and stats["successors"] == "paper" and len(keys) > 2:
+        if self.shortcut and stats["successors"] in SHORTCUT_SETS and len(keys) > 2:
             keys = self._shortcut(lattice, geo, work, keys, stats, budget.deadline)
         return SegmentResult(SOLVED, keys, expansions, int(st.ctr[K.C_GEN]), "", stats)
 
@@ -396,7 +400,8 @@ class FastEngine:
         before = self._path_cost(lattice, None, keys)
         out, passes = shortcut(geo, work, keys, (lattice.origin.x, lattice.origin.y), lattice.resolution,
                                COSTS[self.cost], lattice.robot.side * math.radians(lattice.angle_step),
-                               deadline=deadline, partial=self.anytime)
+                               deadline=deadline, partial=self.anytime,
+                               diagonal=self.successor_set(lattice.robot.modules) == "diagonal")
         after = self._path_cost(lattice, None, out)
         if not after < before:
             out, after = keys, before

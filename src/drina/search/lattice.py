@@ -38,6 +38,23 @@ def paper_moves(modules: int) -> NDArray[np.int64]:
     return np.array(rows, dtype=np.int64)
 
 
+def diagonal_moves(modules: int) -> NDArray[np.int64]:
+    """The paper's set with diagonal linear moves: 9 linear moves x 3^n hinge moves, minus the null move.
+
+    Module 1 may move one cell along x and one along y in the same step
+    (``9 * 3**n - 1`` rows), so that a diagonal run costs its length instead of
+    a staircase's.
+    """
+    rows = [
+        (dx, dy, *ang)
+        for dx in (0, 1, -1)
+        for dy in (0, 1, -1)
+        for ang in itertools.product((0, 1, -1), repeat=modules)
+        if dx or dy or any(ang)
+    ]
+    return np.array(rows, dtype=np.int64)
+
+
 def single_joint_moves(modules: int) -> NDArray[np.int64]:
     """A successor set that grows linearly with n: one move of one kind at a time.
 
@@ -84,6 +101,7 @@ def local_moves(modules: int) -> NDArray[np.int64]:
 #: Successor sets by name (the fast engine's ``successors`` option).
 SUCCESSOR_SETS = {
     "paper": paper_moves,
+    "diagonal": diagonal_moves,
     "single": single_joint_moves,
     "local": local_moves,
 }

@@ -14,7 +14,9 @@ search's (:mod:`drina.world.fast_geometry`).  Start and end never change.
 
 The direct path from ``i`` to ``j`` has ``S = max(|dx| + |dy|, max_t |dk_t|)``
 steps, never more than the ``j - i`` steps it replaces, so a path only gets
-shorter.
+shorter.  For a path of the ``diagonal`` successor set (``diagonal=True``)
+module 1 moves on a straight line instead, one cell along x and one along y
+per step at most, and ``S = max(|dx|, |dy|, max_t |dk_t|)``.
 
 Partial shortcuts (Geraerts and Overmars' "partial shortcut", on the
 lattice) come second, once the direct ones find nothing more: over at most
@@ -53,10 +55,13 @@ PARTIAL_SPAN = 10
 
 
 @nb.njit(cache=True)
-def _direct(a, b, T, out):  # noqa: ANN001, ANN202
+def _direct(a, b, T, out, diagonal):  # noqa: ANN001, ANN202
     """The direct lattice path from a to b into out[0..S]; returns S (0 when a == b)."""
     d = len(a)
-    S = abs(b[0] - a[0]) + abs(b[1] - a[1])
+    if diagonal:
+        S = max(abs(b[0] - a[0]), abs(b[1] - a[1]))
+    else:
+        S = abs(b[0] - a[0]) + abs(b[1] - a[1])
     for t in range(2, d):
         dk = b[t] - a[t]
         if t == 2:
@@ -67,20 +72,31 @@ def _direct(a, b, T, out):  # noqa: ANN001, ANN202
         out[0, t] = a[t]
     if S == 0:
         return 0
-    _interpolate(a, b, T, S, out, 0, d)
+    _interpolate(a, b, T, S, out, 0, d, diagonal)
     return S
 
 
 @nb.njit(cache=True)
-def _interpolate(a, b, T, S, out, lo, hi):  # noqa: ANN001, ANN202
+def _interpolate(a, b, T, S, out, lo, hi, diagonal):  # noqa: ANN001, ANN202
     """Fill dimensions lo..hi-1 of out[1..S] with the direct moves from a to b over S steps.
 
     Position (dimensions 0 and 1, both or neither): a staircase whose cells are
     ceil-spread over the steps, alternating the axis that lags its share (at
-    most one cell per step, so ``S >= |dx| + |dy|`` is required).  Hinges:
-    ``round(dk * s / S)``, so each turns at most one angle step per step
-    (``S >= |dk|``).  The other dimensions of out are left as they are.
+    most one cell per step, so ``S >= |dx| + |dy|`` is required); with
+    ``diagonal``, x and y each as a hinge (one cell of each per step at most,
+    ``S >= max(|dx|, |dy|)``).  Hinges: ``round(dk * s / S)``, so each turns at
+    most one angle step per step (``S >= |dk|``).  The other dimensions of out
+    are left as they are.
     """
+    if lo == 0 and diagonal:
+        for t in range(2):
+            dk = b[t] - a[t]
+            for s in range(1, S + 1):
+                if dk >= 0:
+                    out[s, t] = a[t] + (2 * dk * s + S) // (2 * S)
+                else:
+                    out[s, t] = a[t] - (2 * -dk * s + S) // (2 * S)
+        lo = 2
     if lo == 0:
         dx = b[0] - a[0]
         dy = b[1] - a[1]
@@ -122,7 +138,7 @@ def _interpolate(a, b, T, S, out, lo, hi):  # noqa: ANN001, ANN202
 
 
 @nb.njit(cache=True)
-def _partial(P, i, j, T, lo, hi, out):  # noqa: ANN001, ANN202
+def _partial(P, i, j, T, lo, hi, out, diagonal):  # noqa: ANN001, ANN202
     """P[i..j] with only dimensions lo..hi-1 made direct, into out[0..S']; returns S' (0: not possible).
 
     The other dimensions keep their values state by state, so every step is
@@ -134,9 +150,11 @@ def _partial(P, i, j, T, lo, hi, out):  # noqa: ANN001, ANN202
         for t in range(d):
             out[s, t] = P[i + s, t]
     if lo == 0:
-        if abs(P[j, 0] - P[i, 0]) + abs(P[j, 1] - P[i, 1]) > S:
+        ax = abs(P[j, 0] - P[i, 0])
+        ay = abs(P[j, 1] - P[i, 1])
+        if (max(ax, ay) if diagonal else ax + ay) > S:
             return 0
-    _interpolate(P[i], P[j], T, S, out, lo, hi)
+    _interpolate(P[i], P[j], T, S, out, lo, hi, diagonal)
     # drop null steps
     k = 0
     for s in range(1, S + 1):
@@ -211,7 +229,8 @@ def _direct_valid(geo, w, cand, S, ox, oy, res, corners, hinges, cen, m, dk):  #
 
 
 @nb.njit(cache=True)
-def shortcut_path(geo, w, path, mark, ox, oy, res, ckind, ang_cost, max_span, max_tries, partial):  # noqa: ANN001, ANN201
+def shortcut_path(geo, w, path, mark, ox, oy, res, ckind, ang_cost, max_span, max_tries, partial,  # noqa: ANN001, ANN201
+                  diagonal):
     """One pass of shortcutting over ``path`` (rows ``ix, iy, k1..kn``, k1 in [0, T)).
 
     Only stretches that contain a state with ``mark`` set are tried (all of
@@ -265,13 +284,13 @@ def shortcut_path(geo, w, path, mark, ox, oy, res, ckind, ang_cost, max_span, ma
                     continue
                 tries += 1
                 if g == -1:
-                    S = _direct(P[i], P[j], T, cand)
+                    S = _direct(P[i], P[j], T, cand, diagonal)
                 elif g == 0:
-                    S = _partial(P, i, j, T, 0, 2, cand)
+                    S = _partial(P, i, j, T, 0, 2, cand, diagonal)
                 elif g == d:
-                    S = _partial(P, i, j, T, 2, d, cand)
+                    S = _partial(P, i, j, T, 2, d, cand, diagonal)
                 else:
-                    S = _partial(P, i, j, T, g, g + 1, cand)
+                    S = _partial(P, i, j, T, g, g + 1, cand, diagonal)
                 if S == 0 or S > j - i:
                     continue
                 # a replacement must beat the stretch's cost by more than rounding
@@ -317,7 +336,7 @@ def shortcut_path(geo, w, path, mark, ox, oy, res, ckind, ang_cost, max_span, ma
 def shortcut(geo: object, work: object, path: NDArray[np.int64], origin: tuple[float, float], resolution: float,
              cost_kind: int, angle_cost: float, *, max_span: int = 20, max_passes: int = 8,
              max_tries: int = 200_000, deadline: float = math.inf,
-             partial: bool = True) -> tuple[NDArray[np.int64], int]:
+             partial: bool = True, diagonal: bool = False) -> tuple[NDArray[np.int64], int]:
     """Shortcut ``path`` (rows ``ix, iy, k1..kn``) in passes until one finds nothing, or the limits; (path, passes).
 
     Direct replacements over at most ``max_span`` steps first; then, with
@@ -336,7 +355,7 @@ def shortcut(geo: object, work: object, path: NDArray[np.int64], origin: tuple[f
         while rounds < max_passes and time.perf_counter() < deadline and len(out) > 2:
             out, mark, improved = shortcut_path(geo, work, out, mark, float(origin[0]), float(origin[1]),
                                                 float(resolution), int(cost_kind), float(angle_cost), int(max_span),
-                                                int(max_tries), phase)
+                                                int(max_tries), phase, bool(diagonal))
             rounds += 1
             if not improved:
                 break
