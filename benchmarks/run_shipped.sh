@@ -1,13 +1,14 @@
 #!/bin/sh
 # Benchmark the shipped scenarios on a fixed commit of drina: the tables of README.md and docs/bench.md.
 #
-#   benchmarks/run_shipped.sh [COMMIT]
+#   benchmarks/run_shipped.sh [COMMIT [engines|peers|all]]
 #
 # Two `drina bench` runs, one after the other (never in parallel), on every shipped scenario:
 #
 #   engines/  drina's configurations and the paper engine, 3 repetitions, 10 s per run: times,
 #             cost per expansion (paper engine / fast engine, in the same run), module travel
-#             against the lower bound (with the anytime mode too);
+#             against the lower bound (with the anytime mode too, on the paper's and on the
+#             diagonal successor set);
 #   peers/    drina's default against OMPL's RRTConnect, RRT*, BIT* and PRM*, 30 s per run
 #             (the issue's budget), 3 repetitions for drina and 1 for each OMPL planner.
 #
@@ -17,6 +18,8 @@
 set -eu
 here=$(cd "$(dirname "$0")/.." && pwd)
 commit=${1:-HEAD}
+which=${2:-all}
+case $which in engines|peers|all) ;; *) echo "usage: $0 [COMMIT [engines|peers|all]]" >&2; exit 2 ;; esac
 sha=$(git -C "$here" rev-parse --short "$commit")
 snap=$(mktemp -d "${TMPDIR:-/tmp}/drina-bench-src.XXXXXX")
 trap 'rm -rf "$snap"' EXIT
@@ -27,8 +30,13 @@ note="code: drina commit $sha, exported with git archive and run from the export
 python -c "from drina.bench.runner import warmup_problem; from drina.scenario import load_scenario; import drina; \
 drina.plan(warmup_problem(load_scenario('narrow-gap')), engine='fast')"
 out="$here/benchmarks/shipped"
-rm -rf "$out/engines" "$out/peers"
-drina bench --reps 3 --time-limit 10 --out "$out/engines" --note "$note" \
-    --planners fast fast:w=2 fast:h=paper fast:w=1,h=paper,c=paper fast:a=true paper
-drina bench --reps 3 --ompl-reps 1 --time-limit 30 --out "$out/peers" --note "$note" \
-    --planners fast ompl:RRTConnect ompl:RRTstar ompl:BITstar ompl:PRMstar
+if [ "$which" != peers ]; then
+    rm -rf "$out/engines"
+    drina bench --reps 3 --time-limit 10 --out "$out/engines" --note "$note" \
+        --planners fast fast:w=2 fast:h=paper fast:w=1,h=paper,c=paper fast:a=true fast:a=true,s=diagonal paper
+fi
+if [ "$which" != engines ]; then
+    rm -rf "$out/peers"
+    drina bench --reps 3 --ompl-reps 1 --time-limit 30 --out "$out/peers" --note "$note" \
+        --planners fast ompl:RRTConnect ompl:RRTstar ompl:BITstar ompl:PRMstar
+fi
