@@ -6,7 +6,8 @@ Usage (from the repository root, after ``benchmarks/run_shipped.sh``):
 
 One line per shipped scenario: drina's default (``fast``) from the engines
 run (median time, success, module travel over the lower bound), the anytime
-mode's module travel over the bound (``fast:a=true``, 10 s), the paper
+mode's module travel over the bound (``fast:a=true``, 10 s; and
+``fast:a=true,s=diagonal``, on the diagonal successor set), the paper
 engine (success, median time), the paper engine's median time per expansion
 divided by the fast engine's in the same run (default configuration, and
 weight 1 with the paper's heuristic and cost, whole plan time / search loop
@@ -51,11 +52,13 @@ def main(argv: list[str]) -> int:
     eng = _rows(root / "engines" / "results.csv")
     peers = _rows(root / "peers" / "results.csv")
     scenarios = list(dict.fromkeys(s for s, _ in eng))
-    print("| scenario | `fast`: solved, median s | travel ÷ bound | with `anytime` (10 s) | `paper`: solved, median s "
+    print("| scenario | `fast`: solved, median s | travel ÷ bound | with `anytime` (10 s) | same, diagonal moves "
+          "| `paper`: solved, median s "
           "| paper ÷ fast per expansion, `fast` (plan / search) | same, `fast:w=1,h=paper,c=paper` | OMPL best / `fast`, 30 s |")
-    print("|---|---|---|---|---|---|---|---|")
+    print("|---|---|---|---|---|---|---|---|---|")
     for s in scenarios:
         fast, anyt, paper = eng[(s, "fast")], eng[(s, "fast:a=true")], eng[(s, "paper")]
+        diag = eng.get((s, "fast:a=true,s=diagonal"), [])
         w1 = eng[(s, "fast:w=1,h=paper,c=paper")]
         p_total, p_search = _med(paper, "us_per_expansion"), _med(paper, "us_per_expansion_search")
 
@@ -74,7 +77,8 @@ def main(argv: list[str]) -> int:
         else:
             peer = f"{_f(best, '.0%')} / {_f(pf_rate, '.0%')}"
         print(f"| {s} | {_solved(fast)}, {_f(_med(fast, 'time_s'), '.3f')} | {_f(_med(fast, 'travel_ratio', True), '.2f')} "
-              f"| {_f(_med(anyt, 'travel_ratio', True), '.2f')} | {_solved(paper)}, {_f(_med(paper, 'time_s'), '.2f')} "
+              f"| {_f(_med(anyt, 'travel_ratio', True), '.2f')} | {_f(_med(diag, 'travel_ratio', True), '.2f')} "
+              f"| {_solved(paper)}, {_f(_med(paper, 'time_s'), '.2f')} "
               f"| {ratio(fast)} | {ratio(w1)} | {peer} |")
     return 0
 

@@ -430,8 +430,9 @@ class FastEngine:
 
         The paper's pair is consistent; the module heuristic without its angle
         term is the sum of each module's free-space distance to its goal, which
-        no path of the modules can beat (up to the field's 16-connected
-        discretisation, under 1 %%).
+        no path of the modules can beat, up to the field's discretisation (a
+        16-connected grid, interpolated bilinearly): so for module travel the
+        pruning is a close approximation, and the stats claim no bound for it.
         """
         return admissible(self.heuristic, self.cost) or (self.heuristic, self.cost) == ("modules", "travel")
 
