@@ -178,6 +178,14 @@ def test_anytime_keeps_a_valid_plan_until_the_time_limit() -> None:
     assert plan.cost["module_travel"] <= costs[-1] + 1e-9
 
 
+def test_anytime_says_which_limit_ended_its_improvements() -> None:
+    problem = drina.load_scenario(SCENARIOS / "case1-like.yaml").with_settings(limits=Limits(60.0, 10**8))
+    plan = drina.plan(problem, anytime=True, max_memory_gb=0.05)
+    assert plan.solved and validate_plan(plan, problem, sample_mm=2.0) == []
+    seg = plan.stats["segments"][0]
+    assert seg["stopped"] == "memory limit" and seg["memory_mb"] <= 50.0
+
+
 # -- options, successor sets, lower bound ----------------------------------------------------
 def test_options_are_checked() -> None:
     for bad in ({"heuristic": "nope"}, {"cost": "nope"}, {"successors": "nope"}, {"weight": 0}, {"anytime": "yes"}):

@@ -366,8 +366,10 @@ class FastEngine:
             weight = next_weight(weight)
             K.ara_restart(st, weight)
         if status == LIMIT_REACHED and best_path is not None:
+            # what ended the improvements: "time limit", "expansion limit" or "memory limit"
+            stats["stopped"] = "memory limit" if message.startswith("memory") else \
+                "time limit" if message.startswith("time") else "expansion limit"
             status, message = SOLVED, ""
-            stats["stopped"] = "time limit" if time.perf_counter() >= seg_deadline else "expansion limit"
         expansions = int(st.ctr[K.C_EXP])
         budget.expansions -= expansions
         stats["nodes"] = int(st.ctr[K.C_NODES])
