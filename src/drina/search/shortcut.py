@@ -54,14 +54,27 @@ from drina.world.fast_geometry import (
 PARTIAL_SPAN = 10
 
 
+@nb.njit(cache=True, inline="always")
+def _share(dk, s, S):  # noqa: ANN001, ANN202
+    """round(dk * s / S), half away from zero: for s = 0..S consecutive values differ by at most one (S >= |dk|)."""
+    if dk >= 0:
+        return (2 * dk * s + S) // (2 * S)
+    return -((2 * -dk * s + S) // (2 * S))
+
+
+@nb.njit(cache=True, inline="always")
+def _linear_steps(a, b, diagonal):  # noqa: ANN001, ANN202
+    """The fewest steps that move module 1 from a's cell to b's: |dx| + |dy|, or max(|dx|, |dy|) with diagonals."""
+    ax = abs(b[0] - a[0])
+    ay = abs(b[1] - a[1])
+    return max(ax, ay) if diagonal else ax + ay
+
+
 @nb.njit(cache=True)
 def _direct(a, b, T, out, diagonal):  # noqa: ANN001, ANN202
     """The direct lattice path from a to b into out[0..S]; returns S (0 when a == b)."""
     d = len(a)
-    if diagonal:
-        S = max(abs(b[0] - a[0]), abs(b[1] - a[1]))
-    else:
-        S = abs(b[0] - a[0]) + abs(b[1] - a[1])
+    S = _linear_steps(a, b, diagonal)
     for t in range(2, d):
         dk = b[t] - a[t]
         if t == 2:
@@ -90,12 +103,8 @@ def _interpolate(a, b, T, S, out, lo, hi, diagonal):  # noqa: ANN001, ANN202
     """
     if lo == 0 and diagonal:
         for t in range(2):
-            dk = b[t] - a[t]
             for s in range(1, S + 1):
-                if dk >= 0:
-                    out[s, t] = a[t] + (2 * dk * s + S) // (2 * S)
-                else:
-                    out[s, t] = a[t] - (2 * -dk * s + S) // (2 * S)
+                out[s, t] = a[t] + _share(b[t] - a[t], s, S)
         lo = 2
     if lo == 0:
         dx = b[0] - a[0]
@@ -126,12 +135,7 @@ def _interpolate(a, b, T, S, out, lo, hi, diagonal):  # noqa: ANN001, ANN202
         if t == 2:
             dk = (dk + T // 2) % T - T // 2
         for s in range(1, S + 1):
-            # round(dk * s / S), half away from zero: consecutive values differ by at most one
-            if dk >= 0:
-                v = (2 * dk * s + S) // (2 * S)
-            else:
-                v = -((2 * -dk * s + S) // (2 * S))
-            val = a[t] + v
+            val = a[t] + _share(dk, s, S)
             if t == 2:
                 val = val % T
             out[s, t] = val
@@ -149,11 +153,8 @@ def _partial(P, i, j, T, lo, hi, out, diagonal):  # noqa: ANN001, ANN202
     for s in range(S + 1):
         for t in range(d):
             out[s, t] = P[i + s, t]
-    if lo == 0:
-        ax = abs(P[j, 0] - P[i, 0])
-        ay = abs(P[j, 1] - P[i, 1])
-        if (max(ax, ay) if diagonal else ax + ay) > S:
-            return 0
+    if lo == 0 and _linear_steps(P[i], P[j], diagonal) > S:
+        return 0
     _interpolate(P[i], P[j], T, S, out, lo, hi, diagonal)
     # drop null steps
     k = 0
