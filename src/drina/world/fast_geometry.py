@@ -707,7 +707,86 @@ def centres_of(corners, cen):  # noqa: ANN001, ANN201
 
 @nb.njit(cache=True)
 def state_clear(geo, corners, cen):  # noqa: ANN001, ANN201
-    """A state (its corners and module centres) is free of collisions with the world and itself."""
+    """A state (its corners and module centres) is free of collisions with the world and itself.
+
+    Cheap tests first, for every module, so that a state one of them rejects
+    runs no exact test at all: the walls (corners); the clearance field's
+    bounds (free: the circumscribed disc keeps the clearance, or the four
+    discs about the square's quarters do; blocked: the inscribed disc or a
+    corner comes too close); two non-adjacent centres closer than a side.
+    Then the exact square tests of the undecided modules, and the exact
+    self-collision test of close pairs.  (Written out with indices and the
+    parameters read once: in the compiled loop this is several times faster
+    than calling a helper per module.)
+    """
+    n = geo.ip[I_N]
+    if n > 62:
+        return _state_clear_plain(geo, corners, cen)
+    fp = geo.fp
+    wthr = fp[F_WALL_THR]
+    W = fp[F_W]
+    H = fp[F_H]
+    thr = fp[F_OBS_THR]
+    cap = fp[F_FCAP]
+    rc = fp[F_RCIRC]
+    rin = fp[F_RIN]
+    pending = 0
+    for i in range(n):
+        for v in range(4):
+            x = corners[i, v, 0]
+            y = corners[i, v, 1]
+            if x < wthr or W - x < wthr or y < wthr or H - y < wthr:
+                return False
+        cx = cen[i, 0]
+        cy = cen[i, 1]
+        fv, d = _field_near(geo, cx, cy)
+        if fv - d - rc >= thr:
+            continue
+        if fv < cap and max(fv + d - rin, 0.0) < thr:
+            return False
+        free = True
+        for v in range(4):
+            x = corners[i, v, 0]
+            y = corners[i, v, 1]
+            fv, d = _field_near(geo, x, y)
+            if fv < cap and fv + d < thr:
+                return False
+            if free:
+                fv, d = _field_near(geo, 0.5 * (x + cx), 0.5 * (y + cy))
+                if fv - d - 0.5 * rc < thr:
+                    free = False
+        if not free:
+            pending |= 1 << i
+    L = fp[F_SIDE]
+    far2 = 2.0 * L * L
+    near2 = (L - 2 * EPS) * (L - 2 * EPS)
+    close = False
+    for a in range(n):
+        for b in range(a + 2, n):
+            dx = cen[a, 0] - cen[b, 0]
+            dy = cen[a, 1] - cen[b, 1]
+            d2 = dx * dx + dy * dy
+            if d2 < near2:
+                return False
+            if d2 < far2:
+                close = True
+    if pending:
+        for i in range(n):
+            if (pending >> i) & 1 and not _poly_obstacles_clear(geo, corners[i], 4, True, corners[i]):
+                return False
+    if close:
+        for a in range(n):
+            for b in range(a + 2, n):
+                dx = cen[a, 0] - cen[b, 0]
+                dy = cen[a, 1] - cen[b, 1]
+                if dx * dx + dy * dy < far2 and sat_penetration(corners[a], corners[b]) > EPS:
+                    return False
+    return True
+
+
+@nb.njit(cache=True)
+def _state_clear_plain(geo, corners, cen):  # noqa: ANN001, ANN202
+    """:func:`state_clear` module by module (for chains too long for its bit mask)."""
     n = geo.ip[I_N]
     for i in range(n):
         if not square_clear(geo, corners[i], cen[i, 0], cen[i, 1]):
