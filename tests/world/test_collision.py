@@ -36,9 +36,12 @@ def shapely_state_ok(robot, world, corners):
             return False
         if p.distance(obstacles) < world.inflation - 1e-6:
             return False
+    # overlap as "the squares shrunk by 1e-6 intersect", with GEOS's robust predicate: the overlay
+    # (intersection().area) of two squares that share an edge up to rounding can return a whole square
+    shrunk = [p.buffer(-1e-6, join_style="mitre") for p in polys]
     for i in range(len(polys)):
         for k in range(i + 1, len(polys)):
-            if polys[i].intersection(polys[k]).area > 1e-6:
+            if shrunk[i].intersects(shrunk[k]):
                 return False
     return True
 
