@@ -82,7 +82,7 @@ def main(argv: list[str] | None = None) -> int:
             plan = drina.plan(problem, **options)
             times.append(time.perf_counter() - t)
             search.append(sum(s.get("search_s", 0.0) for s in plan.stats["segments"]))
-            loop.append(sum(s.get("search_s", 0.0) - s.get("prepare_s", 0.0) for s in plan.stats["segments"]))
+            loop.append(sum(s.get("loop_s", s.get("search_s", 0.0) - s.get("prepare_s", 0.0)) for s in plan.stats["segments"]))
             plans.append(plan)
         plan = plans[-1]
         exp = plan.stats["expansions"]

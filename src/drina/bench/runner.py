@@ -43,7 +43,7 @@ STARTUP_MARGIN = 60.0
 #: The columns of one run, in CSV order (see docs/bench.md for their meaning).
 RUN_FIELDS = (
     "scenario", "planner", "family", "name", "options", "rep", "seed", "time_limit",
-    "status", "solved", "time_s", "solve_s", "simplify_s", "prepare_s", "shortcut_s", "wall_s", "cpu_steal",
+    "status", "solved", "time_s", "solve_s", "simplify_s", "prepare_s", "shortcut_s", "loop_s", "wall_s", "cpu_steal",
     "warmup_s", "expansions", "generated", "us_per_expansion", "us_per_expansion_search",
     "peak_rss_mb", "plan_mem_mb",
     "module_travel", "module_travel_raw", "lower_bound", "travel_ratio", "paper_g", "solution_length",
@@ -230,10 +230,13 @@ def row_of(task: Task, spec: PlannerSpec, outcome: Outcome, lower_bound: float, 
     if isinstance(exp, int) and exp > 0 and res.get("time_s"):
         total = float(res["time_s"])
         row["us_per_expansion"] = round(1e6 * total / exp, 3)
-        search = total
-        for part in ("prepare_s", "shortcut_s"):
-            if isinstance(res.get(part), (int, float)):
-                search -= float(res[part])
+        if isinstance(res.get("loop_s"), (int, float)):
+            search = float(res["loop_s"])  # the expansion loop's own time, as the engine measured it
+        else:
+            search = total
+            for part in ("prepare_s", "shortcut_s"):
+                if isinstance(res.get(part), (int, float)):
+                    search -= float(res[part])
         row["us_per_expansion_search"] = round(1e6 * max(search, 0.0) / exp, 3)
     if row["solved"] and row.get("verified") is False:  # a plan the checks reject does not count as solved
         row.update(status="invalid", solved=False)
@@ -284,7 +287,10 @@ def execute(task: Task, pre_file: Path | None = None) -> dict[str, Any]:
         )
         notes = (out["message"], out.get("options_note", ""), out.get("warmup_note", ""))
         out["message"] = "; ".join(m for m in notes if m)
-        segs = [seg for seg in stats.get("segments", []) if isinstance(seg, dict) and "prepare_s" in seg]
+        all_segs = [seg for seg in stats.get("segments", []) if isinstance(seg, dict)]
+        if all_segs and all("loop_s" in seg or not seg.get("expansions") for seg in all_segs):
+            out["loop_s"] = round(sum(float(seg.get("loop_s", 0.0)) for seg in all_segs), 6)
+        segs = [seg for seg in all_segs if "prepare_s" in seg]
         if segs:
             out["prepare_s"] = round(sum(float(seg["prepare_s"]) for seg in segs), 6)
             out["shortcut_s"] = round(sum(float(seg.get("shortcut", {}).get("time_s", 0.0)) for seg in segs), 6)

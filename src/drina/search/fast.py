@@ -291,6 +291,7 @@ class FastEngine:
         seg_deadline = budget.deadline
         lazy = self.lazy_steps
         status, message = NO_PATH, "the search space was exhausted"
+        t_loop = time.perf_counter()
         while True:
             now = time.perf_counter()
             if now >= seg_deadline:
@@ -370,6 +371,7 @@ class FastEngine:
             stats["stopped"] = "memory limit" if message.startswith("memory") else \
                 "time limit" if message.startswith("time") else "expansion limit"
             status, message = SOLVED, ""
+        stats["loop_s"] = round(time.perf_counter() - t_loop, 6)
         expansions = int(st.ctr[K.C_EXP])
         budget.expansions -= expansions
         stats["nodes"] = int(st.ctr[K.C_NODES])

@@ -83,6 +83,7 @@ class PaperEngine:
         if not math.isfinite(h0):
             heap.clear()
             message = "a single module cannot reach the goal from the start"
+        t_loop = time.perf_counter()
         while heap:
             if expansions >= budget.expansions:
                 status, message = LIMIT_REACHED, "expansion limit reached"
@@ -135,7 +136,8 @@ class PaperEngine:
                     best_h = min(best_h, float(h))
                     heapq.heappush(heap, (float(g + self.weight * h), -float(g), next(tie), t))
         budget.expansions -= expansions
-        stats = {"inner_searches": inner.calls, "h_start": h0, "weight": self.weight}
+        loop_s = time.perf_counter() - t_loop
+        stats = {"inner_searches": inner.calls, "h_start": h0, "weight": self.weight, "loop_s": round(loop_s, 6)}
         if status != SOLVED:
             return SegmentResult(status, np.zeros((0, lattice.dims), dtype=np.int64), expansions, generated, message, stats)
         path = [goal]
