@@ -116,3 +116,24 @@ def test_an_anytime_run_reports_the_weight_its_plan_came_from(tiny_scenario: Pat
     assert res["weight_reached"] == 1.0
     res = execute(Task(str(tiny_scenario), "fast:w=3", 0, 1, 5.0, warmup=False))
     assert res["weight_reached"] == 3.0
+
+
+@pytest.mark.parametrize("planner", ["paper", "fast", "fast:w=1,h=paper,c=paper"])
+def test_both_engines_time_their_expansion_loop(tiny_scenario: Path, planner: str) -> None:
+    """``loop_s`` lies within the plan's time, and the search-only cost per expansion is loop_s / expansions."""
+    from drina.bench.runner import execute
+
+    res = execute(Task(str(tiny_scenario), planner, 0, 1, 20.0, warmup=False))
+    assert res["status"] == "solved" and res["expansions"] > 0
+    assert 0.0 < res["loop_s"] <= res["time_s"]
+    row = row_of(Task(str(tiny_scenario), planner, 0, 1, 20.0), parse_spec(planner),
+                 Outcome(0, False, 2 * res["time_s"], 50_000, result=res), 20.0, "tiny")
+    assert row["us_per_expansion_search"] == round(1e6 * res["loop_s"] / res["expansions"], 3)
+    assert row["us_per_expansion_search"] <= row["us_per_expansion"]
+
+
+def test_rows_without_loop_time_fall_back_to_the_plan_minus_its_parts() -> None:
+    result = {"status": "solved", "solved": True, "time_s": 1.0, "prepare_s": 0.2, "shortcut_s": 0.3, "expansions": 100}
+    row = row_of(Task("tiny", "fast", 0, 1, 5.0), parse_spec("fast"), Outcome(0, False, 2.0, 50_000, result=result),
+                 20.0, "tiny")
+    assert row["us_per_expansion_search"] == 5000.0 and row["us_per_expansion"] == 10000.0
