@@ -568,7 +568,7 @@ def _grow(st: K.SearchState) -> K.SearchState | None:
         out[: len(a)] = a
         return out
 
-    htab = st.htab if newH == H else np.full(newH, -1, dtype=np.int64)
+    htab = st.htab if newH == H else np.full((newH, 2), -1, dtype=np.int64)
     grown = K.SearchState(
         ext(st.nkey, newN, 0), ext(st.ng, newN, np.inf), ext(st.nh, newN, 0.0), ext(st.npar, newN, -1),
         ext(st.nflag, newN, 0), htab, ext(st.heap_f, newQ, 0.0), ext(st.heap_g, newQ, 0.0), ext(st.heap_n, newQ, 0),

@@ -67,7 +67,7 @@ def new_state(nodes: int, heap: int, hash_slots: int, weight: float, queues: int
     heap2 = heap if queues > 1 else 1
     return SearchState(
         np.zeros(nodes, dtype=np.int64), np.full(nodes, np.inf), np.zeros(nodes), np.full(nodes, -1, dtype=np.int64),
-        np.zeros(nodes, dtype=np.uint8), np.full(hash_slots, -1, dtype=np.int64),
+        np.zeros(nodes, dtype=np.uint8), np.full((hash_slots, 2), -1, dtype=np.int64),
         np.zeros(heap), np.zeros(heap), np.zeros(heap, dtype=np.int64), np.zeros(nodes, dtype=np.int64),
         np.array([0, 0, 0, 0, -1, 0, RUNNING, 0, queues, 0, 0], dtype=np.int64), np.array([weight, np.inf, np.inf, np.inf]),
         np.zeros(nodes), np.zeros(heap2), np.zeros(heap2), np.zeros(heap2, dtype=np.int64),
@@ -83,16 +83,23 @@ def _hash(key, mask):  # noqa: ANN001, ANN202
 
 
 @nb.njit(cache=True)
-def hash_find(htab, nkey, key):  # noqa: ANN001, ANN201
+def hash_find(htab, key):  # noqa: ANN001, ANN201
+    """The node of ``key`` (or -1) and its slot; a slot holds the key beside its node, so a probe reads one line."""
     mask = len(htab) - 1
     s = _hash(key, mask)
     while True:
-        v = htab[s]
-        if v < 0:
+        k = htab[s, 0]
+        if k == key:
+            return htab[s, 1], s
+        if k < 0:
             return -1, s
-        if nkey[v] == key:
-            return v, s
         s = (s + 1) & mask
+
+
+@nb.njit(cache=True)
+def hash_put(htab, slot, key, node):  # noqa: ANN001, ANN201
+    htab[slot, 0] = key
+    htab[slot, 1] = node
 
 
 @nb.njit(cache=True)
@@ -100,10 +107,12 @@ def rehash(htab, nkey, count):  # noqa: ANN001, ANN201
     htab[:] = -1
     mask = len(htab) - 1
     for v in range(count):
-        s = _hash(nkey[v], mask)
-        while htab[s] >= 0:
+        key = nkey[v]
+        s = _hash(key, mask)
+        while htab[s, 0] >= 0:
             s = (s + 1) & mask
-        htab[s] = v
+        htab[s, 0] = key
+        htab[s, 1] = v
 
 
 # -- heap (min f, then max g) -----------------------------------------------------
@@ -305,10 +314,10 @@ def _push2(st, f, g, node):  # noqa: ANN001, ANN202
 
 @nb.njit(cache=True)
 def add_start(st, spec, geo, w, start_key, h0, h2):  # noqa: ANN001, ANN201
-    v, s = hash_find(st.htab, st.nkey, start_key)
+    v, s = hash_find(st.htab, start_key)
     node = st.ctr[C_NODES]
     st.ctr[C_NODES] = node + 1
-    st.htab[s] = node
+    hash_put(st.htab, s, start_key, node)
     st.nkey[node] = start_key
     st.ng[node] = 0.0
     st.nh[node] = h0
@@ -387,7 +396,7 @@ def _repair(st, spec, geo, w, u, comps, cc, m, corners, hinges, cen, dk):  # noq
                 break
         if not ok:
             continue
-        p, _ = hash_find(st.htab, st.nkey, encode(spec, cc))
+        p, _ = hash_find(st.htab, encode(spec, cc))
         if p < 0 or not (st.nflag[p] & EXPANDED) or (p == bad_parent and mi == bad_move):
             continue
         if spec.ckind == COST_PAPER:
@@ -567,7 +576,7 @@ def run(st, spec, geo, w, exp_limit, anytime, lazy_steps):  # noqa: ANN001, ANN2
             if not ok:
                 continue
             key = encode(spec, cc)
-            v, slot = hash_find(st.htab, st.nkey, key)
+            v, slot = hash_find(st.htab, key)
             if v >= 0:
                 fl = st.nflag[v]
                 if (fl & CHECKED) and not (fl & VALID):
@@ -610,7 +619,7 @@ def run(st, spec, geo, w, exp_limit, anytime, lazy_steps):  # noqa: ANN001, ANN2
             if v < 0:
                 v = st.ctr[C_NODES]
                 st.ctr[C_NODES] = v + 1
-                st.htab[slot] = v
+                hash_put(st.htab, slot, key, v)
                 st.nkey[v] = key
                 st.ng[v] = math.inf
                 st.npar[v] = -1
