@@ -15,9 +15,10 @@ import drina
 from drina.errors import InputError
 from drina.problem import Limits, Pose, Problem
 from drina.robot import Robot
-from drina.search.fast import FastEngine, admissible, next_weight
+from drina.search import fast_kernels as K
+from drina.search.fast import FastEngine, admissible, next_weight, path_tube
 from drina.search.heuristics import module_travel_lower_bound
-from drina.search.lattice import diagonal_moves, local_moves, paper_moves, single_joint_moves, successor_moves
+from drina.search.lattice import Lattice, diagonal_moves, local_moves, paper_moves, single_joint_moves, successor_moves
 from drina.validate import validate_plan
 from drina.world.collision import CollisionChecker
 from drina.world.map import Map
@@ -266,3 +267,56 @@ def test_loading_the_compiled_kernels_does_not_count_against_the_time_limit() ->
     status, took = out.stdout.split()
     assert status == "solved"
     assert float(took) < 0.5
+
+
+# -- tube refinement -----------------------------------------------------------------------
+@settings(max_examples=30, deadline=None)
+@given(st.lists(st.tuples(st.integers(-1, 1), st.integers(-1, 1), st.integers(-1, 1), st.integers(-1, 1)),
+                min_size=1, max_size=40), st.integers(0, 3), st.integers(0, 3))
+def test_a_path_lies_in_its_tube_and_far_states_do_not(moves: list, radius: int, halfwidth: int) -> None:
+    robot = Robot(2, 6.0)
+    world = Map(60.0, 40.0, (), resolution=2.0, inflation=1.0)
+    start = Pose(30.0, 20.0, (0.0, 0.0))
+    lattice = Lattice(robot, world, start, 30.0)
+    T = lattice.heading_steps
+    row = np.array(lattice.key_of(start, field="start"), dtype=np.int64)
+    rows = [row.copy()]
+    for m in moves:
+        row = row + np.array(m)
+        row[2] %= T
+        row[3] = min(max(row[3], lattice.k_min[0]), lattice.k_max[0])
+        row[:2] = np.clip(row[:2], [lattice.ix_min, lattice.iy_min],
+                          [lattice.ix_min + lattice.grid_shape[0] - 1, lattice.iy_min + lattice.grid_shape[1] - 1])
+        rows.append(row.copy())
+    keys = np.array(rows, dtype=np.int64)
+    engine = FastEngine()
+    spec, _ = engine._spec(lattice, engine._prepare(lattice), tuple(int(v) for v in keys[-1]))
+    tube_c, tube_h = path_tube(lattice, keys, radius, halfwidth)
+    tspec = spec._replace(tube_c=tube_c, tube_h=tube_h)
+    for r in keys:
+        assert K.in_tube(tspec, r, T)
+        far = r.copy()
+        far[3] = r[3] + 2 * halfwidth + 42  # beyond every covering state's hinge angle by more than the width
+        assert not K.in_tube(tspec, far, T)
+    # a cell farther than the radius from every path state is outside
+    ix, iy = keys[:, 0], keys[:, 1]
+    for i in range(lattice.grid_shape[0]):
+        for j in range(lattice.grid_shape[1]):
+            near = np.any((np.abs(ix - lattice.ix_min - i) <= radius) & (np.abs(iy - lattice.iy_min - j) <= radius))
+            assert (tube_h[i, j, 0] >= 0) == near
+    assert K.in_tube(spec, keys[0] + np.array([5, 5, 0, 9]), T)  # no tube: everything is in
+
+
+def test_refinement_keeps_a_valid_plan_and_accounts_for_its_work() -> None:
+    problem = drina.load_scenario(SCENARIOS / "five-module.yaml").with_settings(limits=Limits(8.0, 10**8))
+    plan = drina.plan(problem, anytime=True, refine=True)
+    assert plan.solved and validate_plan(plan, problem, sample_mm=2.0) == []
+    seg = plan.stats["segments"][0]
+    ref = seg["refine"]
+    assert ref["rounds"], "the refinement had time for at least one round"
+    assert ref["cost_after"] <= ref["cost_before"] + 1e-9
+    assert math.isclose(ref["cost_after"], plan.cost["module_travel"], rel_tol=1e-6)
+    assert ref["expansions"] == sum(r["expansions"] for r in ref["rounds"])
+    assert plan.stats["expansions"] >= ref["expansions"] + seg["improvements"][-1]["expansions"]
+    with pytest.raises(InputError):
+        FastEngine(refine="yes")

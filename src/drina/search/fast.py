@@ -36,7 +36,11 @@ scenario's ``planner:`` section; ``docs/engines.md`` has the details):
     proves when the heuristic is admissible for the cost.
 ``shortcut`` (default True)
     Replace stretches of the found path by cheaper direct lattice paths
-    (:mod:`drina.search.shortcut`; paper successor set only).
+    (:mod:`drina.search.shortcut`; paper and diagonal successor sets).
+``refine`` (default False)
+    In the anytime mode: half of the improvement time goes to searches
+    inside a tube about the best path (:func:`path_tube`), each result
+    shortcut and kept when cheaper.
 """
 
 from __future__ import annotations
@@ -88,6 +92,15 @@ SHORTCUT_RESERVE_MAX_S = 1.0
 #: The successor sets whose paths are shortcut (by direct lattice paths of the same set).
 SHORTCUT_SETS = ("paper", "diagonal")
 
+#: Tube refinement (anytime mode): the tube's starting radius (grid cells) and angle half-width (angle steps), ...
+REFINE_RADIUS = 2
+REFINE_HALFWIDTH = 2
+#: ... the weight of its searches, and the most rounds it runs.
+REFINE_WEIGHT = 1.5
+REFINE_MAX_ROUNDS = 12
+#: ... and its share of the anytime mode's improvement time (the rest goes to ARA*).
+REFINE_SHARE = 0.5
+
 #: With ``successors="auto"``: the paper's set up to this many modules (1,214 moves for five), else ``local``.
 AUTO_PAPER_MAX_MODULES = 5
 
@@ -131,6 +144,7 @@ class FastEngine:
         lazy_steps: bool = True,
         max_memory_gb: float = 1.5,
         shortcut: bool = True,
+        refine: bool = False,
     ) -> None:
         if isinstance(weight, bool) or not isinstance(weight, (int, float)) or not math.isfinite(weight) or weight <= 0:
             raise InputError(f"must be a positive number, got {weight!r}", field="planner.weight")
@@ -142,6 +156,8 @@ class FastEngine:
             raise InputError(f"must be true or false, got {anytime!r}", field="planner.anytime")
         if not isinstance(shortcut, bool):
             raise InputError(f"must be true or false, got {shortcut!r}", field="planner.shortcut")
+        if not isinstance(refine, bool):
+            raise InputError(f"must be true or false, got {refine!r}", field="planner.refine")
         if successors != "auto":
             successor_moves(successors, 2)  # validates the name
         self.weight = float(weight)
@@ -156,6 +172,7 @@ class FastEngine:
         self.lazy_steps = bool(lazy_steps)
         self.max_memory = float(max_memory_gb) * 1e9
         self.shortcut = shortcut
+        self.refine = refine
         self._prepared: dict[int, tuple[Lattice, _Prepared]] = {}
         # before any budget starts: compiling (first run after installing) or loading the kernels
         # from numba's disk cache must not eat the caller's time limit
@@ -227,14 +244,15 @@ class FastEngine:
                     sj.append(b)
                     sd.append(math.hypot(a - fi, b - fj) * res)
             mfields[i] = K.grid_dijkstra(prep.relaxed, np.array(si), np.array(sj), np.array(sd), res, 16)
-        coef = robot.side * step_rad * (self.angle_weight if self.heuristic == "modules" else 1.0)
+        coef = self._angle_coef(lattice)
         shape_k = np.zeros(n - 1, dtype=np.int64)
         straight = straight_shape(robot)
         if straight is not None:
             shape_k = np.round((np.asarray(straight[1:]) - lattice.q0[1:]) / lattice.angle_step).astype(np.int64)
         fparams = np.array([x0, y0, res, coef, robot.side * step_rad * self.straight_weight, self.align_weight, robot.side])
+        no_tube = np.zeros((1, 1, n), dtype=np.int64)
         spec = K.Spec(moves, move_lin, move_cost, lo, size, stride, goal_c, goal_key, HEURISTICS[self.heuristic],
-                      COSTS[self.cost], field4, mfields, fparams, shape_k)
+                      COSTS[self.cost], field4, mfields, fparams, shape_k, no_tube, no_tube)
         return spec, centres
 
     # -- search ------------------------------------------------------------------------
@@ -290,6 +308,7 @@ class FastEngine:
         best_path: NDArray[np.int64] | None = None
         seg_deadline = budget.deadline
         lazy = self.lazy_steps
+        refine_deadline: float | None = None
         status, message = NO_PATH, "the search space was exhausted"
         t_loop = time.perf_counter()
         while True:
@@ -310,14 +329,10 @@ class FastEngine:
                 stats["lazy_steps_dropped_at"] = before
             # lazy step checks until the first solution; the anytime mode's later iterations re-parent states
             # whose descendants may lie on the returned path, so they check every step when they offer it
-            code = K.run(st, spec, geo, work, min(limit, before + chunk), self.anytime, lazy and not completed)
-            took = time.perf_counter() - now
-            done = int(st.ctr[K.C_EXP]) - before
-            if done and took > 0:
-                chunk = int(min(max(64, done * 0.1 / took), 1 << 20))
+            code, grown, chunk = self._chunk(st, spec, geo, work, min(limit, before + chunk), chunk, self.anytime,
+                                             lazy and not completed)
             if code == K.NEED_ROOM:
-                grown = _grow(st)
-                if grown is None or _nbytes(grown) > self.max_memory:
+                if grown is None:
                     status, message = LIMIT_REACHED, f"memory limit ({self.max_memory / 1e9:g} GB) reached"
                     break
                 st = grown
@@ -357,6 +372,10 @@ class FastEngine:
                     # leave the shortcutting of the final path some of that time
                     share = seg_deadline - now
                     seg_deadline -= min(SHORTCUT_RESERVE_MAX_S, SHORTCUT_RESERVE * share)
+                if self.refine:
+                    # and the tube refinement its share of what is left
+                    refine_deadline = seg_deadline
+                    seg_deadline = now + (1.0 - REFINE_SHARE) * (seg_deadline - now)
                 if self.heuristic == "modules" and spec.fparams[K.P_ANGLE_COEF] > 0:
                     # the angle term overestimates module travel: improve without it
                     spec.fparams[K.P_ANGLE_COEF] = 0.0
@@ -395,7 +414,132 @@ class FastEngine:
         keys = K.decode_many(spec, best_path)
         if self.shortcut and stats["successors"] in SHORTCUT_SETS and len(keys) > 2:
             keys = self._shortcut(lattice, geo, work, keys, stats, budget.deadline)
+        if refine_deadline is not None and not stats["optimal"] and len(keys) > 2:
+            keys = self._refine(lattice, spec, geo, work, keys, stats, refine_deadline, budget)
+            # the tube searches' expansions and loop time count with the first search's
+            expansions += stats["refine"]["expansions"]
+            stats["loop_s"] = round(stats["loop_s"] + stats["refine"]["loop_s"], 6)
         return SegmentResult(SOLVED, keys, expansions, int(st.ctr[K.C_GEN]), "", stats)
+
+    def _chunk(self, st: K.SearchState, spec: K.Spec, geo: Geo, work: Any, limit: int, chunk: int, anytime: bool,
+               lazy: bool) -> tuple[int, K.SearchState | None, int]:
+        """One call of the compiled loop, up to ``limit`` expansions in all; (its code, state, next chunk).
+
+        The next chunk is sized to take about 0.1 s.  When the loop asks for
+        room the state comes back grown, or None if that would pass the
+        memory cap.
+        """
+        t0 = time.perf_counter()
+        before = int(st.ctr[K.C_EXP])
+        code = K.run(st, spec, geo, work, limit, anytime, lazy)
+        took = time.perf_counter() - t0
+        done = int(st.ctr[K.C_EXP]) - before
+        if done and took > 0:
+            chunk = int(min(max(64, done * 0.1 / took), 1 << 20))
+        if code != K.NEED_ROOM:
+            return code, st, chunk
+        grown = _grow(st)
+        return code, (None if grown is None or _nbytes(grown) > self.max_memory else grown), chunk
+
+    def _angle_coef(self, lattice: Lattice) -> float:
+        """The heuristics' angle-term coefficient (per angle step)."""
+        step_rad = math.radians(lattice.angle_step)
+        return lattice.robot.side * step_rad * (self.angle_weight if self.heuristic == "modules" else 1.0)
+
+    def _tube_search(self, lattice: Lattice, spec: K.Spec, geo: Geo, work: Any, keys: NDArray[np.int64],
+                     radius: int, halfwidth: int, deadline: float, budget: Budget,
+                     ) -> tuple[NDArray[np.int64] | None, int, str, float]:
+        """Search again from the start of the path ``keys`` (lattice rows) to its end, inside a tube about it.
+
+        Same lattice, moves, tests, cost, heuristic (with its angle term) and
+        queues as the first search, weight :data:`REFINE_WEIGHT`; only states
+        in :func:`path_tube` are generated.  Returns (the path or None,
+        expansions, why it ended: "solved", "exhausted", "time", "memory" or
+        "expansions", seconds).
+        """
+        t0 = time.perf_counter()
+        tube_c, tube_h = path_tube(lattice, keys, radius, halfwidth)
+        fparams = spec.fparams.copy()
+        # the angle term back (the anytime mode drops it): without it the searches lose their way here
+        fparams[K.P_ANGLE_COEF] = self._angle_coef(lattice)
+        tspec = spec._replace(tube_c=tube_c, tube_h=tube_h, fparams=fparams)
+        n = lattice.robot.modules
+        start_c = np.ascontiguousarray(keys[0], dtype=np.int64)
+        start_key = int(((start_c - spec.lo) * spec.stride).sum())
+        x, y, q = lattice.states(start_c[None, :])
+        centres0 = module_centres(lattice.robot, x[0], y[0], q[0])
+        h0 = float(K.heuristic(tspec, start_c, centres0, lattice.heading_steps))
+        queues = 2 if self._use_straight_queue(lattice.robot) else 1
+        h2 = float(K.shape_heuristic(tspec, start_c, centres0)) if queues > 1 else 0.0
+        nodes0 = 1 << 13
+        st = K.new_state(nodes0, 2 * nodes0, 4 * nodes0, REFINE_WEIGHT, queues, n)
+        K.add_start(st, tspec, geo, work, start_key, h0, h2)
+        chunk = 256
+        while True:
+            if time.perf_counter() >= deadline:
+                why = "time"
+                break
+            if st.ctr[K.C_EXP] >= budget.expansions:
+                why = "expansions"
+                break
+            limit = min(budget.expansions, int(st.ctr[K.C_EXP]) + chunk)
+            code, grown, chunk = self._chunk(st, tspec, geo, work, limit, chunk, False, self.lazy_steps)
+            if code == K.NEED_ROOM:
+                if grown is None:
+                    why = "memory"
+                    break
+                st = grown
+            elif code == K.SOLVED:
+                why = "solved"
+                break
+            elif code == K.EXHAUSTED:
+                why = "exhausted"
+                break
+        expansions = int(st.ctr[K.C_EXP])
+        budget.expansions -= expansions
+        took = time.perf_counter() - t0
+        if why != "solved":
+            return None, expansions, why, took
+        return K.decode_many(tspec, K.path_nodes(st, int(st.ctr[K.C_GOAL]))), expansions, why, took
+
+    def _refine(self, lattice: Lattice, spec: K.Spec, geo: Geo, work: Any, keys: NDArray[np.int64],
+                stats: dict[str, Any], deadline: float, budget: Budget) -> NDArray[np.int64]:
+        """Improve a solution by tube searches (:meth:`_tube_search`) and shortcutting, until the deadline.
+
+        Each round searches a tube about the best path so far; a cheaper path
+        (after shortcutting) becomes the best and the next tube is built about
+        it, with the starting width; when a round finds nothing cheaper, the
+        next one widens the tube.  The stats list each round.
+        """
+        best = keys
+        best_cost = self._path_cost(lattice, None, keys)
+        radius, halfwidth = REFINE_RADIUS, REFINE_HALFWIDTH
+        rounds: list[dict[str, Any]] = []
+        loop_s = 0.0
+        while time.perf_counter() < deadline and budget.expansions > 0 and len(rounds) < REFINE_MAX_ROUNDS:
+            t0 = time.perf_counter()
+            path, expansions, why, took = self._tube_search(lattice, spec, geo, work, best, radius, halfwidth,
+                                                            deadline, budget)
+            loop_s += took
+            cost = None
+            if path is not None:
+                if self.shortcut and self.successor_set(lattice.robot.modules) in SHORTCUT_SETS and len(path) > 2:
+                    path = self._shortcut(lattice, geo, work, path, {}, deadline)
+                cost = self._path_cost(lattice, None, path)
+            rounds.append({"radius": radius, "halfwidth": halfwidth, "ended": why, "expansions": expansions,
+                           "cost": cost, "time_s": round(time.perf_counter() - t0, 6)})
+            if cost is not None and cost < best_cost - 1e-9 * max(1.0, best_cost):
+                best, best_cost = path, cost
+                radius, halfwidth = REFINE_RADIUS, REFINE_HALFWIDTH
+            elif why in ("exhausted", "solved"):
+                radius, halfwidth = 2 * radius, 2 * halfwidth
+            else:
+                break  # out of time, memory or expansions
+        stats["refine"] = {"rounds": rounds, "cost_before": self._path_cost(lattice, None, keys),
+                           "cost_after": best_cost, "expansions": sum(r["expansions"] for r in rounds),
+                           "loop_s": round(loop_s, 6)}
+        stats["cost_value"] = best_cost
+        return best
 
     def _shortcut(self, lattice: Lattice, geo: Geo, work: Any, keys: NDArray[np.int64], stats: dict[str, Any],
                   deadline: float) -> NDArray[np.int64]:
@@ -472,6 +616,36 @@ class FastEngine:
             if here == 0 or here not in _goal_labels(lattice, labels, g):
                 return f"module {m + 1}"
         return ""
+
+
+def path_tube(lattice: Lattice, keys: NDArray[np.int64], radius: int, halfwidth: int
+              ) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
+    """A tube about a lattice path (rows ``ix, iy, k1..kn``) for :func:`drina.search.fast_kernels.in_tube`.
+
+    Its cells are those within ``radius`` cells (along each axis) of a path
+    state's; in each, every angle may lie between the smallest and the
+    largest value of the path states that cover the cell, widened by
+    ``halfwidth`` steps (k1, the heading, unwrapped along the path).
+    """
+    nx, ny = lattice.grid_shape
+    d = keys.shape[1] - 2
+    T = lattice.heading_steps
+    ang = keys[:, 2:].astype(np.int64).copy()
+    steps = np.diff(ang[:, 0])
+    ang[1:, 0] = ang[0, 0] + np.cumsum((steps + T // 2) % T - T // 2)  # the heading, unwrapped
+    big = np.iinfo(np.int64).max // 4
+    lo = np.full((nx, ny, d), big, dtype=np.int64)
+    hi = np.full((nx, ny, d), -big, dtype=np.int64)
+    for row, a in zip(keys, ang, strict=True):
+        i, j = int(row[0]) - lattice.ix_min, int(row[1]) - lattice.iy_min
+        win = (slice(max(i - radius, 0), min(i + radius + 1, nx)), slice(max(j - radius, 0), min(j + radius + 1, ny)))
+        lo[win] = np.minimum(lo[win], a)
+        hi[win] = np.maximum(hi[win], a)
+    inside = hi[:, :, 0] >= lo[:, :, 0]
+    centre = np.where(inside[:, :, None], (lo + hi) // 2, 0)
+    half = np.where(inside[:, :, None], (hi - lo + 1) // 2 + halfwidth, -1)
+    centre[:, :, 0] %= T
+    return np.ascontiguousarray(centre), np.ascontiguousarray(half)
 
 
 def _grid_position(lattice: Lattice, point: NDArray[np.float64]) -> tuple[float, float]:

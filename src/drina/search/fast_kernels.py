@@ -57,8 +57,9 @@ SearchState = namedtuple(
 Spec = namedtuple(
     "Spec",
     ["moves", "move_lin", "move_cost", "lo", "size", "stride", "goal", "goal_key", "hkind", "ckind",
-     "field4", "mfields", "fparams", "shape_k"],
+     "field4", "mfields", "fparams", "shape_k", "tube_c", "tube_h"],
 )
+# Spec.tube_c, tube_h (nx, ny, n + 1): a tube about a path (see in_tube), or arrays of shape (1, 1, n + 1): no tube
 # Spec.fparams slots
 P_X0, P_Y0, P_RES, P_ANGLE_COEF, P_SHAPE_COEF, P_ALIGN, P_SIDE = range(7)
 
@@ -182,6 +183,30 @@ def encode(spec, comps):  # noqa: ANN001, ANN201
     for t in range(len(comps)):
         key += (comps[t] - spec.lo[t]) * spec.stride[t]
     return key
+
+
+@nb.njit(cache=True)
+def in_tube(spec, cc, T):  # noqa: ANN001, ANN201
+    """Whether lattice state cc lies in the spec's tube (always, without one).
+
+    Cell (i, j) of the grid holds, per angle dimension t (k1 .. kn), a centre
+    ``tube_c[i, j, t]`` and a half-width ``tube_h[i, j, t]``: the state is in
+    the tube when each of its angles is within the half-width of the centre
+    (k1 the short way round).  A negative half-width marks a cell outside it.
+    """
+    if spec.tube_h.shape[0] == 1:
+        return True
+    i = cc[0] - spec.lo[0]
+    j = cc[1] - spec.lo[1]
+    if spec.tube_h[i, j, 0] < 0:
+        return False
+    for t in range(2, len(cc)):
+        d = cc[t] - spec.tube_c[i, j, t - 2]
+        if t == 2:
+            d = (d + T // 2) % T - T // 2
+        if abs(d) > spec.tube_h[i, j, t - 2]:
+            return False
+    return True
 
 
 # -- heuristics -------------------------------------------------------------------
@@ -487,6 +512,7 @@ def run(st, spec, geo, w, exp_limit, anytime, lazy_steps):  # noqa: ANN001, ANN2
     # (the paper's heuristic and cost need none)
     need_sum = spec.hkind == H_MODULES or st.ctr[C_QUEUES] > 1
     need_cen = need_sum or spec.ckind == COST_TRAVEL
+    tube = spec.tube_h.shape[0] > 1
     while True:
         if st.ctr[C_EXP] >= exp_limit:
             return CHUNK_DONE
@@ -573,7 +599,7 @@ def run(st, spec, geo, w, exp_limit, anytime, lazy_steps):  # noqa: ANN001, ANN2
                 if t != 2 and (cc[t] < spec.lo[t] or cc[t] >= spec.lo[t] + spec.size[t]):
                     ok = False
                     break
-            if not ok:
+            if not ok or (tube and not in_tube(spec, cc, T)):
                 continue
             key = encode(spec, cc)
             v, slot = hash_find(st.htab, key)
