@@ -414,12 +414,14 @@ class FastEngine:
         keys = K.decode_many(spec, best_path)
         if self.shortcut and stats["successors"] in SHORTCUT_SETS and len(keys) > 2:
             keys = self._shortcut(lattice, geo, work, keys, stats, budget.deadline)
+        generated = int(st.ctr[K.C_GEN])
         if refine_deadline is not None and not stats["optimal"] and len(keys) > 2:
+            st = grown = None  # the tube searches get the memory cap to themselves
             keys = self._refine(lattice, spec, geo, work, keys, stats, refine_deadline, budget)
             # the tube searches' expansions and loop time count with the first search's
             expansions += stats["refine"]["expansions"]
             stats["loop_s"] = round(stats["loop_s"] + stats["refine"]["loop_s"], 6)
-        return SegmentResult(SOLVED, keys, expansions, int(st.ctr[K.C_GEN]), "", stats)
+        return SegmentResult(SOLVED, keys, expansions, generated, "", stats)
 
     def _chunk(self, st: K.SearchState, spec: K.Spec, geo: Geo, work: Any, limit: int, chunk: int, anytime: bool,
                lazy: bool) -> tuple[int, K.SearchState | None, int]:

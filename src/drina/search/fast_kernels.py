@@ -210,10 +210,16 @@ def in_tube(spec, cc, T):  # noqa: ANN001, ANN201
 
 
 # -- heuristics -------------------------------------------------------------------
-@nb.njit(cache=True)
-def _bilinear(fld, gx, gy, res):  # noqa: ANN001, ANN201
-    """Field value at a fractional grid position; inf corners are bridged by their Euclidean distance."""
-    nx, ny = fld.shape
+@nb.njit(cache=True, inline="always")
+def _bilinear(fields, f, gx, gy, res):  # noqa: ANN001, ANN201
+    """Field ``fields[f]``'s value at a fractional grid position; inf corners are bridged by their Euclidean distance.
+
+    (The 3-D array and an index, not a view of one field: making a view, and
+    passing an array to a function that is not inlined, each cost a pair of
+    atomic reference count updates.)
+    """
+    nx = fields.shape[1]
+    ny = fields.shape[2]
     i = int(math.floor(gx))
     j = int(math.floor(gy))
     if i < 0:
@@ -226,16 +232,16 @@ def _bilinear(fld, gx, gy, res):  # noqa: ANN001, ANN201
         j = ny - 2
     tx = gx - i
     ty = gy - j
-    a = fld[i, j]
-    b = fld[i + 1, j]
-    c = fld[i, j + 1]
-    d = fld[i + 1, j + 1]
+    a = fields[f, i, j]
+    b = fields[f, i + 1, j]
+    c = fields[f, i, j + 1]
+    d = fields[f, i + 1, j + 1]
     if a < math.inf and b < math.inf and c < math.inf and d < math.inf:
         return (a * (1 - tx) + b * tx) * (1 - ty) + (c * (1 - tx) + d * tx) * ty
     best = math.inf
     for di in range(2):
         for dj in range(2):
-            v = fld[i + di, j + dj]
+            v = fields[f, i + di, j + dj]
             if v < math.inf:
                 ex = tx - di
                 ey = ty - dj
@@ -258,14 +264,19 @@ def angle_term(spec, comps, T):  # noqa: ANN001, ANN201
     return ang * spec.fparams[P_ANGLE_COEF]
 
 
-@nb.njit(cache=True)
-def module_values(spec, cen, vals):  # noqa: ANN001, ANN201
-    """Each module centre's field distance to its goal centre into ``vals``; returns their sum (inf if one is inf)."""
-    fp = spec.fparams
+@nb.njit(cache=True, inline="always")
+def module_values(mfields, fp, cen, vals):  # noqa: ANN001, ANN201
+    """Each module centre's field distance to its goal centre into ``vals``; returns their sum (inf if one is inf).
+
+    ``mfields`` and ``fp`` are the spec's ``mfields`` and ``fparams``.  Inlined
+    (at numba's level) and given arrays, not the spec: it runs for every new
+    state, and a call that passes the spec costs two atomic reference count
+    updates per array in it (measured: ~30 % of the default search's time).
+    """
     res = fp[P_RES]
     s = 0.0
     for i in range(cen.shape[0]):
-        v = _bilinear(spec.mfields[i], (cen[i, 0] - fp[P_X0]) / res, (cen[i, 1] - fp[P_Y0]) / res, res)
+        v = _bilinear(mfields, i, (cen[i, 0] - fp[P_X0]) / res, (cen[i, 1] - fp[P_Y0]) / res, res)
         vals[i] = v
         s += v
     return s
@@ -307,7 +318,7 @@ def shape_heuristic_of(spec, comps, vals, msum):  # noqa: ANN001, ANN201
 def heuristic(spec, comps, cen, T):  # noqa: ANN001, ANN201
     """h of a state (its lattice components and module centres), unweighted; inf when hopeless."""
     vals = np.empty(cen.shape[0])
-    msum = module_values(spec, cen, vals) if spec.hkind == H_MODULES else 0.0
+    msum = module_values(spec.mfields, spec.fparams, cen, vals) if spec.hkind == H_MODULES else 0.0
     return heuristic_of(spec, comps, msum, T)
 
 
@@ -315,7 +326,7 @@ def heuristic(spec, comps, cen, T):  # noqa: ANN001, ANN201
 def shape_heuristic(spec, comps, cen):  # noqa: ANN001, ANN201
     """:func:`shape_heuristic_of` from the module centres."""
     vals = np.empty(cen.shape[0])
-    msum = module_values(spec, cen, vals)
+    msum = module_values(spec.mfields, spec.fparams, cen, vals)
     return shape_heuristic_of(spec, comps, vals, msum)
 
 
@@ -323,7 +334,7 @@ def shape_heuristic(spec, comps, cen):  # noqa: ANN001, ANN201
 def module_sum(spec, cen):  # noqa: ANN001, ANN201
     """Sum over modules of the centre's field distance to its goal centre (inf if one cannot reach it)."""
     vals = np.empty(cen.shape[0])
-    return module_values(spec, cen, vals)
+    return module_values(spec.mfields, spec.fparams, cen, vals)
 
 
 # -- the loop -----------------------------------------------------------------------
@@ -503,6 +514,7 @@ def run(st, spec, geo, w, exp_limit, anytime, lazy_steps):  # noqa: ANN001, ANN2
     t_cen = np.zeros((n, 2))
     t_dk = np.zeros(n, dtype=np.int64)
     fp = spec.fparams
+    mfields = spec.mfields
     res = fp[P_RES]
     weight = st.fv[V_WEIGHT]
     N = len(st.nkey)
@@ -663,7 +675,7 @@ def run(st, spec, geo, w, exp_limit, anytime, lazy_steps):  # noqa: ANN001, ANN2
                     st.nh[v] = 0.0
                     st.nh2[v] = 0.0
                 else:
-                    msum = module_values(spec, cen_b, mvals) if need_sum else 0.0
+                    msum = module_values(mfields, fp, cen_b, mvals) if need_sum else 0.0
                     st.nh[v] = heuristic_of(spec, cc, msum, T)
                     if two:
                         st.nh2[v] = shape_heuristic_of(spec, cc, mvals, msum)
