@@ -59,7 +59,7 @@ Spec = namedtuple(
     ["moves", "move_lin", "move_cost", "lo", "size", "stride", "goal", "goal_key", "hkind", "ckind",
      "field4", "mfields", "fparams", "shape_k", "tube_c", "tube_h"],
 )
-# Spec.tube_c, tube_h (nx, ny, n + 1): a tube about a path (see in_tube), or arrays of shape (1, 1, n + 1): no tube
+# Spec.tube_c, tube_h (nx, ny, n): a tube about a path (see in_tube), or arrays of shape (1, 1, n): no tube
 # Spec.fparams slots
 P_X0, P_Y0, P_RES, P_ANGLE_COEF, P_SHAPE_COEF, P_ALIGN, P_SIDE = range(7)
 
