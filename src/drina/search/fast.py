@@ -285,7 +285,7 @@ class FastEngine:
         start_c = np.asarray(start, dtype=np.int64)
         sx, sy, sq = lattice.states(start_c[None, :])
         s_centres = module_centres(robot, sx[0], sy[0], sq[0])
-        start_key = int(((start_c - spec.lo) * spec.stride).sum())
+        start_key = int(K.encode(spec, start_c))
         h0 = float(K.heuristic(spec, start_c, s_centres, lattice.heading_steps)) if start_key != spec.goal_key else 0.0
         stats["h_start"] = h0
         # a single module's relaxation: no path for it means no path for the robot
@@ -295,10 +295,7 @@ class FastEngine:
         if blocked:
             return SegmentResult(NO_PATH, empty, 0, 0, f"a single module cannot reach the goal: {blocked}", stats)
         stats["queues"] = queues
-        h2 = float(K.shape_heuristic(spec, start_c, s_centres)) if queues > 1 else 0.0
-        nodes0 = 1 << 13
-        st = K.new_state(nodes0, 2 * nodes0, 4 * nodes0, self.weight, queues, n)
-        K.add_start(st, spec, geo, work, start_key, h0, h2)
+        st = _start_search(spec, geo, work, start_c, s_centres, h0, self.weight, queues)
         limit = budget.expansions
         chunk = 256
         last_report = time.perf_counter()
@@ -465,17 +462,12 @@ class FastEngine:
         # the angle term back (the anytime mode drops it): without it the searches lose their way here
         fparams[K.P_ANGLE_COEF] = self._angle_coef(lattice)
         tspec = spec._replace(tube_c=tube_c, tube_h=tube_h, fparams=fparams)
-        n = lattice.robot.modules
         start_c = np.ascontiguousarray(keys[0], dtype=np.int64)
-        start_key = int(((start_c - spec.lo) * spec.stride).sum())
         x, y, q = lattice.states(start_c[None, :])
         centres0 = module_centres(lattice.robot, x[0], y[0], q[0])
         h0 = float(K.heuristic(tspec, start_c, centres0, lattice.heading_steps))
         queues = 2 if self._use_straight_queue(lattice.robot) else 1
-        h2 = float(K.shape_heuristic(tspec, start_c, centres0)) if queues > 1 else 0.0
-        nodes0 = 1 << 13
-        st = K.new_state(nodes0, 2 * nodes0, 4 * nodes0, REFINE_WEIGHT, queues, n)
-        K.add_start(st, tspec, geo, work, start_key, h0, h2)
+        st = _start_search(tspec, geo, work, start_c, centres0, h0, REFINE_WEIGHT, queues)
         chunk = 256
         while True:
             if time.perf_counter() >= deadline:
@@ -715,6 +707,16 @@ def straight_shape(robot: Robot) -> tuple[float, ...] | None:
         return robot.check_angles(q)
     except InputError:
         return None
+
+
+def _start_search(spec: K.Spec, geo: Geo, work: Any, start: NDArray[np.int64], centres: NDArray[np.float64],
+                  h0: float, weight: float, queues: int) -> K.SearchState:
+    """A new search state holding the start (lattice components ``start``, module ``centres``, its ``h0``)."""
+    h2 = float(K.shape_heuristic(spec, start, centres)) if queues > 1 else 0.0
+    nodes0 = 1 << 13
+    st = K.new_state(nodes0, 2 * nodes0, 4 * nodes0, weight, queues, centres.shape[0])
+    K.add_start(st, spec, geo, work, int(K.encode(spec, start)), h0, h2)
+    return st
 
 
 def _nbytes(st: K.SearchState) -> int:

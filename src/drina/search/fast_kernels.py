@@ -185,9 +185,12 @@ def encode(spec, comps):  # noqa: ANN001, ANN201
     return key
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, inline="always")
 def in_tube(spec, cc, T):  # noqa: ANN001, ANN201
     """Whether lattice state cc lies in the spec's tube (always, without one).
+
+    Inlined: it runs for every child in a tube search, and a call that passes
+    the spec costs two atomic reference count updates per array in it.
 
     Cell (i, j) of the grid holds, per angle dimension t (k1 .. kn), a centre
     ``tube_c[i, j, t]`` and a half-width ``tube_h[i, j, t]``: the state is in
