@@ -77,13 +77,13 @@ def new_state(nodes: int, heap: int, hash_slots: int, weight: float, queues: int
 
 
 # -- hash table -------------------------------------------------------------------
-@nb.njit(cache=True, inline="always")
+@nb.njit(cache=True, error_model="numpy", inline="always")
 def _hash(key, mask):  # noqa: ANN001, ANN202
     h = (key * 0x9E3779B97F4A7C15) & 0x7FFFFFFFFFFFFFFF
     return (h ^ (h >> 29)) & mask
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def hash_find(htab, key):  # noqa: ANN001, ANN201
     """The node of ``key`` (or -1) and its slot; a slot holds the key beside its node, so a probe reads one line."""
     mask = len(htab) - 1
@@ -97,13 +97,13 @@ def hash_find(htab, key):  # noqa: ANN001, ANN201
         s = (s + 1) & mask
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def hash_put(htab, slot, key, node):  # noqa: ANN001, ANN201
     htab[slot, 0] = key
     htab[slot, 1] = node
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def rehash(htab, nkey, count):  # noqa: ANN001, ANN201
     htab[:] = -1
     mask = len(htab) - 1
@@ -117,12 +117,12 @@ def rehash(htab, nkey, count):  # noqa: ANN001, ANN201
 
 
 # -- heap (min f, then max g) -----------------------------------------------------
-@nb.njit(cache=True, inline="always")
+@nb.njit(cache=True, error_model="numpy", inline="always")
 def _less(f1, g1, f2, g2):  # noqa: ANN001, ANN202
     return f1 < f2 or (f1 == f2 and g1 > g2)
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def heap_push(hf, hg, hn, size, f, g, node):  # noqa: ANN001, ANN201
     i = size
     while i > 0:
@@ -140,7 +140,7 @@ def heap_push(hf, hg, hn, size, f, g, node):  # noqa: ANN001, ANN201
     return size + 1
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def heap_pop(hf, hg, hn, size):  # noqa: ANN001, ANN201
     size -= 1
     f = hf[size]
@@ -160,15 +160,15 @@ def heap_pop(hf, hg, hn, size):  # noqa: ANN001, ANN201
             i = c
         else:
             break
-    if size > 0:
-        hf[i] = f
-        hg[i] = g
-        hn[i] = node
+    # (also when the heap is now empty: the slot is past its end)
+    hf[i] = f
+    hg[i] = g
+    hn[i] = node
     return size
 
 
 # -- keys -------------------------------------------------------------------------
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def decode(spec, key, comps):  # noqa: ANN001, ANN201
     d = len(comps)
     for t in range(d - 1, -1, -1):
@@ -177,7 +177,7 @@ def decode(spec, key, comps):  # noqa: ANN001, ANN201
         key //= sz
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def encode(spec, comps):  # noqa: ANN001, ANN201
     key = 0
     for t in range(len(comps)):
@@ -185,7 +185,7 @@ def encode(spec, comps):  # noqa: ANN001, ANN201
     return key
 
 
-@nb.njit(cache=True, inline="always")
+@nb.njit(cache=True, error_model="numpy", inline="always")
 def in_tube(spec, cc, T):  # noqa: ANN001, ANN201
     """Whether lattice state cc lies in the spec's tube (always, without one).
 
@@ -213,38 +213,21 @@ def in_tube(spec, cc, T):  # noqa: ANN001, ANN201
 
 
 # -- heuristics -------------------------------------------------------------------
-@nb.njit(cache=True, inline="always")
-def _bilinear(fields, f, gx, gy, res):  # noqa: ANN001, ANN201
-    """Field ``fields[f]``'s value at a fractional grid position; inf corners are bridged by their Euclidean distance.
+@nb.njit(cache=True, error_model="numpy", inline="always")
+def _bilinear(a, b, c, d, tx, ty, res):  # noqa: ANN001, ANN201
+    """The bilinear blend of a cell's corner values a (i, j), b (i+1, j), c (i, j+1), d (i+1, j+1) at (tx, ty).
 
-    (The 3-D array and an index, not a view of one field: making a view, and
-    passing an array to a function that is not inlined, each cost a pair of
-    atomic reference count updates.)
+    A corner that is inf (unreachable) is bridged instead: the best finite
+    corner plus its Euclidean distance.  (Values, not the field: an inlined
+    function that takes an array and reads it in a branch has the array's
+    reference count updated, atomically, on every call.)
     """
-    nx = fields.shape[1]
-    ny = fields.shape[2]
-    i = int(math.floor(gx))
-    j = int(math.floor(gy))
-    if i < 0:
-        i = 0
-    if j < 0:
-        j = 0
-    if i > nx - 2:
-        i = nx - 2
-    if j > ny - 2:
-        j = ny - 2
-    tx = gx - i
-    ty = gy - j
-    a = fields[f, i, j]
-    b = fields[f, i + 1, j]
-    c = fields[f, i, j + 1]
-    d = fields[f, i + 1, j + 1]
     if a < math.inf and b < math.inf and c < math.inf and d < math.inf:
         return (a * (1 - tx) + b * tx) * (1 - ty) + (c * (1 - tx) + d * tx) * ty
     best = math.inf
     for di in range(2):
         for dj in range(2):
-            v = fields[f, i + di, j + dj]
+            v = a if di == 0 and dj == 0 else (b if dj == 0 else (c if di == 0 else d))
             if v < math.inf:
                 ex = tx - di
                 ey = ty - dj
@@ -254,48 +237,57 @@ def _bilinear(fields, f, gx, gy, res):  # noqa: ANN001, ANN201
     return best
 
 
-@nb.njit(cache=True)
-def angle_term(spec, comps, T):  # noqa: ANN001, ANN201
+@nb.njit(cache=True, error_model="numpy")
+def angle_term(goal, coef, comps, T):  # noqa: ANN001, ANN201
     """The heuristics' angle term: ``coef * (|dk1| the short way + sum |dk_i|)``."""
-    g = spec.goal
-    d = abs(comps[2] - g[2])
+    d = abs(comps[2] - goal[2])
     if T - d < d:
         d = T - d
     ang = float(d)
     for t in range(3, len(comps)):
-        ang += abs(comps[t] - g[t])
-    return ang * spec.fparams[P_ANGLE_COEF]
+        ang += abs(comps[t] - goal[t])
+    return ang * coef
 
 
-@nb.njit(cache=True, inline="always")
+@nb.njit(cache=True, error_model="numpy")
 def module_values(mfields, fp, cen, vals):  # noqa: ANN001, ANN201
     """Each module centre's field distance to its goal centre into ``vals``; returns their sum (inf if one is inf).
 
-    ``mfields`` and ``fp`` are the spec's ``mfields`` and ``fparams``.  Inlined
-    (at numba's level) and given arrays, not the spec: it runs for every new
-    state, and a call that passes the spec costs two atomic reference count
-    updates per array in it (measured: ~30 % of the default search's time).
+    ``mfields`` and ``fp`` are the spec's ``mfields`` and ``fparams``.  It
+    runs for every new state, so it takes arrays, not the spec (a call that
+    passes the spec costs two atomic reference count updates per array in it),
+    and it is not inlined (inlined into the loop, where it runs in a branch,
+    the updates of its arrays were not pruned; see docs/engines.md).
     """
     res = fp[P_RES]
+    nx = mfields.shape[1]
+    ny = mfields.shape[2]
     s = 0.0
     for i in range(cen.shape[0]):
-        v = _bilinear(mfields, i, (cen[i, 0] - fp[P_X0]) / res, (cen[i, 1] - fp[P_Y0]) / res, res)
+        gx = (cen[i, 0] - fp[P_X0]) / res
+        gy = (cen[i, 1] - fp[P_Y0]) / res
+        ci = min(max(int(math.floor(gx)), 0), nx - 2)
+        cj = min(max(int(math.floor(gy)), 0), ny - 2)
+        v = _bilinear(mfields[i, ci, cj], mfields[i, ci + 1, cj], mfields[i, ci, cj + 1], mfields[i, ci + 1, cj + 1],
+                      gx - ci, gy - cj, res)
         vals[i] = v
         s += v
     return s
 
 
-@nb.njit(cache=True)
-def heuristic_of(spec, comps, msum, T):  # noqa: ANN001, ANN201
+# (The functions that run for every new state take the arrays they read, not the spec: a function
+# that takes a tuple updates the reference count of every array in it, atomically, on every call.)
+@nb.njit(cache=True, error_model="numpy")
+def heuristic_of(hkind, field4, lo, goal, coef, comps, msum, T):  # noqa: ANN001, ANN201
     """h of a state from its lattice components and its module sum (unused by the paper heuristic)."""
-    ang = angle_term(spec, comps, T)
-    if spec.hkind == H_PAPER:
-        return spec.field4[comps[0] - spec.lo[0], comps[1] - spec.lo[1]] + ang
-    return msum + ang
+    h = msum
+    if hkind == H_PAPER:
+        h = field4[comps[0] - lo[0], comps[1] - lo[1]]
+    return h + angle_term(goal, coef, comps, T)
 
 
-@nb.njit(cache=True)
-def shape_heuristic_of(spec, comps, vals, msum):  # noqa: ANN001, ANN201
+@nb.njit(cache=True, error_model="numpy")
+def shape_heuristic_of(shape_k, fp, comps, vals, msum):  # noqa: ANN001, ANN201
     """The second queue's h: the module sum plus the distance of the hinge angles to the straight shape.
 
     With ``align_weight > 0`` it adds a penalty for neighbours whose distances
@@ -304,36 +296,35 @@ def shape_heuristic_of(spec, comps, vals, msum):  # noqa: ANN001, ANN201
     """
     d = 0.0
     for t in range(3, len(comps)):
-        d += abs(comps[t] - spec.shape_k[t - 3])
-    fp = spec.fparams
-    h = msum + fp[P_SHAPE_COEF] * d
-    if fp[P_ALIGN] > 0.0:
-        pen = 0.0
-        for i in range(1, len(vals)):
-            gap = fp[P_SIDE] - abs(vals[i] - vals[i - 1])
-            if gap > 0.0:
-                pen += gap
-        h += fp[P_ALIGN] * pen
-    return h
+        d += abs(comps[t] - shape_k[t - 3])
+    side = fp[P_SIDE]
+    pen = 0.0
+    for i in range(1, len(vals)):
+        gap = side - abs(vals[i] - vals[i - 1])
+        if gap > 0.0:
+            pen += gap
+    # (the penalty is summed also when its weight is 0: reading vals in one branch only would cost
+    # reference count updates on every call)
+    return msum + fp[P_SHAPE_COEF] * d + fp[P_ALIGN] * pen
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def heuristic(spec, comps, cen, T):  # noqa: ANN001, ANN201
     """h of a state (its lattice components and module centres), unweighted; inf when hopeless."""
     vals = np.empty(cen.shape[0])
     msum = module_values(spec.mfields, spec.fparams, cen, vals) if spec.hkind == H_MODULES else 0.0
-    return heuristic_of(spec, comps, msum, T)
+    return heuristic_of(spec.hkind, spec.field4, spec.lo, spec.goal, spec.fparams[P_ANGLE_COEF], comps, msum, T)
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def shape_heuristic(spec, comps, cen):  # noqa: ANN001, ANN201
     """:func:`shape_heuristic_of` from the module centres."""
     vals = np.empty(cen.shape[0])
     msum = module_values(spec.mfields, spec.fparams, cen, vals)
-    return shape_heuristic_of(spec, comps, vals, msum)
+    return shape_heuristic_of(spec.shape_k, spec.fparams, comps, vals, msum)
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def module_sum(spec, cen):  # noqa: ANN001, ANN201
     """Sum over modules of the centre's field distance to its goal centre (inf if one cannot reach it)."""
     vals = np.empty(cen.shape[0])
@@ -341,17 +332,23 @@ def module_sum(spec, cen):  # noqa: ANN001, ANN201
 
 
 # -- the loop -----------------------------------------------------------------------
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def _push(st, f, g, node):  # noqa: ANN001, ANN202
     st.ctr[C_HEAP] = heap_push(st.heap_f, st.heap_g, st.heap_n, st.ctr[C_HEAP], f, g, node)
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def _push2(st, f, g, node):  # noqa: ANN001, ANN202
     st.ctr[C_HEAP2] = heap_push(st.heap2_f, st.heap2_g, st.heap2_n, st.ctr[C_HEAP2], f, g, node)
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy", inline="always")
+def _heap_add(hf, hg, hn, ctr, slot, f, g, node):  # noqa: ANN001, ANN202
+    """Push onto the heap whose size is ``ctr[slot]`` (the loop's form of _push: arrays, not the state)."""
+    ctr[slot] = heap_push(hf, hg, hn, ctr[slot], f, g, node)
+
+
+@nb.njit(cache=True, error_model="numpy")
 def add_start(st, spec, geo, w, start_key, h0, h2):  # noqa: ANN001, ANN201
     v, s = hash_find(st.htab, start_key)
     node = st.ctr[C_NODES]
@@ -382,7 +379,7 @@ def add_start(st, spec, geo, w, start_key, h0, h2):  # noqa: ANN001, ANN201
         st.fv[V_GOAL_G] = 0.0
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def _edge_ok(st, spec, geo, w, parent, mi, comps, m, corners, hinges, cen, dk):  # noqa: ANN001, ANN202
     """Whether the step from node ``parent`` by move ``mi`` is free along its motion."""
     n = geo.ip[I_N]
@@ -401,7 +398,7 @@ def _edge_ok(st, spec, geo, w, parent, mi, comps, m, corners, hinges, cen, dk): 
     return step_clear(geo, w, x, y, m, corners, cen, x + spec.moves[mi, 0] * res, y + spec.moves[mi, 1] * res, dk)
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def _repair(st, spec, geo, w, u, comps, cc, m, corners, hinges, cen, dk):  # noqa: ANN001, ANN202
     """Node u's (lazily accepted) edge is not free: give it its best free edge from an expanded state, if any.
 
@@ -478,7 +475,7 @@ def _repair(st, spec, geo, w, u, comps, cc, m, corners, hinges, cen, dk):  # noq
         st.fv[V_GOAL_G] = best
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def run(st, spec, geo, w, exp_limit, anytime, lazy_steps):  # noqa: ANN001, ANN201
     """Expand until solved, exhausted, ``exp_limit`` total expansions, or out of room; returns the reason.
 
@@ -495,10 +492,24 @@ def run(st, spec, geo, w, exp_limit, anytime, lazy_steps):  # noqa: ANN001, ANN2
     state (or an accepted goal) consists of checked steps.
     """
     lazy = lazy_steps
+    # the search state's and the spec's arrays as locals: reading a field of a tuple in the loop, or
+    # passing the tuple to a function, costs atomic reference count updates of its arrays (perf, gdb)
+    (nkey, ng, nh, npar, nflag, htab, heap_f, heap_g, heap_n, incons, ctr, fv, nh2, heap2_f, heap2_g, heap2_n,
+     ncen, nmove) = st
+    s_moves = spec.moves
+    move_cost = spec.move_cost
+    s_lo = spec.lo
+    s_size = spec.size
+    goal_key = spec.goal_key
+    ckind = spec.ckind
+    hkind = spec.hkind
+    field4 = spec.field4
+    s_goal = spec.goal
+    shape_k = spec.shape_k
     n = geo.ip[I_N]
     T = geo.ip[I_T]
     dims = n + 2
-    M = spec.moves.shape[0]
+    M = s_moves.shape[0]
     comps = np.zeros(dims, dtype=np.int64)
     cc = np.zeros(dims, dtype=np.int64)
     ma = np.zeros(n, dtype=np.int64)
@@ -519,88 +530,89 @@ def run(st, spec, geo, w, exp_limit, anytime, lazy_steps):  # noqa: ANN001, ANN2
     fp = spec.fparams
     mfields = spec.mfields
     res = fp[P_RES]
-    weight = st.fv[V_WEIGHT]
-    N = len(st.nkey)
-    Q = len(st.heap_f)
-    H = len(st.htab)
+    angle_coef = fp[P_ANGLE_COEF]
+    weight = fv[V_WEIGHT]
+    N = len(nkey)
+    Q = len(heap_f)
+    H = len(htab)
     # module centres of new states: for the module heuristic, the second queue and the travel cost
     # (the paper's heuristic and cost need none)
-    need_sum = spec.hkind == H_MODULES or st.ctr[C_QUEUES] > 1
-    need_cen = need_sum or spec.ckind == COST_TRAVEL
+    need_sum = hkind == H_MODULES or ctr[C_QUEUES] > 1
+    need_cen = need_sum or ckind == COST_TRAVEL
     tube = spec.tube_h.shape[0] > 1
     while True:
-        if st.ctr[C_EXP] >= exp_limit:
+        if ctr[C_EXP] >= exp_limit:
             return CHUNK_DONE
-        two = st.ctr[C_QUEUES] > 1
-        if st.ctr[C_NODES] + M > N or st.ctr[C_HEAP] + M > Q or 2 * (st.ctr[C_NODES] + M) > H:
+        two = ctr[C_QUEUES] > 1
+        if ctr[C_NODES] + M > N or ctr[C_HEAP] + M > Q or 2 * (ctr[C_NODES] + M) > H:
             return NEED_ROOM
-        if two and st.ctr[C_HEAP2] + M > len(st.heap2_f):
+        if two and ctr[C_HEAP2] + M > len(heap2_f):
             return NEED_ROOM
         # queue 1 (the heuristic asked for); with two queues, every other expansion from queue 2
-        use2 = two and (st.ctr[C_EXP] & 1) == 1 and st.ctr[C_HEAP2] > 0
-        if not use2 and st.ctr[C_HEAP] == 0:
-            if two and st.ctr[C_HEAP2] > 0:
+        use2 = two and (ctr[C_EXP] & 1) == 1 and ctr[C_HEAP2] > 0
+        if not use2 and ctr[C_HEAP] == 0:
+            if two and ctr[C_HEAP2] > 0:
                 use2 = True
             else:
-                gl = st.ctr[C_GOAL]
-                if gl >= 0 and st.fv[V_GOAL_G] < math.inf and (st.nflag[gl] & UNVERIFIED):
-                    if _edge_ok(st, spec, geo, w, st.npar[gl], st.nmove[gl], t_comps, t_m, t_corners, t_hinges, t_cen, t_dk):
-                        st.nflag[gl] &= ~np.uint8(UNVERIFIED)
+                gl = ctr[C_GOAL]
+                if gl >= 0 and fv[V_GOAL_G] < math.inf and (nflag[gl] & UNVERIFIED):
+                    if _edge_ok(st, spec, geo, w, npar[gl], nmove[gl], t_comps, t_m, t_corners, t_hinges, t_cen, t_dk):
+                        nflag[gl] &= ~np.uint8(UNVERIFIED)
                     else:
                         _repair(st, spec, geo, w, gl, t_comps, t_cc, t_m, t_corners, t_hinges, t_cen, t_dk)
                     continue
-                return SOLVED if gl >= 0 and st.fv[V_GOAL_G] < math.inf else EXHAUSTED
+                return SOLVED if gl >= 0 and fv[V_GOAL_G] < math.inf else EXHAUSTED
         if use2:
-            u = st.heap2_n[0]
-            fu = st.heap2_f[0]
-            gu = st.heap2_g[0]
+            u = heap2_n[0]
+            fu = heap2_f[0]
+            gu = heap2_g[0]
         else:
-            u = st.heap_n[0]
-            fu = st.heap_f[0]
-            gu = st.heap_g[0]
-        if (st.nflag[u] & CLOSED) or gu != st.ng[u]:
+            u = heap_n[0]
+            fu = heap_f[0]
+            gu = heap_g[0]
+        if (nflag[u] & CLOSED) or gu != ng[u]:
             if use2:
-                st.ctr[C_HEAP2] = heap_pop(st.heap2_f, st.heap2_g, st.heap2_n, st.ctr[C_HEAP2])
+                ctr[C_HEAP2] = heap_pop(heap2_f, heap2_g, heap2_n, ctr[C_HEAP2])
             else:
-                st.ctr[C_HEAP] = heap_pop(st.heap_f, st.heap_g, st.heap_n, st.ctr[C_HEAP])
+                ctr[C_HEAP] = heap_pop(heap_f, heap_g, heap_n, ctr[C_HEAP])
             continue
-        if st.fv[V_GOAL_G] <= fu and st.fv[V_GOAL_G] < math.inf:
-            gl = st.ctr[C_GOAL]
-            if st.nflag[gl] & UNVERIFIED:
-                if _edge_ok(st, spec, geo, w, st.npar[gl], st.nmove[gl], t_comps, t_m, t_corners, t_hinges, t_cen, t_dk):
-                    st.nflag[gl] &= ~np.uint8(UNVERIFIED)
+        if fv[V_GOAL_G] <= fu and fv[V_GOAL_G] < math.inf:
+            gl = ctr[C_GOAL]
+            if nflag[gl] & UNVERIFIED:
+                if _edge_ok(st, spec, geo, w, npar[gl], nmove[gl], t_comps, t_m, t_corners, t_hinges, t_cen, t_dk):
+                    nflag[gl] &= ~np.uint8(UNVERIFIED)
                 else:
                     _repair(st, spec, geo, w, gl, t_comps, t_cc, t_m, t_corners, t_hinges, t_cen, t_dk)
                 continue
             return SOLVED
         if use2:
-            st.ctr[C_HEAP2] = heap_pop(st.heap2_f, st.heap2_g, st.heap2_n, st.ctr[C_HEAP2])
+            ctr[C_HEAP2] = heap_pop(heap2_f, heap2_g, heap2_n, ctr[C_HEAP2])
         else:
-            st.ctr[C_HEAP] = heap_pop(st.heap_f, st.heap_g, st.heap_n, st.ctr[C_HEAP])
-        if not (st.nflag[u] & CHECKED):
-            st.nflag[u] |= CHECKED
-            st.ctr[C_STATE_TESTS] += 1
-            decode(spec, st.nkey[u], t_comps)
+            ctr[C_HEAP] = heap_pop(heap_f, heap_g, heap_n, ctr[C_HEAP])
+        if not (nflag[u] & CHECKED):
+            nflag[u] |= CHECKED
+            ctr[C_STATE_TESTS] += 1
+            decode(spec, nkey[u], t_comps)
             cumulative(geo, t_comps, t_m)
-            fk(geo, fp[P_X0] + (t_comps[0] - spec.lo[0]) * res, fp[P_Y0] + (t_comps[1] - spec.lo[1]) * res, t_m,
+            fk(geo, fp[P_X0] + (t_comps[0] - s_lo[0]) * res, fp[P_Y0] + (t_comps[1] - s_lo[1]) * res, t_m,
                t_corners, t_hinges)
             centres_of(t_corners, t_cen)
             if not state_clear(geo, t_corners, t_cen):
                 continue
-            st.nflag[u] |= VALID
-        elif not (st.nflag[u] & VALID):
+            nflag[u] |= VALID
+        elif not (nflag[u] & VALID):
             continue  # tested (and found invalid) when it was popped before
-        if st.nflag[u] & UNVERIFIED:
-            if _edge_ok(st, spec, geo, w, st.npar[u], st.nmove[u], t_comps, t_m, t_corners, t_hinges, t_cen, t_dk):
-                st.nflag[u] &= ~np.uint8(UNVERIFIED)
+        if nflag[u] & UNVERIFIED:
+            if _edge_ok(st, spec, geo, w, npar[u], nmove[u], t_comps, t_m, t_corners, t_hinges, t_cen, t_dk):
+                nflag[u] &= ~np.uint8(UNVERIFIED)
             else:
                 _repair(st, spec, geo, w, u, t_comps, t_cc, t_m, t_corners, t_hinges, t_cen, t_dk)
                 continue
-        st.nflag[u] |= CLOSED | EXPANDED
-        st.ctr[C_EXP] += 1
-        decode(spec, st.nkey[u], comps)
-        xa = fp[P_X0] + (comps[0] - spec.lo[0]) * res
-        ya = fp[P_Y0] + (comps[1] - spec.lo[1]) * res
+        nflag[u] |= CLOSED | EXPANDED
+        ctr[C_EXP] += 1
+        decode(spec, nkey[u], comps)
+        xa = fp[P_X0] + (comps[0] - s_lo[0]) * res
+        ya = fp[P_Y0] + (comps[1] - s_lo[1]) * res
         cumulative(geo, comps, ma)
         fk(geo, xa, ya, ma, corners_a, hinges)
         centres_of(corners_a, cen_a)
@@ -608,115 +620,119 @@ def run(st, spec, geo, w, exp_limit, anytime, lazy_steps):  # noqa: ANN001, ANN2
         for mi in range(M):
             ok = True
             for t in range(dims):
-                cc[t] = comps[t] + spec.moves[mi, t]
+                cc[t] = comps[t] + s_moves[mi, t]
             cc[2] = cc[2] % T
             for t in range(dims):
-                if t != 2 and (cc[t] < spec.lo[t] or cc[t] >= spec.lo[t] + spec.size[t]):
+                if t != 2 and (cc[t] < s_lo[t] or cc[t] >= s_lo[t] + s_size[t]):
                     ok = False
                     break
             if not ok or (tube and not in_tube(spec, cc, T)):
                 continue
             key = encode(spec, cc)
-            v, slot = hash_find(st.htab, key)
+            v, slot = hash_find(htab, key)
             if v >= 0:
-                fl = st.nflag[v]
+                fl = nflag[v]
                 if (fl & CHECKED) and not (fl & VALID):
                     continue
                 if (fl & CLOSED) and not anytime:
                     continue
             gn = gu
-            if spec.ckind == COST_PAPER:
-                gn = gu + spec.move_cost[mi]
-                if v >= 0 and gn >= st.ng[v]:
+            if ckind == COST_PAPER:
+                gn = gu + move_cost[mi]
+                if v >= 0 and gn >= ng[v]:
                     continue
-            xb = xa + spec.moves[mi, 0] * res
-            yb = ya + spec.moves[mi, 1] * res
+            xb = xa + s_moves[mi, 0] * res
+            yb = ya + s_moves[mi, 1] * res
             for i in range(n):
-                dk[i] = spec.moves[mi, 2 + i]
-            known = v >= 0 and (st.nflag[v] & HAVE)
+                dk[i] = s_moves[mi, 2 + i]
+            known = v >= 0 and (nflag[v] & HAVE)
             if known:
                 # a valid state seen before: its centres and h are cached, no kinematics needed
-                if spec.ckind == COST_TRAVEL:
+                if ckind == COST_TRAVEL:
                     tr = 0.0
                     for i in range(n):
-                        ex = st.ncen[v, i, 0] - cen_a[i, 0]
-                        ey = st.ncen[v, i, 1] - cen_a[i, 1]
+                        ex = ncen[v, i, 0] - cen_a[i, 0]
+                        ey = ncen[v, i, 1] - cen_a[i, 1]
                         tr += math.sqrt(ex * ex + ey * ey)
                     gn = gu + tr
-                    if gn >= st.ng[v]:
+                    if gn >= ng[v]:
                         continue
             elif need_cen:
                 cumulative(geo, cc, mb)
                 fk_centres(geo, xb, yb, mb, cen_b)
-                if spec.ckind == COST_TRAVEL:
+                if ckind == COST_TRAVEL:
                     tr = 0.0
                     for i in range(n):
                         ex = cen_b[i, 0] - cen_a[i, 0]
                         ey = cen_b[i, 1] - cen_a[i, 1]
                         tr += math.sqrt(ex * ex + ey * ey)
                     gn = gu + tr
-                    if v >= 0 and gn >= st.ng[v]:
+                    if v >= 0 and gn >= ng[v]:
                         continue
             if v < 0:
-                v = st.ctr[C_NODES]
-                st.ctr[C_NODES] = v + 1
-                hash_put(st.htab, slot, key, v)
-                st.nkey[v] = key
-                st.ng[v] = math.inf
-                st.npar[v] = -1
-                st.nmove[v] = -1
-                st.nflag[v] = 0
-            if not (st.nflag[v] & HAVE):
+                v = ctr[C_NODES]
+                ctr[C_NODES] = v + 1
+                hash_put(htab, slot, key, v)
+                nkey[v] = key
+                ng[v] = math.inf
+                npar[v] = -1
+                nmove[v] = -1
+                nflag[v] = 0
+            if not (nflag[v] & HAVE):
                 # the state test waits until the state leaves the queue; centres and h are needed now
-                st.nflag[v] |= HAVE
-                if key == spec.goal_key:
-                    st.nflag[v] |= CHECKED | VALID  # the planner checked the goal
+                nflag[v] |= HAVE
+                if key == goal_key:
+                    nflag[v] |= CHECKED | VALID  # the planner checked the goal
                 for i in range(n):
-                    st.ncen[v, i, 0] = cen_b[i, 0]
-                    st.ncen[v, i, 1] = cen_b[i, 1]
-                if key == spec.goal_key:
-                    st.nh[v] = 0.0
-                    st.nh2[v] = 0.0
+                    ncen[v, i, 0] = cen_b[i, 0]
+                    ncen[v, i, 1] = cen_b[i, 1]
+                if key == goal_key:
+                    nh[v] = 0.0
+                    nh2[v] = 0.0
                 else:
                     msum = module_values(mfields, fp, cen_b, mvals) if need_sum else 0.0
-                    st.nh[v] = heuristic_of(spec, cc, msum, T)
+                    # heuristic_of, written out: the arrays that a function reads in only one branch
+                    # have their reference counts updated on every call
+                    if hkind == H_PAPER:
+                        msum = field4[cc[0] - s_lo[0], cc[1] - s_lo[1]]
+                    nh[v] = msum + angle_term(s_goal, angle_coef, cc, T)
                     if two:
-                        st.nh2[v] = shape_heuristic_of(spec, cc, mvals, msum)
-            hv = st.nh[v]
-            if hv == math.inf or gn + hv >= st.fv[V_PRUNE]:
+                        nh2[v] = shape_heuristic_of(shape_k, fp, cc, mvals, msum)
+            hv = nh[v]
+            if hv == math.inf or gn + hv >= fv[V_PRUNE]:
                 # (V_PRUNE: an incumbent's cost, set by the engine when h never overestimates the cost)
                 continue
-            if lazy and not (st.nflag[v] & (EAGER | CLOSED)):
+            if lazy and not (nflag[v] & (EAGER | CLOSED)):
                 # (a closed state improved in the anytime mode is checked at once: it is not popped again
                 # before a path through it may be returned)
-                st.nflag[v] |= UNVERIFIED
+                nflag[v] |= UNVERIFIED
             else:
-                st.ctr[C_STEP_TESTS] += 1
+                ctr[C_STEP_TESTS] += 1
                 if not step_clear(geo, w, xa, ya, ma, corners_a, cen_a, xb, yb, dk):
                     continue
-            st.ctr[C_GEN] += 1
-            st.ng[v] = gn
-            st.npar[v] = u
-            st.nmove[v] = mi
-            if hv < st.fv[V_BEST_H]:
-                st.fv[V_BEST_H] = hv
-            if key == spec.goal_key:
-                st.ctr[C_GOAL] = v
-                st.fv[V_GOAL_G] = gn
-            if st.nflag[v] & CLOSED:
-                if not (st.nflag[v] & INCONS):
-                    st.nflag[v] |= INCONS
-                    st.incons[st.ctr[C_NINC]] = v
-                    st.ctr[C_NINC] += 1
+            ctr[C_GEN] += 1
+            ng[v] = gn
+            npar[v] = u
+            nmove[v] = mi
+            if hv < fv[V_BEST_H]:
+                fv[V_BEST_H] = hv
+            if key == goal_key:
+                ctr[C_GOAL] = v
+                fv[V_GOAL_G] = gn
+            if nflag[v] & CLOSED:
+                if not (nflag[v] & INCONS):
+                    nflag[v] |= INCONS
+                    incons[ctr[C_NINC]] = v
+                    ctr[C_NINC] += 1
             else:
-                _push(st, gn + weight * hv, gn, v)
-                if two and st.nh2[v] < math.inf:
+                _heap_add(heap_f, heap_g, heap_n, ctr, C_HEAP, gn + weight * hv, gn, v)
+                if two and nh2[v] < math.inf:
                     # (a state the second queue's guidance cannot place stays in the first queue only: an
                     # infinite f at the head of a queue would pass for "the goal is not worse than anything left")
-                    _push2(st, gn + weight * st.nh2[v], gn, v)
+                    _heap_add(heap2_f, heap2_g, heap2_n, ctr, C_HEAP2, gn + weight * nh2[v], gn, v)
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def lower_bound_open(st):  # noqa: ANN001, ANN201
     """min over OPEN and INCONS of g + h (unweighted): a lower bound on the optimal cost if h is admissible."""
     best = math.inf
@@ -735,7 +751,7 @@ def lower_bound_open(st):  # noqa: ANN001, ANN201
     return best
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def ara_restart(st, weight):  # noqa: ANN001, ANN201
     """Next ARA* iteration: OPEN <- OPEN + INCONS with f = g + weight h, CLOSED <- {}."""
     keep = np.zeros(st.ctr[C_NODES], dtype=np.bool_)
@@ -756,7 +772,7 @@ def ara_restart(st, weight):  # noqa: ANN001, ANN201
             _push(st, st.ng[u] + weight * st.nh[u], st.ng[u], u)
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def recompute_h(st, spec, geo):  # noqa: ANN001, ANN201
     """Recompute every valid node's h with the spec's current parameters (after they change)."""
     n = geo.ip[I_N]
@@ -778,7 +794,7 @@ def recompute_h(st, spec, geo):  # noqa: ANN001, ANN201
         st.nh[u] = heuristic(spec, comps, cen, T)
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def path_nodes(st, node):  # noqa: ANN001, ANN201
     cnt = 0
     u = node
@@ -793,7 +809,7 @@ def path_nodes(st, node):  # noqa: ANN001, ANN201
     return out
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def decode_many(spec, keys):  # noqa: ANN001, ANN201
     d = len(spec.lo)
     out = np.zeros((len(keys), d), dtype=np.int64)
@@ -805,7 +821,7 @@ def decode_many(spec, keys):  # noqa: ANN001, ANN201
 
 
 # -- fields ---------------------------------------------------------------------------
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def grid_dijkstra(free, seeds_i, seeds_j, seeds_d, res, neighbourhood):  # noqa: ANN001, ANN201
     """Shortest path lengths over ``free`` cells from the seeds (map units).
 
@@ -855,7 +871,25 @@ def grid_dijkstra(free, seeds_i, seeds_j, seeds_d, res, neighbourhood):  # noqa:
                     hd = np.concatenate((hd, np.zeros(cap - len(hd))))
                     hc = np.concatenate((hc, np.zeros(cap - len(hc), dtype=np.int64)))
                 size = _dpush(hd, hc, size, seeds_d[s], c)
+    # (the loop is a function of its own that returns when the queue may overflow, so that the queue's
+    # arrays never change inside it: an array variable that a loop reassigns has its reference count
+    # updated, atomically, at every use)
     while size > 0:
+        size = _dijkstra_settle(ok, dist, off, via1, via2, cost, hd, hc, size)
+        if size > 0:
+            hd = np.concatenate((hd, np.zeros(len(hd))))
+            hc = np.concatenate((hc, np.zeros(len(hc), dtype=np.int64)))
+    return _crop(dist, nx, ny, P, W)
+
+
+@nb.njit(cache=True, error_model="numpy")
+def _dijkstra_settle(ok, dist, off, via1, via2, cost, hd, hc, size):  # noqa: ANN001, ANN202
+    """grid_dijkstra's loop: settle cells until the queue is empty (returns 0) or might overflow (its size)."""
+    k = len(off)
+    cap = len(hd)
+    while size > 0:
+        if size + k > cap:
+            return size
         d = hd[0]
         c = hc[0]
         size = _dpop(hd, hc, size)
@@ -870,15 +904,11 @@ def grid_dijkstra(free, seeds_i, seeds_j, seeds_d, res, neighbourhood):  # noqa:
             nd = d + cost[t]
             if nd < dist[a]:
                 dist[a] = nd
-                if size >= cap:
-                    cap *= 2
-                    hd = np.concatenate((hd, np.zeros(cap - len(hd))))
-                    hc = np.concatenate((hc, np.zeros(cap - len(hc), dtype=np.int64)))
                 size = _dpush(hd, hc, size, nd, a)
-    return _crop(dist, nx, ny, P, W)
+    return 0
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def _crop(dist, nx, ny, P, W):  # noqa: ANN001, ANN202
     out = np.empty((nx, ny))
     for i in range(nx):
@@ -888,7 +918,7 @@ def _crop(dist, nx, ny, P, W):  # noqa: ANN001, ANN202
     return out
 
 
-@nb.njit(cache=True, inline="always")
+@nb.njit(cache=True, error_model="numpy", inline="always")
 def _dpush(hd, hc, size, d, c):  # noqa: ANN001, ANN202
     i = size
     while i > 0:
@@ -904,7 +934,7 @@ def _dpush(hd, hc, size, d, c):  # noqa: ANN001, ANN202
     return size + 1
 
 
-@nb.njit(cache=True, inline="always")
+@nb.njit(cache=True, error_model="numpy", inline="always")
 def _dpop(hd, hc, size):  # noqa: ANN001, ANN202
     size -= 1
     d = hd[size]
@@ -922,7 +952,7 @@ def _dpop(hd, hc, size):  # noqa: ANN001, ANN202
             i = ch
         else:
             break
-    if size > 0:
-        hd[i] = d
-        hc[i] = c
+    # (also when the heap is now empty: the slot is past its end)
+    hd[i] = d
+    hc[i] = c
     return size

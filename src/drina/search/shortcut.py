@@ -54,7 +54,7 @@ from drina.world.fast_geometry import (
 PARTIAL_SPAN = 10
 
 
-@nb.njit(cache=True, inline="always")
+@nb.njit(cache=True, error_model="numpy", inline="always")
 def _share(dk, s, S):  # noqa: ANN001, ANN202
     """round(dk * s / S), half away from zero: for s = 0..S consecutive values differ by at most one (S >= |dk|)."""
     if dk >= 0:
@@ -62,7 +62,7 @@ def _share(dk, s, S):  # noqa: ANN001, ANN202
     return -((2 * -dk * s + S) // (2 * S))
 
 
-@nb.njit(cache=True, inline="always")
+@nb.njit(cache=True, error_model="numpy", inline="always")
 def _linear_steps(a, b, diagonal):  # noqa: ANN001, ANN202
     """The fewest steps that move module 1 from a's cell to b's: |dx| + |dy|, or max(|dx|, |dy|) with diagonals."""
     ax = abs(b[0] - a[0])
@@ -70,7 +70,7 @@ def _linear_steps(a, b, diagonal):  # noqa: ANN001, ANN202
     return max(ax, ay) if diagonal else ax + ay
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def _direct(a, b, T, out, diagonal):  # noqa: ANN001, ANN202
     """The direct lattice path from a to b into out[0..S]; returns S (0 when a == b)."""
     d = len(a)
@@ -89,7 +89,7 @@ def _direct(a, b, T, out, diagonal):  # noqa: ANN001, ANN202
     return S
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def _interpolate(a, b, T, S, out, lo, hi, diagonal):  # noqa: ANN001, ANN202
     """Fill dimensions lo..hi-1 of out[1..S] with the direct moves from a to b over S steps.
 
@@ -141,7 +141,7 @@ def _interpolate(a, b, T, S, out, lo, hi, diagonal):  # noqa: ANN001, ANN202
             out[s, t] = val
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def _partial(P, i, j, T, lo, hi, out, diagonal):  # noqa: ANN001, ANN202
     """P[i..j] with only dimensions lo..hi-1 made direct, into out[0..S']; returns S' (0: not possible).
 
@@ -172,25 +172,29 @@ def _partial(P, i, j, T, lo, hi, out, diagonal):  # noqa: ANN001, ANN202
     return k
 
 
-@nb.njit(cache=True)
-def _step_cost(ckind, cen_a, cen_b, a, b, T, res, ang_cost):  # noqa: ANN001, ANN202
-    if ckind == COST_TRAVEL:
-        c = 0.0
-        for i in range(cen_a.shape[0]):
-            ex = cen_b[i, 0] - cen_a[i, 0]
-            ey = cen_b[i, 1] - cen_a[i, 1]
-            c += math.sqrt(ex * ex + ey * ey)
-        return c
-    c = res * (abs(b[0] - a[0]) + abs(b[1] - a[1]))
-    for t in range(2, len(a)):
-        dk = b[t] - a[t]
+@nb.njit(cache=True, error_model="numpy")
+def _step_cost(ckind, cen, P, s0, s1, T, res, ang_cost):  # noqa: ANN001, ANN202
+    """The cost of the step from state s0 to s1 (rows of ``cen``, the module centres, and ``P``, the states).
+
+    Rows and indices, not views of them, and both costs summed before one is
+    chosen: making a view, or reading an array in one branch only, costs an
+    atomic reference count update per call (see docs/engines.md).
+    """
+    travel = 0.0
+    for i in range(cen.shape[1]):
+        ex = cen[s1, i, 0] - cen[s0, i, 0]
+        ey = cen[s1, i, 1] - cen[s0, i, 1]
+        travel += math.sqrt(ex * ex + ey * ey)
+    paper = res * (abs(P[s1, 0] - P[s0, 0]) + abs(P[s1, 1] - P[s0, 1]))
+    for t in range(2, P.shape[1]):
+        dk = P[s1, t] - P[s0, t]
         if t == 2:
             dk = (dk + T // 2) % T - T // 2
-        c += ang_cost * abs(dk)
-    return c
+        paper += ang_cost * abs(dk)
+    return travel if ckind == COST_TRAVEL else paper
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def _direct_valid(geo, w, cand, S, ox, oy, res, corners, hinges, cen, m, dk):  # noqa: ANN001, ANN202
     """Every state after the first and every step of cand[0..S] passes the compiled tests."""
     n = geo.ip[I_N]
@@ -229,7 +233,7 @@ def _direct_valid(geo, w, cand, S, ox, oy, res, corners, hinges, cen, m, dk):  #
     return True
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def shortcut_path(geo, w, path, mark, ox, oy, res, ckind, ang_cost, max_span, max_tries, partial,  # noqa: ANN001, ANN201
                   diagonal):
     """One pass of shortcutting over ``path`` (rows ``ix, iy, k1..kn``, k1 in [0, T)).
@@ -257,7 +261,7 @@ def shortcut_path(geo, w, path, mark, ox, oy, res, ckind, ang_cost, max_span, ma
     # prefix sums of the step costs
     pre = np.zeros(cnt)
     for s in range(1, cnt):
-        pre[s] = pre[s - 1] + _step_cost(ckind, cen[s - 1], cen[s], P[s - 1], P[s], T, res, ang_cost)
+        pre[s] = pre[s - 1] + _step_cost(ckind, cen, P, s - 1, s, T, res, ang_cost)
     cand = np.zeros((max_span + 1, d), dtype=np.int64)
     ccen = np.zeros((max_span + 1, n, 2))
     corners = np.zeros((n, 4, 2))
@@ -302,7 +306,7 @@ def shortcut_path(geo, w, path, mark, ox, oy, res, ckind, ang_cost, max_span, ma
                     cumulative(geo, cand[s], m)
                     fk_centres(geo, ox + cand[s, 0] * res, oy + cand[s, 1] * res, m, ccen[s])
                     if s > 0:
-                        c += _step_cost(ckind, ccen[s - 1], ccen[s], cand[s - 1], cand[s], T, res, ang_cost)
+                        c += _step_cost(ckind, ccen, cand, s - 1, s, T, res, ang_cost)
                     if c >= beat:
                         break
                 if c >= beat:
@@ -328,7 +332,7 @@ def shortcut_path(geo, w, path, mark, ox, oy, res, ckind, ang_cost, max_span, ma
                 out_mark[i + s] = True
             cnt -= shift
             for s in range(i + 1, cnt):
-                pre[s] = pre[s - 1] + _step_cost(ckind, cen[s - 1], cen[s], P[s - 1], P[s], T, res, ang_cost)
+                pre[s] = pre[s - 1] + _step_cost(ckind, cen, P, s - 1, s, T, res, ang_cost)
             improved = True
         i += 1
     return P[:cnt].copy(), out_mark[:cnt].copy(), improved

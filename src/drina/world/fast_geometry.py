@@ -123,7 +123,7 @@ def obstacle_edges(world: Map) -> tuple[NDArray[np.float64], NDArray[np.int64]]:
     return np.concatenate(segs).astype(np.float64), np.concatenate(owner)
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def obstacle_distance_grid(edges, edge_poly, x0, y0, h, nx, ny, cap):  # noqa: ANN001, ANN201
     """Exact distance from each grid point ``(x0 + i h, y0 + j h)`` to the nearest obstacle, capped at ``cap``.
 
@@ -226,7 +226,7 @@ def make_work(n: int) -> Work:
 
 
 # -- kinematics -------------------------------------------------------------------
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def fk(geo, x, y, m, corners, hinges):  # noqa: ANN001, ANN201
     """Corners (n, 4, 2) and hinge points P_i (n, 2) of the state (x, y, m)."""
     n = geo.ip[I_N]
@@ -268,7 +268,7 @@ def fk(geo, x, y, m, corners, hinges):  # noqa: ANN001, ANN201
         py = ny_
 
 
-@nb.njit(cache=True, inline="always")
+@nb.njit(cache=True, error_model="numpy", inline="always")
 def _first_hinge(geo, x, y, m):  # noqa: ANN001, ANN202
     """P_1, module 1's first corner, from its centre (x, y): for a diagonal link the centre is the link's middle."""
     L = geo.fp[F_SIDE]
@@ -280,7 +280,7 @@ def _first_hinge(geo, x, y, m):  # noqa: ANN001, ANN202
     return x - half * (c - s), y - half * (s + c)
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def cumulative(geo, comps, m):  # noqa: ANN001, ANN201
     """Each module's cumulative angle index ``m_i = (k_1 + .. + k_i) mod T`` from lattice components ``ix, iy, k1..kn``."""
     T = geo.ip[I_T]
@@ -290,7 +290,7 @@ def cumulative(geo, comps, m):  # noqa: ANN001, ANN201
         m[i] = acc % T
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def fk_centres(geo, x, y, m, cen):  # noqa: ANN001, ANN201
     """Module centres (n, 2) of the state (x, y, m): :func:`fk` without the corners (for the heuristic and costs)."""
     n = geo.ip[I_N]
@@ -314,7 +314,7 @@ def fk_centres(geo, x, y, m, cen):  # noqa: ANN001, ANN201
 
 
 # -- primitives -------------------------------------------------------------------
-@nb.njit(cache=True, inline="always")
+@nb.njit(cache=True, error_model="numpy", inline="always")
 def _pt_seg_d2(px, py, ax, ay, bx, by):  # noqa: ANN001, ANN202
     ex = bx - ax
     ey = by - ay
@@ -333,12 +333,12 @@ def _pt_seg_d2(px, py, ax, ay, bx, by):  # noqa: ANN001, ANN202
     return dx * dx + dy * dy
 
 
-@nb.njit(cache=True, inline="always")
+@nb.njit(cache=True, error_model="numpy", inline="always")
 def _orient(ax, ay, bx, by, cx, cy):  # noqa: ANN001, ANN202
     return (bx - ax) * (cy - ay) - (by - ay) * (cx - ax)
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def seg_seg_dist(ax, ay, bx, by, cx, cy, dx, dy):  # noqa: ANN001, ANN201
     """Distance between segments ab and cd (0 when they meet)."""
     d1 = _orient(ax, ay, bx, by, cx, cy)
@@ -360,7 +360,7 @@ def seg_seg_dist(ax, ay, bx, by, cx, cy, dx, dy):  # noqa: ANN001, ANN201
     return math.sqrt(m)
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def poly_seg_dist(poly, k, ax, ay, bx, by):  # noqa: ANN001, ANN201
     """Distance from a convex counter-clockwise polygon (k vertices) to segment ab; 0 if they meet."""
     ina = True
@@ -386,7 +386,7 @@ def poly_seg_dist(poly, k, ax, ay, bx, by):  # noqa: ANN001, ANN201
     return best
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def convex_hull(pts, k, out):  # noqa: ANN001, ANN201
     """Andrew's monotone chain: the hull of pts[:k] into out, counter-clockwise; returns its size."""
     # insertion sort by (x, y) (k <= 12)
@@ -417,7 +417,7 @@ def convex_hull(pts, k, out):  # noqa: ANN001, ANN201
     return h - 1 if h > 1 else h
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def clip_area(poly, k, sq, buf_a, buf_b):  # noqa: ANN001, ANN201
     """Area of the intersection of a convex polygon (k vertices) with a convex ccw quadrilateral."""
     cnt = k
@@ -459,7 +459,7 @@ def clip_area(poly, k, sq, buf_a, buf_b):  # noqa: ANN001, ANN201
     return 0.5 * abs(a)
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def hull_meets_inset_square(hull, k, sq, L):  # noqa: ANN001, ANN201
     """Whether a convex ccw polygon (k vertices) meets the square shrunk by EPS on every side (touching counts).
 
@@ -507,7 +507,7 @@ def hull_meets_inset_square(hull, k, sq, L):  # noqa: ANN001, ANN201
     return True
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def sat_penetration(a, b):  # noqa: ANN001, ANN201
     """Smallest projection overlap of two quadrilaterals over their 8 edge normals (the reference's depth)."""
     pen = math.inf
@@ -538,14 +538,17 @@ def sat_penetration(a, b):  # noqa: ANN001, ANN201
 
 
 # -- clearance --------------------------------------------------------------------
-@nb.njit(cache=True, inline="always")
-def _field_near(geo, px, py):  # noqa: ANN001, ANN202
-    """(field value at the nearest field point, distance to that point)."""
-    hf = geo.fp[F_HF]
+@nb.njit(cache=True, error_model="numpy", inline="always")
+def _field_near(field, hf, px, py):  # noqa: ANN001, ANN202
+    """(field value at the nearest field point, distance to that point); ``hf``: the field's spacing.
+
+    (The field, not the Geo tuple: an inlined function that takes a tuple
+    still updates the reference count of every array in it, on every call.)
+    """
     i = int(round(px / hf))
     j = int(round(py / hf))
-    nx = geo.ip[I_FNX]
-    ny = geo.ip[I_FNY]
+    nx = field.shape[0]
+    ny = field.shape[1]
     if i < 0:
         i = 0
     elif i >= nx:
@@ -556,10 +559,10 @@ def _field_near(geo, px, py):  # noqa: ANN001, ANN202
         j = ny - 1
     dx = px - i * hf
     dy = py - j * hf
-    return geo.field[i, j], math.sqrt(dx * dx + dy * dy)
+    return field[i, j], math.sqrt(dx * dx + dy * dy)
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def _points_clear_of_edge(pts, k, ax, ay, bx, by, thr):  # noqa: ANN001, ANN201
     """Sufficient: all points lie on one side of the edge's line, or beyond one of its ends, by thr."""
     ex = bx - ax
@@ -585,7 +588,7 @@ def _points_clear_of_edge(pts, k, ax, ay, bx, by, thr):  # noqa: ANN001, ANN201
     return smin >= thr or smax <= -thr or tmin >= ln + thr or tmax <= -thr
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def _poly_obstacles_clear(geo, poly, k, is_hull, hull):  # noqa: ANN001, ANN201
     """Exact: every obstacle edge keeps the clearance from the convex hull of poly[:k].
 
@@ -642,7 +645,7 @@ def _poly_obstacles_clear(geo, poly, k, is_hull, hull):  # noqa: ANN001, ANN201
     return True
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def _wall_clear(geo, pts, k):  # noqa: ANN001, ANN201
     thr = geo.fp[F_WALL_THR]
     W = geo.fp[F_W]
@@ -655,13 +658,15 @@ def _wall_clear(geo, pts, k):  # noqa: ANN001, ANN201
     return True
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def square_clear(geo, sq, cx, cy):  # noqa: ANN001, ANN201
     """A module square (4 ccw corners, centre cx, cy) keeps its clearance from walls and obstacles."""
+    field = geo.field
+    hf = geo.fp[F_HF]
     if not _wall_clear(geo, sq, 4):
         return False
     thr = geo.fp[F_OBS_THR]
-    fv, d = _field_near(geo, cx, cy)
+    fv, d = _field_near(field, hf, cx, cy)
     if fv - d - geo.fp[F_RCIRC] >= thr:
         return True
     if fv < geo.fp[F_FCAP]:
@@ -673,9 +678,11 @@ def square_clear(geo, sq, cx, cy):  # noqa: ANN001, ANN201
     return _poly_obstacles_clear(geo, sq, 4, True, sq)
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def hull_clear(geo, pts, k, hull):  # noqa: ANN001, ANN201
     """The convex hull of pts[:k] keeps its clearance (it must contain a valid square: see the module doc)."""
+    field = geo.field
+    hf = geo.fp[F_HF]
     if not _wall_clear(geo, pts, k):
         return False
     cx = 0.0
@@ -690,14 +697,14 @@ def hull_clear(geo, pts, k, hull):  # noqa: ANN001, ANN201
         dx = pts[i, 0] - cx
         dy = pts[i, 1] - cy
         r2 = max(r2, dx * dx + dy * dy)
-    fv, d = _field_near(geo, cx, cy)
+    fv, d = _field_near(field, hf, cx, cy)
     if fv - d - math.sqrt(r2) >= geo.fp[F_OBS_THR]:
         return True
     return _poly_obstacles_clear(geo, pts, k, False, hull)
 
 
 # -- states and steps -------------------------------------------------------------
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def centres_of(corners, cen):  # noqa: ANN001, ANN201
     n = corners.shape[0]
     for i in range(n):
@@ -705,7 +712,7 @@ def centres_of(corners, cen):  # noqa: ANN001, ANN201
         cen[i, 1] = 0.25 * (corners[i, 0, 1] + corners[i, 1, 1] + corners[i, 2, 1] + corners[i, 3, 1])
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def state_clear(geo, corners, cen):  # noqa: ANN001, ANN201
     """A state (its corners and module centres) is free of collisions with the world and itself.
 
@@ -719,6 +726,8 @@ def state_clear(geo, corners, cen):  # noqa: ANN001, ANN201
     parameters read once: in the compiled loop this is several times faster
     than calling a helper per module.)
     """
+    field = geo.field
+    hf = geo.fp[F_HF]
     n = geo.ip[I_N]
     if n > 62:
         return _state_clear_plain(geo, corners, cen)
@@ -739,7 +748,7 @@ def state_clear(geo, corners, cen):  # noqa: ANN001, ANN201
                 return False
         cx = cen[i, 0]
         cy = cen[i, 1]
-        fv, d = _field_near(geo, cx, cy)
+        fv, d = _field_near(field, hf, cx, cy)
         if fv - d - rc >= thr:
             continue
         if fv < cap and max(fv + d - rin, 0.0) < thr:
@@ -748,11 +757,11 @@ def state_clear(geo, corners, cen):  # noqa: ANN001, ANN201
         for v in range(4):
             x = corners[i, v, 0]
             y = corners[i, v, 1]
-            fv, d = _field_near(geo, x, y)
+            fv, d = _field_near(field, hf, x, y)
             if fv < cap and fv + d < thr:
                 return False
             if free:
-                fv, d = _field_near(geo, 0.5 * (x + cx), 0.5 * (y + cy))
+                fv, d = _field_near(field, hf, 0.5 * (x + cx), 0.5 * (y + cy))
                 if fv - d - 0.5 * rc < thr:
                     free = False
         if not free:
@@ -784,7 +793,7 @@ def state_clear(geo, corners, cen):  # noqa: ANN001, ANN201
     return True
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def _state_clear_plain(geo, corners, cen):  # noqa: ANN001, ANN202
     """:func:`state_clear` module by module (for chains too long for its bit mask)."""
     n = geo.ip[I_N]
@@ -807,7 +816,7 @@ def _state_clear_plain(geo, corners, cen):  # noqa: ANN001, ANN202
     return True
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def parent_bounds(geo, w, corners_a, cen_a, hinges_a):  # noqa: ANN001, ANN201
     """Per-state data for the cheap whole-step test of :func:`step_clear` (call once per expanded state).
 
@@ -816,12 +825,14 @@ def parent_bounds(geo, w, corners_a, cen_a, hinges_a):  # noqa: ANN001, ANN201
     largest distance from rotation centre j (module 1's centre for j = 0,
     else hinge P_j) to a corner of module i, for j <= i.
     """
+    field = geo.field
+    hf = geo.fp[F_HF]
     n = geo.ip[I_N]
     W = geo.fp[F_W]
     H = geo.fp[F_H]
     rc = geo.fp[F_RCIRC]
     for i in range(n):
-        fv, d = _field_near(geo, cen_a[i, 0], cen_a[i, 1])
+        fv, d = _field_near(field, hf, cen_a[i, 0], cen_a[i, 1])
         w.lb[i] = fv - d - rc
         wl = math.inf
         for v in range(4):
@@ -844,7 +855,7 @@ def parent_bounds(geo, w, corners_a, cen_a, hinges_a):  # noqa: ANN001, ANN201
             w.rad[i, j] = math.sqrt(r2)
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def step_clear(geo, w, xa, ya, ma, corners_a, cen_a, xb, yb, dk):  # noqa: ANN001, ANN201
     """The step from state a (with its corners and centres) to b = a + move is free along its motion.
 
@@ -852,6 +863,8 @@ def step_clear(geo, w, xa, ya, ma, corners_a, cen_a, xb, yb, dk):  # noqa: ANN00
     (k_1 .. k_n); b's position is (xb, yb).  Follows
     :meth:`drina.world.collision.CollisionChecker.steps_valid`.
     """
+    field = geo.field
+    hf = geo.fp[F_HF]
     n = geo.ip[I_N]
     T = geo.ip[I_T]
     pts = w.pts
@@ -912,7 +925,7 @@ def step_clear(geo, w, xa, ya, ma, corners_a, cen_a, xb, yb, dk):  # noqa: ANN00
                 pts[4 + v, 1] = c0[i, v, 1]
             if not _wall_clear(geo, pts, 8):
                 return False
-            fv, d = _field_near(geo, cen_a[i, 0] + 0.5 * dx, cen_a[i, 1] + 0.5 * dy)
+            fv, d = _field_near(field, hf, cen_a[i, 0] + 0.5 * dx, cen_a[i, 1] + 0.5 * dy)
             if fv - d - geo.fp[F_RCIRC] - 0.5 * math.sqrt(dx * dx + dy * dy) >= geo.fp[F_OBS_THR]:
                 continue
             if not _poly_obstacles_clear(geo, pts, 8, False, hull):
@@ -1005,7 +1018,7 @@ def step_clear(geo, w, xa, ya, ma, corners_a, cen_a, xb, yb, dk):  # noqa: ANN00
 
 
 # -- batch entry points (for tests and tools) -------------------------------------
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def states_clear_batch(geo, xs, ys, ms):  # noqa: ANN001, ANN201
     n = geo.ip[I_N]
     out = np.zeros(len(xs), dtype=np.bool_)
@@ -1019,7 +1032,7 @@ def states_clear_batch(geo, xs, ys, ms):  # noqa: ANN001, ANN201
     return out
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def steps_clear_batch(geo, w, xa, ya, ma, xb, yb, dks):  # noqa: ANN001, ANN201
     n = geo.ip[I_N]
     out = np.zeros(len(xa), dtype=np.bool_)
@@ -1034,7 +1047,7 @@ def steps_clear_batch(geo, w, xa, ya, ma, xb, yb, dks):  # noqa: ANN001, ANN201
     return out
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def corners_batch(geo, xs, ys, ms):  # noqa: ANN001, ANN201
     n = geo.ip[I_N]
     out = np.zeros((len(xs), n, 4, 2))
