@@ -249,15 +249,14 @@ def angle_term(goal, coef, comps, T):  # noqa: ANN001, ANN201
     return ang * coef
 
 
-@nb.njit(cache=True, error_model="numpy")
+@nb.njit(cache=True, error_model="numpy", inline="always")
 def module_values(mfields, fp, cen, vals):  # noqa: ANN001, ANN201
     """Each module centre's field distance to its goal centre into ``vals``; returns their sum (inf if one is inf).
 
     ``mfields`` and ``fp`` are the spec's ``mfields`` and ``fparams``.  It
-    runs for every new state, so it takes arrays, not the spec (a call that
-    passes the spec costs two atomic reference count updates per array in it),
-    and it is not inlined (inlined into the loop, where it runs in a branch,
-    the updates of its arrays were not pruned; see docs/engines.md).
+    runs for every new state, so it is inlined (at numba's level) and takes
+    arrays, not the spec (a call that passes the spec costs two atomic
+    reference count updates per array in it; see docs/engines.md).
     """
     res = fp[P_RES]
     nx = mfields.shape[1]
