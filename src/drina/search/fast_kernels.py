@@ -18,9 +18,9 @@ from __future__ import annotations
 import math
 from collections import namedtuple
 
-import numba as nb
 import numpy as np
 
+from drina.compiled import kernel
 from drina.world.fast_geometry import (
     I_N,
     I_T,
@@ -77,13 +77,13 @@ def new_state(nodes: int, heap: int, hash_slots: int, weight: float, queues: int
 
 
 # -- hash table -------------------------------------------------------------------
-@nb.njit(cache=True, error_model="numpy", inline="always")
+@kernel(inline=True)
 def _hash(key, mask):  # noqa: ANN001, ANN202
     h = (key * 0x9E3779B97F4A7C15) & 0x7FFFFFFFFFFFFFFF
     return (h ^ (h >> 29)) & mask
 
 
-@nb.njit(cache=True, error_model="numpy")
+@kernel
 def hash_find(htab, key):  # noqa: ANN001, ANN201
     """The node of ``key`` (or -1) and its slot; a slot holds the key beside its node, so a probe reads one line."""
     mask = len(htab) - 1
@@ -97,13 +97,13 @@ def hash_find(htab, key):  # noqa: ANN001, ANN201
         s = (s + 1) & mask
 
 
-@nb.njit(cache=True, error_model="numpy")
+@kernel
 def hash_put(htab, slot, key, node):  # noqa: ANN001, ANN201
     htab[slot, 0] = key
     htab[slot, 1] = node
 
 
-@nb.njit(cache=True, error_model="numpy")
+@kernel
 def rehash(htab, nkey, count):  # noqa: ANN001, ANN201
     htab[:] = -1
     mask = len(htab) - 1
@@ -117,12 +117,12 @@ def rehash(htab, nkey, count):  # noqa: ANN001, ANN201
 
 
 # -- heap (min f, then max g) -----------------------------------------------------
-@nb.njit(cache=True, error_model="numpy", inline="always")
+@kernel(inline=True)
 def _less(f1, g1, f2, g2):  # noqa: ANN001, ANN202
     return f1 < f2 or (f1 == f2 and g1 > g2)
 
 
-@nb.njit(cache=True, error_model="numpy")
+@kernel
 def heap_push(hf, hg, hn, size, f, g, node):  # noqa: ANN001, ANN201
     i = size
     while i > 0:
@@ -140,7 +140,7 @@ def heap_push(hf, hg, hn, size, f, g, node):  # noqa: ANN001, ANN201
     return size + 1
 
 
-@nb.njit(cache=True, error_model="numpy")
+@kernel
 def heap_pop(hf, hg, hn, size):  # noqa: ANN001, ANN201
     size -= 1
     f = hf[size]
@@ -168,7 +168,7 @@ def heap_pop(hf, hg, hn, size):  # noqa: ANN001, ANN201
 
 
 # -- keys -------------------------------------------------------------------------
-@nb.njit(cache=True, error_model="numpy")
+@kernel
 def decode(spec, key, comps):  # noqa: ANN001, ANN201
     d = len(comps)
     for t in range(d - 1, -1, -1):
@@ -177,7 +177,7 @@ def decode(spec, key, comps):  # noqa: ANN001, ANN201
         key //= sz
 
 
-@nb.njit(cache=True, error_model="numpy")
+@kernel
 def encode(spec, comps):  # noqa: ANN001, ANN201
     key = 0
     for t in range(len(comps)):
@@ -185,7 +185,7 @@ def encode(spec, comps):  # noqa: ANN001, ANN201
     return key
 
 
-@nb.njit(cache=True, error_model="numpy", inline="always")
+@kernel(inline=True)
 def in_tube(spec, cc, T):  # noqa: ANN001, ANN201
     """Whether lattice state cc lies in the spec's tube (always, without one).
 
@@ -213,7 +213,7 @@ def in_tube(spec, cc, T):  # noqa: ANN001, ANN201
 
 
 # -- heuristics -------------------------------------------------------------------
-@nb.njit(cache=True, error_model="numpy", inline="always")
+@kernel(inline=True)
 def _bilinear(a, b, c, d, tx, ty, res):  # noqa: ANN001, ANN201
     """The bilinear blend of a cell's corner values a (i, j), b (i+1, j), c (i, j+1), d (i+1, j+1) at (tx, ty).
 
@@ -237,7 +237,7 @@ def _bilinear(a, b, c, d, tx, ty, res):  # noqa: ANN001, ANN201
     return best
 
 
-@nb.njit(cache=True, error_model="numpy")
+@kernel
 def angle_term(goal, coef, comps, T):  # noqa: ANN001, ANN201
     """The heuristics' angle term: ``coef * (|dk1| the short way + sum |dk_i|)``."""
     d = abs(comps[2] - goal[2])
@@ -249,7 +249,7 @@ def angle_term(goal, coef, comps, T):  # noqa: ANN001, ANN201
     return ang * coef
 
 
-@nb.njit(cache=True, error_model="numpy", inline="always")
+@kernel(inline=True)
 def module_values(mfields, fp, cen, vals):  # noqa: ANN001, ANN201
     """Each module centre's field distance to its goal centre into ``vals``; returns their sum (inf if one is inf).
 
@@ -276,16 +276,21 @@ def module_values(mfields, fp, cen, vals):  # noqa: ANN001, ANN201
 
 # (The functions that run for every new state take the arrays they read, not the spec: a function
 # that takes a tuple updates the reference count of every array in it, atomically, on every call.)
-@nb.njit(cache=True, error_model="numpy")
+@kernel
 def heuristic_of(hkind, field4, lo, goal, coef, comps, msum, T):  # noqa: ANN001, ANN201
-    """h of a state from its lattice components and its module sum (unused by the paper heuristic)."""
+    """h of a state from its lattice components and its module sum (unused by the paper heuristic).
+
+    The search loop writes this out instead of calling it: called there
+    (inlined or not), its arrays' reference counts are updated for every new
+    state (the optimised IR, checked twice).
+    """
     h = msum
     if hkind == H_PAPER:
         h = field4[comps[0] - lo[0], comps[1] - lo[1]]
     return h + angle_term(goal, coef, comps, T)
 
 
-@nb.njit(cache=True, error_model="numpy")
+@kernel
 def shape_heuristic_of(shape_k, fp, comps, vals, msum):  # noqa: ANN001, ANN201
     """The second queue's h: the module sum plus the distance of the hinge angles to the straight shape.
 
@@ -307,7 +312,7 @@ def shape_heuristic_of(shape_k, fp, comps, vals, msum):  # noqa: ANN001, ANN201
     return msum + fp[P_SHAPE_COEF] * d + fp[P_ALIGN] * pen
 
 
-@nb.njit(cache=True, error_model="numpy")
+@kernel
 def heuristic(spec, comps, cen, T):  # noqa: ANN001, ANN201
     """h of a state (its lattice components and module centres), unweighted; inf when hopeless."""
     vals = np.empty(cen.shape[0])
@@ -315,7 +320,7 @@ def heuristic(spec, comps, cen, T):  # noqa: ANN001, ANN201
     return heuristic_of(spec.hkind, spec.field4, spec.lo, spec.goal, spec.fparams[P_ANGLE_COEF], comps, msum, T)
 
 
-@nb.njit(cache=True, error_model="numpy")
+@kernel
 def shape_heuristic(spec, comps, cen):  # noqa: ANN001, ANN201
     """:func:`shape_heuristic_of` from the module centres."""
     vals = np.empty(cen.shape[0])
@@ -323,7 +328,7 @@ def shape_heuristic(spec, comps, cen):  # noqa: ANN001, ANN201
     return shape_heuristic_of(spec.shape_k, spec.fparams, comps, vals, msum)
 
 
-@nb.njit(cache=True, error_model="numpy")
+@kernel
 def module_sum(spec, cen):  # noqa: ANN001, ANN201
     """Sum over modules of the centre's field distance to its goal centre (inf if one cannot reach it)."""
     vals = np.empty(cen.shape[0])
@@ -331,23 +336,23 @@ def module_sum(spec, cen):  # noqa: ANN001, ANN201
 
 
 # -- the loop -----------------------------------------------------------------------
-@nb.njit(cache=True, error_model="numpy")
-def _push(st, f, g, node):  # noqa: ANN001, ANN202
-    st.ctr[C_HEAP] = heap_push(st.heap_f, st.heap_g, st.heap_n, st.ctr[C_HEAP], f, g, node)
-
-
-@nb.njit(cache=True, error_model="numpy")
-def _push2(st, f, g, node):  # noqa: ANN001, ANN202
-    st.ctr[C_HEAP2] = heap_push(st.heap2_f, st.heap2_g, st.heap2_n, st.ctr[C_HEAP2], f, g, node)
-
-
-@nb.njit(cache=True, error_model="numpy", inline="always")
+@kernel(inline=True)
 def _heap_add(hf, hg, hn, ctr, slot, f, g, node):  # noqa: ANN001, ANN202
     """Push onto the heap whose size is ``ctr[slot]`` (the loop's form of _push: arrays, not the state)."""
     ctr[slot] = heap_push(hf, hg, hn, ctr[slot], f, g, node)
 
 
-@nb.njit(cache=True, error_model="numpy")
+@kernel
+def _push(st, f, g, node):  # noqa: ANN001, ANN202
+    _heap_add(st.heap_f, st.heap_g, st.heap_n, st.ctr, C_HEAP, f, g, node)
+
+
+@kernel
+def _push2(st, f, g, node):  # noqa: ANN001, ANN202
+    _heap_add(st.heap2_f, st.heap2_g, st.heap2_n, st.ctr, C_HEAP2, f, g, node)
+
+
+@kernel
 def add_start(st, spec, geo, w, start_key, h0, h2):  # noqa: ANN001, ANN201
     v, s = hash_find(st.htab, start_key)
     node = st.ctr[C_NODES]
@@ -378,7 +383,7 @@ def add_start(st, spec, geo, w, start_key, h0, h2):  # noqa: ANN001, ANN201
         st.fv[V_GOAL_G] = 0.0
 
 
-@nb.njit(cache=True, error_model="numpy")
+@kernel
 def _edge_ok(st, spec, geo, w, parent, mi, comps, m, corners, hinges, cen, dk):  # noqa: ANN001, ANN202
     """Whether the step from node ``parent`` by move ``mi`` is free along its motion."""
     n = geo.ip[I_N]
@@ -397,7 +402,7 @@ def _edge_ok(st, spec, geo, w, parent, mi, comps, m, corners, hinges, cen, dk): 
     return step_clear(geo, w, x, y, m, corners, cen, x + spec.moves[mi, 0] * res, y + spec.moves[mi, 1] * res, dk)
 
 
-@nb.njit(cache=True, error_model="numpy")
+@kernel
 def _repair(st, spec, geo, w, u, comps, cc, m, corners, hinges, cen, dk):  # noqa: ANN001, ANN202
     """Node u's (lazily accepted) edge is not free: give it its best free edge from an expanded state, if any.
 
@@ -474,7 +479,7 @@ def _repair(st, spec, geo, w, u, comps, cc, m, corners, hinges, cen, dk):  # noq
         st.fv[V_GOAL_G] = best
 
 
-@nb.njit(cache=True, error_model="numpy")
+@kernel
 def run(st, spec, geo, w, exp_limit, anytime, lazy_steps):  # noqa: ANN001, ANN201
     """Expand until solved, exhausted, ``exp_limit`` total expansions, or out of room; returns the reason.
 
@@ -690,8 +695,7 @@ def run(st, spec, geo, w, exp_limit, anytime, lazy_steps):  # noqa: ANN001, ANN2
                     nh2[v] = 0.0
                 else:
                     msum = module_values(mfields, fp, cen_b, mvals) if need_sum else 0.0
-                    # heuristic_of, written out: the arrays that a function reads in only one branch
-                    # have their reference counts updated on every call
+                    # heuristic_of, written out (see there)
                     if hkind == H_PAPER:
                         msum = field4[cc[0] - s_lo[0], cc[1] - s_lo[1]]
                     nh[v] = msum + angle_term(s_goal, angle_coef, cc, T)
@@ -731,7 +735,7 @@ def run(st, spec, geo, w, exp_limit, anytime, lazy_steps):  # noqa: ANN001, ANN2
                     _heap_add(heap2_f, heap2_g, heap2_n, ctr, C_HEAP2, gn + weight * nh2[v], gn, v)
 
 
-@nb.njit(cache=True, error_model="numpy")
+@kernel
 def lower_bound_open(st):  # noqa: ANN001, ANN201
     """min over OPEN and INCONS of g + h (unweighted): a lower bound on the optimal cost if h is admissible."""
     best = math.inf
@@ -750,7 +754,7 @@ def lower_bound_open(st):  # noqa: ANN001, ANN201
     return best
 
 
-@nb.njit(cache=True, error_model="numpy")
+@kernel
 def ara_restart(st, weight):  # noqa: ANN001, ANN201
     """Next ARA* iteration: OPEN <- OPEN + INCONS with f = g + weight h, CLOSED <- {}."""
     keep = np.zeros(st.ctr[C_NODES], dtype=np.bool_)
@@ -771,7 +775,7 @@ def ara_restart(st, weight):  # noqa: ANN001, ANN201
             _push(st, st.ng[u] + weight * st.nh[u], st.ng[u], u)
 
 
-@nb.njit(cache=True, error_model="numpy")
+@kernel
 def recompute_h(st, spec, geo):  # noqa: ANN001, ANN201
     """Recompute every valid node's h with the spec's current parameters (after they change)."""
     n = geo.ip[I_N]
@@ -793,7 +797,7 @@ def recompute_h(st, spec, geo):  # noqa: ANN001, ANN201
         st.nh[u] = heuristic(spec, comps, cen, T)
 
 
-@nb.njit(cache=True, error_model="numpy")
+@kernel
 def path_nodes(st, node):  # noqa: ANN001, ANN201
     cnt = 0
     u = node
@@ -808,7 +812,7 @@ def path_nodes(st, node):  # noqa: ANN001, ANN201
     return out
 
 
-@nb.njit(cache=True, error_model="numpy")
+@kernel
 def decode_many(spec, keys):  # noqa: ANN001, ANN201
     d = len(spec.lo)
     out = np.zeros((len(keys), d), dtype=np.int64)
@@ -820,7 +824,7 @@ def decode_many(spec, keys):  # noqa: ANN001, ANN201
 
 
 # -- fields ---------------------------------------------------------------------------
-@nb.njit(cache=True, error_model="numpy")
+@kernel
 def grid_dijkstra(free, seeds_i, seeds_j, seeds_d, res, neighbourhood):  # noqa: ANN001, ANN201
     """Shortest path lengths over ``free`` cells from the seeds (map units).
 
@@ -881,7 +885,7 @@ def grid_dijkstra(free, seeds_i, seeds_j, seeds_d, res, neighbourhood):  # noqa:
     return _crop(dist, nx, ny, P, W)
 
 
-@nb.njit(cache=True, error_model="numpy")
+@kernel
 def _dijkstra_settle(ok, dist, off, via1, via2, cost, hd, hc, size):  # noqa: ANN001, ANN202
     """grid_dijkstra's loop: settle cells until the queue is empty (returns 0) or might overflow (its size)."""
     k = len(off)
@@ -907,7 +911,7 @@ def _dijkstra_settle(ok, dist, off, via1, via2, cost, hd, hc, size):  # noqa: AN
     return 0
 
 
-@nb.njit(cache=True, error_model="numpy")
+@kernel
 def _crop(dist, nx, ny, P, W):  # noqa: ANN001, ANN202
     out = np.empty((nx, ny))
     for i in range(nx):
@@ -917,7 +921,7 @@ def _crop(dist, nx, ny, P, W):  # noqa: ANN001, ANN202
     return out
 
 
-@nb.njit(cache=True, error_model="numpy", inline="always")
+@kernel(inline=True)
 def _dpush(hd, hc, size, d, c):  # noqa: ANN001, ANN202
     i = size
     while i > 0:
@@ -933,7 +937,7 @@ def _dpush(hd, hc, size, d, c):  # noqa: ANN001, ANN202
     return size + 1
 
 
-@nb.njit(cache=True, error_model="numpy", inline="always")
+@kernel(inline=True)
 def _dpop(hd, hc, size):  # noqa: ANN001, ANN202
     size -= 1
     d = hd[size]

@@ -33,10 +33,10 @@ from __future__ import annotations
 
 import math
 
-import numba as nb
 import numpy as np
 from numpy.typing import NDArray
 
+from drina.compiled import kernel
 from drina.search.fast_kernels import COST_TRAVEL
 from drina.world.fast_geometry import (
     I_N,
@@ -54,7 +54,7 @@ from drina.world.fast_geometry import (
 PARTIAL_SPAN = 10
 
 
-@nb.njit(cache=True, error_model="numpy", inline="always")
+@kernel(inline=True)
 def _share(dk, s, S):  # noqa: ANN001, ANN202
     """round(dk * s / S), half away from zero: for s = 0..S consecutive values differ by at most one (S >= |dk|)."""
     if dk >= 0:
@@ -62,7 +62,7 @@ def _share(dk, s, S):  # noqa: ANN001, ANN202
     return -((2 * -dk * s + S) // (2 * S))
 
 
-@nb.njit(cache=True, error_model="numpy", inline="always")
+@kernel(inline=True)
 def _linear_steps(a, b, diagonal):  # noqa: ANN001, ANN202
     """The fewest steps that move module 1 from a's cell to b's: |dx| + |dy|, or max(|dx|, |dy|) with diagonals."""
     ax = abs(b[0] - a[0])
@@ -70,7 +70,7 @@ def _linear_steps(a, b, diagonal):  # noqa: ANN001, ANN202
     return max(ax, ay) if diagonal else ax + ay
 
 
-@nb.njit(cache=True, error_model="numpy")
+@kernel
 def _direct(a, b, T, out, diagonal):  # noqa: ANN001, ANN202
     """The direct lattice path from a to b into out[0..S]; returns S (0 when a == b)."""
     d = len(a)
@@ -89,7 +89,7 @@ def _direct(a, b, T, out, diagonal):  # noqa: ANN001, ANN202
     return S
 
 
-@nb.njit(cache=True, error_model="numpy")
+@kernel
 def _interpolate(a, b, T, S, out, lo, hi, diagonal):  # noqa: ANN001, ANN202
     """Fill dimensions lo..hi-1 of out[1..S] with the direct moves from a to b over S steps.
 
@@ -141,7 +141,7 @@ def _interpolate(a, b, T, S, out, lo, hi, diagonal):  # noqa: ANN001, ANN202
             out[s, t] = val
 
 
-@nb.njit(cache=True, error_model="numpy")
+@kernel
 def _partial(P, i, j, T, lo, hi, out, diagonal):  # noqa: ANN001, ANN202
     """P[i..j] with only dimensions lo..hi-1 made direct, into out[0..S']; returns S' (0: not possible).
 
@@ -172,29 +172,41 @@ def _partial(P, i, j, T, lo, hi, out, diagonal):  # noqa: ANN001, ANN202
     return k
 
 
-@nb.njit(cache=True, error_model="numpy")
-def _step_cost(ckind, cen, P, s0, s1, T, res, ang_cost):  # noqa: ANN001, ANN202
-    """The cost of the step from state s0 to s1 (rows of ``cen``, the module centres, and ``P``, the states).
-
-    Rows and indices, not views of them, and both costs summed before one is
-    chosen: making a view, or reading an array in one branch only, costs an
-    atomic reference count update per call (see docs/engines.md).
-    """
-    travel = 0.0
+@kernel
+def _travel_step(cen, s0, s1):  # noqa: ANN001, ANN202
+    """module_travel of the step from state s0 to s1 (rows of ``cen``, the module centres)."""
+    c = 0.0
     for i in range(cen.shape[1]):
         ex = cen[s1, i, 0] - cen[s0, i, 0]
         ey = cen[s1, i, 1] - cen[s0, i, 1]
-        travel += math.sqrt(ex * ex + ey * ey)
-    paper = res * (abs(P[s1, 0] - P[s0, 0]) + abs(P[s1, 1] - P[s0, 1]))
+        c += math.sqrt(ex * ex + ey * ey)
+    return c
+
+
+@kernel
+def _paper_step(P, s0, s1, T, res, ang_cost):  # noqa: ANN001, ANN202
+    """The paper's cost (equation (6)) of the step from state s0 to s1 (rows of ``P``)."""
+    c = res * (abs(P[s1, 0] - P[s0, 0]) + abs(P[s1, 1] - P[s0, 1]))
     for t in range(2, P.shape[1]):
         dk = P[s1, t] - P[s0, t]
         if t == 2:
             dk = (dk + T // 2) % T - T // 2
-        paper += ang_cost * abs(dk)
-    return travel if ckind == COST_TRAVEL else paper
+        c += ang_cost * abs(dk)
+    return c
 
 
-@nb.njit(cache=True, error_model="numpy")
+@kernel(inline=True)
+def _step_cost(ckind, cen, P, s0, s1, T, res, ang_cost):  # noqa: ANN001, ANN202
+    """The cost of the step from state s0 to s1 under the search's cost model.
+
+    Rows and indices, not views of them, and one function per cost model, each
+    reading its array on every path: making a view, or reading an array in
+    one branch only, costs atomic reference count updates on every call.
+    """
+    return _travel_step(cen, s0, s1) if ckind == COST_TRAVEL else _paper_step(P, s0, s1, T, res, ang_cost)
+
+
+@kernel
 def _direct_valid(geo, w, cand, S, ox, oy, res, corners, hinges, cen, m, dk):  # noqa: ANN001, ANN202
     """Every state after the first and every step of cand[0..S] passes the compiled tests."""
     n = geo.ip[I_N]
@@ -233,7 +245,7 @@ def _direct_valid(geo, w, cand, S, ox, oy, res, corners, hinges, cen, m, dk):  #
     return True
 
 
-@nb.njit(cache=True, error_model="numpy")
+@kernel
 def shortcut_path(geo, w, path, mark, ox, oy, res, ckind, ang_cost, max_span, max_tries, partial,  # noqa: ANN001, ANN201
                   diagonal):
     """One pass of shortcutting over ``path`` (rows ``ix, iy, k1..kn``, k1 in [0, T)).

@@ -39,10 +39,10 @@ from __future__ import annotations
 import math
 from collections import namedtuple
 
-import numba as nb
 import numpy as np
 from numpy.typing import NDArray
 
+from drina.compiled import kernel
 from drina.robot import DIAGONAL, Robot
 from drina.world.collision import EPS
 from drina.world.map import Map
@@ -123,7 +123,7 @@ def obstacle_edges(world: Map) -> tuple[NDArray[np.float64], NDArray[np.int64]]:
     return np.concatenate(segs).astype(np.float64), np.concatenate(owner)
 
 
-@nb.njit(cache=True, error_model="numpy")
+@kernel
 def obstacle_distance_grid(edges, edge_poly, x0, y0, h, nx, ny, cap):  # noqa: ANN001, ANN201
     """Exact distance from each grid point ``(x0 + i h, y0 + j h)`` to the nearest obstacle, capped at ``cap``.
 
@@ -226,7 +226,7 @@ def make_work(n: int) -> Work:
 
 
 # -- kinematics -------------------------------------------------------------------
-@nb.njit(cache=True, error_model="numpy")
+@kernel
 def fk(geo, x, y, m, corners, hinges):  # noqa: ANN001, ANN201
     """Corners (n, 4, 2) and hinge points P_i (n, 2) of the state (x, y, m)."""
     n = geo.ip[I_N]
@@ -268,7 +268,7 @@ def fk(geo, x, y, m, corners, hinges):  # noqa: ANN001, ANN201
         py = ny_
 
 
-@nb.njit(cache=True, error_model="numpy", inline="always")
+@kernel(inline=True)
 def _first_hinge(geo, x, y, m):  # noqa: ANN001, ANN202
     """P_1, module 1's first corner, from its centre (x, y): for a diagonal link the centre is the link's middle."""
     L = geo.fp[F_SIDE]
@@ -280,7 +280,7 @@ def _first_hinge(geo, x, y, m):  # noqa: ANN001, ANN202
     return x - half * (c - s), y - half * (s + c)
 
 
-@nb.njit(cache=True, error_model="numpy")
+@kernel
 def cumulative(geo, comps, m):  # noqa: ANN001, ANN201
     """Each module's cumulative angle index ``m_i = (k_1 + .. + k_i) mod T`` from lattice components ``ix, iy, k1..kn``."""
     T = geo.ip[I_T]
@@ -290,7 +290,7 @@ def cumulative(geo, comps, m):  # noqa: ANN001, ANN201
         m[i] = acc % T
 
 
-@nb.njit(cache=True, error_model="numpy")
+@kernel
 def fk_centres(geo, x, y, m, cen):  # noqa: ANN001, ANN201
     """Module centres (n, 2) of the state (x, y, m): :func:`fk` without the corners (for the heuristic and costs)."""
     n = geo.ip[I_N]
@@ -314,7 +314,7 @@ def fk_centres(geo, x, y, m, cen):  # noqa: ANN001, ANN201
 
 
 # -- primitives -------------------------------------------------------------------
-@nb.njit(cache=True, error_model="numpy", inline="always")
+@kernel(inline=True)
 def _pt_seg_d2(px, py, ax, ay, bx, by):  # noqa: ANN001, ANN202
     ex = bx - ax
     ey = by - ay
@@ -333,12 +333,12 @@ def _pt_seg_d2(px, py, ax, ay, bx, by):  # noqa: ANN001, ANN202
     return dx * dx + dy * dy
 
 
-@nb.njit(cache=True, error_model="numpy", inline="always")
+@kernel(inline=True)
 def _orient(ax, ay, bx, by, cx, cy):  # noqa: ANN001, ANN202
     return (bx - ax) * (cy - ay) - (by - ay) * (cx - ax)
 
 
-@nb.njit(cache=True, error_model="numpy")
+@kernel
 def seg_seg_dist(ax, ay, bx, by, cx, cy, dx, dy):  # noqa: ANN001, ANN201
     """Distance between segments ab and cd (0 when they meet)."""
     d1 = _orient(ax, ay, bx, by, cx, cy)
@@ -360,7 +360,7 @@ def seg_seg_dist(ax, ay, bx, by, cx, cy, dx, dy):  # noqa: ANN001, ANN201
     return math.sqrt(m)
 
 
-@nb.njit(cache=True, error_model="numpy")
+@kernel
 def poly_seg_dist(poly, k, ax, ay, bx, by):  # noqa: ANN001, ANN201
     """Distance from a convex counter-clockwise polygon (k vertices) to segment ab; 0 if they meet."""
     ina = True
@@ -386,7 +386,7 @@ def poly_seg_dist(poly, k, ax, ay, bx, by):  # noqa: ANN001, ANN201
     return best
 
 
-@nb.njit(cache=True, error_model="numpy")
+@kernel
 def convex_hull(pts, k, out):  # noqa: ANN001, ANN201
     """Andrew's monotone chain: the hull of pts[:k] into out, counter-clockwise; returns its size."""
     # insertion sort by (x, y) (k <= 12)
@@ -417,7 +417,7 @@ def convex_hull(pts, k, out):  # noqa: ANN001, ANN201
     return h - 1 if h > 1 else h
 
 
-@nb.njit(cache=True, error_model="numpy")
+@kernel
 def clip_area(poly, k, sq, buf_a, buf_b):  # noqa: ANN001, ANN201
     """Area of the intersection of a convex polygon (k vertices) with a convex ccw quadrilateral."""
     cnt = k
@@ -459,7 +459,7 @@ def clip_area(poly, k, sq, buf_a, buf_b):  # noqa: ANN001, ANN201
     return 0.5 * abs(a)
 
 
-@nb.njit(cache=True, error_model="numpy")
+@kernel
 def hull_meets_inset_square(hull, k, sq, L):  # noqa: ANN001, ANN201
     """Whether a convex ccw polygon (k vertices) meets the square shrunk by EPS on every side (touching counts).
 
@@ -507,7 +507,7 @@ def hull_meets_inset_square(hull, k, sq, L):  # noqa: ANN001, ANN201
     return True
 
 
-@nb.njit(cache=True, error_model="numpy")
+@kernel
 def sat_penetration(a, b):  # noqa: ANN001, ANN201
     """Smallest projection overlap of two quadrilaterals over their 8 edge normals (the reference's depth)."""
     pen = math.inf
@@ -538,7 +538,7 @@ def sat_penetration(a, b):  # noqa: ANN001, ANN201
 
 
 # -- clearance --------------------------------------------------------------------
-@nb.njit(cache=True, error_model="numpy", inline="always")
+@kernel(inline=True)
 def _field_near(field, hf, px, py):  # noqa: ANN001, ANN202
     """(field value at the nearest field point, distance to that point); ``hf``: the field's spacing.
 
@@ -562,7 +562,7 @@ def _field_near(field, hf, px, py):  # noqa: ANN001, ANN202
     return field[i, j], math.sqrt(dx * dx + dy * dy)
 
 
-@nb.njit(cache=True, error_model="numpy")
+@kernel
 def _points_clear_of_edge(pts, k, ax, ay, bx, by, thr):  # noqa: ANN001, ANN201
     """Sufficient: all points lie on one side of the edge's line, or beyond one of its ends, by thr."""
     ex = bx - ax
@@ -588,7 +588,7 @@ def _points_clear_of_edge(pts, k, ax, ay, bx, by, thr):  # noqa: ANN001, ANN201
     return smin >= thr or smax <= -thr or tmin >= ln + thr or tmax <= -thr
 
 
-@nb.njit(cache=True, error_model="numpy")
+@kernel
 def _poly_obstacles_clear(geo, poly, k, is_hull, hull):  # noqa: ANN001, ANN201
     """Exact: every obstacle edge keeps the clearance from the convex hull of poly[:k].
 
@@ -645,7 +645,7 @@ def _poly_obstacles_clear(geo, poly, k, is_hull, hull):  # noqa: ANN001, ANN201
     return True
 
 
-@nb.njit(cache=True, error_model="numpy")
+@kernel
 def _wall_clear(geo, pts, k):  # noqa: ANN001, ANN201
     thr = geo.fp[F_WALL_THR]
     W = geo.fp[F_W]
@@ -658,7 +658,7 @@ def _wall_clear(geo, pts, k):  # noqa: ANN001, ANN201
     return True
 
 
-@nb.njit(cache=True, error_model="numpy")
+@kernel
 def square_clear(geo, sq, cx, cy):  # noqa: ANN001, ANN201
     """A module square (4 ccw corners, centre cx, cy) keeps its clearance from walls and obstacles."""
     field = geo.field
@@ -678,7 +678,7 @@ def square_clear(geo, sq, cx, cy):  # noqa: ANN001, ANN201
     return _poly_obstacles_clear(geo, sq, 4, True, sq)
 
 
-@nb.njit(cache=True, error_model="numpy")
+@kernel
 def hull_clear(geo, pts, k, hull):  # noqa: ANN001, ANN201
     """The convex hull of pts[:k] keeps its clearance (it must contain a valid square: see the module doc)."""
     field = geo.field
@@ -704,7 +704,7 @@ def hull_clear(geo, pts, k, hull):  # noqa: ANN001, ANN201
 
 
 # -- states and steps -------------------------------------------------------------
-@nb.njit(cache=True, error_model="numpy")
+@kernel
 def centres_of(corners, cen):  # noqa: ANN001, ANN201
     n = corners.shape[0]
     for i in range(n):
@@ -712,7 +712,7 @@ def centres_of(corners, cen):  # noqa: ANN001, ANN201
         cen[i, 1] = 0.25 * (corners[i, 0, 1] + corners[i, 1, 1] + corners[i, 2, 1] + corners[i, 3, 1])
 
 
-@nb.njit(cache=True, error_model="numpy")
+@kernel
 def state_clear(geo, corners, cen):  # noqa: ANN001, ANN201
     """A state (its corners and module centres) is free of collisions with the world and itself.
 
@@ -793,7 +793,7 @@ def state_clear(geo, corners, cen):  # noqa: ANN001, ANN201
     return True
 
 
-@nb.njit(cache=True, error_model="numpy")
+@kernel
 def _state_clear_plain(geo, corners, cen):  # noqa: ANN001, ANN202
     """:func:`state_clear` module by module (for chains too long for its bit mask)."""
     n = geo.ip[I_N]
@@ -816,7 +816,7 @@ def _state_clear_plain(geo, corners, cen):  # noqa: ANN001, ANN202
     return True
 
 
-@nb.njit(cache=True, error_model="numpy")
+@kernel
 def parent_bounds(geo, w, corners_a, cen_a, hinges_a):  # noqa: ANN001, ANN201
     """Per-state data for the cheap whole-step test of :func:`step_clear` (call once per expanded state).
 
@@ -855,7 +855,7 @@ def parent_bounds(geo, w, corners_a, cen_a, hinges_a):  # noqa: ANN001, ANN201
             w.rad[i, j] = math.sqrt(r2)
 
 
-@nb.njit(cache=True, error_model="numpy")
+@kernel
 def step_clear(geo, w, xa, ya, ma, corners_a, cen_a, xb, yb, dk):  # noqa: ANN001, ANN201
     """The step from state a (with its corners and centres) to b = a + move is free along its motion.
 
@@ -1018,7 +1018,7 @@ def step_clear(geo, w, xa, ya, ma, corners_a, cen_a, xb, yb, dk):  # noqa: ANN00
 
 
 # -- batch entry points (for tests and tools) -------------------------------------
-@nb.njit(cache=True, error_model="numpy")
+@kernel
 def states_clear_batch(geo, xs, ys, ms):  # noqa: ANN001, ANN201
     n = geo.ip[I_N]
     out = np.zeros(len(xs), dtype=np.bool_)
@@ -1032,7 +1032,7 @@ def states_clear_batch(geo, xs, ys, ms):  # noqa: ANN001, ANN201
     return out
 
 
-@nb.njit(cache=True, error_model="numpy")
+@kernel
 def steps_clear_batch(geo, w, xa, ya, ma, xb, yb, dks):  # noqa: ANN001, ANN201
     n = geo.ip[I_N]
     out = np.zeros(len(xa), dtype=np.bool_)
@@ -1047,7 +1047,7 @@ def steps_clear_batch(geo, w, xa, ya, ma, xb, yb, dks):  # noqa: ANN001, ANN201
     return out
 
 
-@nb.njit(cache=True, error_model="numpy")
+@kernel
 def corners_batch(geo, xs, ys, ms):  # noqa: ANN001, ANN201
     n = geo.ip[I_N]
     out = np.zeros((len(xs), n, 4, 2))
