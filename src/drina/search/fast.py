@@ -673,9 +673,10 @@ _WARM = False
 def warm_up() -> None:
     """Compile, or load from numba's disk cache, every kernel of the engine: once per process.
 
-    A tiny anytime search (two modules, three grid steps past a box) runs the
-    search loop, its restarts, the heuristic fields, the collision tests and
-    the shortcutting.  :class:`FastEngine` calls it when it is created, which
+    Two tiny searches (two modules, three grid steps past a box), an anytime
+    one and an optimal one, run the search loop, its restarts, the heuristic
+    fields, the collision tests, the bound and the shortcutting; the rehash of
+    a grown hash table is compiled on its own.  :class:`FastEngine` calls it when it is created, which
     :func:`drina.plan` does before the mission's time limit starts: the first
     plan after installing spends a minute or two compiling, later processes
     about a second loading, and neither counts against the limit.
@@ -693,9 +694,16 @@ def warm_up() -> None:
     world = Map(100.0, 60.0, (box(45.0, 0.0, 55.0, 15.0),), resolution=5.0, inflation=1.0)
     start, goal = Pose(20.0, 30.0, (0.0, 0.0)), Pose(35.0, 30.0, (0.0, 0.0))
     lattice = Lattice(robot, world, start, 90.0)
-    engine = FastEngine(weight=2.0, anytime=True)
-    engine.search(CollisionChecker(robot, world), lattice, lattice.key_of(start, field="start"),
-                  lattice.key_of(goal, field="goal"), Budget.of(60.0, 100_000))
+    # The default search (two queues, anytime), and an optimal one (one queue, admissible heuristic: its bound).
+    for engine in (FastEngine(weight=2.0, anytime=True), FastEngine(weight=1.0, heuristic="paper", cost="paper")):
+        # No time limit: on a fresh cache, compiling takes minutes, and a search whose deadline passed while
+        # it compiled would stop before the kernels that run after its loop (shortcutting) were compiled.
+        res = engine.search(CollisionChecker(robot, world), lattice, lattice.key_of(start, field="start"),
+                            lattice.key_of(goal, field="goal"), Budget.of(math.inf, 100_000))
+        if res.status != SOLVED:  # pragma: no cover - the warm-up problem is solvable
+            raise RuntimeError(f"drina's warm-up search ended {res.status}: {res.message}")
+    # The search above is too small for its hash table to grow: compile the rehash of a grown table too.
+    K.rehash(np.full((4, 2), -1, dtype=np.int64), np.zeros(1, dtype=np.int64), 1)
 
 
 def straight_shape(robot: Robot) -> tuple[float, ...] | None:
