@@ -59,3 +59,25 @@ def test_python_api_three_lines(tmp_path):
     plan = drina.plan(drina.load_scenario("open-space"))
     plan.save(tmp_path / "open-space.plan.json")
     assert json.loads((tmp_path / "open-space.plan.json").read_text())["status"] == "solved"
+
+
+def test_engine_options_on_the_command_line(tmp_path):
+    out = tmp_path / "p.json"
+    code = main(["plan", "open-space", "-o", str(out), "--quiet", "--anytime", "--time-limit", "2",
+                 "--set", "successors=single", "--set", "shortcut=false"])
+    assert code == 0
+    d = json.loads(out.read_text())
+    seg = d["stats"]["segments"][0]
+    assert seg["successors"] == "single" and seg["anytime"] is True
+    assert "shortcut" not in seg  # shortcut=false was read as a boolean, not as the word "false"
+    assert validate_plan(d, drina.load_scenario("open-space")) == []
+
+
+@pytest.mark.parametrize("args,says", [(["--set", "frobnicate=1"], "frobnicate"), (["--set", "weight"], "KEY=VALUE"),
+                                       (["--engine", "paper", "--anytime"], "anytime"),
+                                       (["--set", "successors=spiral"], "spiral")])
+def test_bad_engine_options_exit_2(tmp_path, args, says):
+    r = run("plan", "open-space", "-o", str(tmp_path / "p.json"), *args)
+    assert r.returncode == 2, r.stderr
+    assert len(r.stderr.strip().splitlines()) == 1 and "Traceback" not in r.stderr and says in r.stderr
+    assert not (tmp_path / "p.json").exists()

@@ -57,6 +57,30 @@ def non_negative_int(text: str) -> int:
     return _integer_at_least(text, 0)
 
 
+def option_value(text: str) -> bool | int | float | str:
+    """An option's value as written on a command line: a boolean (true/false, yes/no, on/off), a number, or a word."""
+    low = text.lower()
+    if low in ("true", "yes", "on"):
+        return True
+    if low in ("false", "no", "off"):
+        return False
+    for number in (int, float):
+        try:
+            return number(text)
+        except ValueError:
+            pass
+    return text
+
+
+def engine_option(text: str) -> tuple[str, bool | int | float | str]:
+    """argparse type: ``key=value`` for an engine option (the value read by :func:`option_value`)."""
+    key, sep, value = text.partition("=")
+    key, value = key.strip(), value.strip()
+    if not sep or not key or not value:
+        raise argparse.ArgumentTypeError(f"{text!r} is not KEY=VALUE (for example successors=diagonal)")
+    return key, option_value(value)
+
+
 def add_planning_options(p: argparse.ArgumentParser) -> None:
     """Options shared by every command that plans: limits, grid, angle step, engine."""
     p.add_argument("--engine", help="search engine (default: the scenario's, else the library default)")
@@ -65,6 +89,11 @@ def add_planning_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--resolution", type=positive_float, help="grid cell size (map units)")
     p.add_argument("--angle-step", type=positive_float, help="hinge step in degrees (must divide 360)")
     p.add_argument("--weight", type=positive_float, help="heuristic weight w (f = g + w h)")
+    p.add_argument("--anytime", action="store_true",
+                   help="keep improving the plan until the time limit (the fast engine's anytime mode)")
+    p.add_argument("--set", dest="engine_options", metavar="KEY=VALUE", action="append", type=engine_option,
+                   default=[], help="an engine option, e.g. --set successors=diagonal --set refine=true "
+                                    "(repeatable; overrides the scenario's planner options)")
 
 
 def problem_from_args(args: argparse.Namespace):  # noqa: ANN201 - returns drina.problem.Problem
@@ -93,6 +122,14 @@ def problem_from_args(args: argparse.Namespace):  # noqa: ANN201 - returns drina
     return problem.with_settings(**changes)
 
 
+def engine_options_from_args(args: argparse.Namespace) -> dict:
+    """The engine options given by ``--set`` and ``--anytime`` (a later ``--set`` of a key wins)."""
+    options = dict(args.engine_options)
+    if args.anytime:
+        options["anytime"] = True
+    return options
+
+
 def _plan_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("scenario", help="scenario YAML file, or the name of a shipped scenario")
     p.add_argument("-o", "--output", type=Path, help="plan JSON file to write (default: SCENARIO-NAME.plan.json)")
@@ -105,13 +142,15 @@ def run_plan(args: argparse.Namespace) -> int:
 
     problem = problem_from_args(args)
     out = args.output or Path(f"{problem.name}.plan.json")
+    # given here for this engine: an option it does not take is an error (a scenario's are only noted)
+    options = engine_options_from_args(args)
     if args.quiet:
-        result = plan(problem)
+        result = plan(problem, **options)
     else:
         from drina.progress import terminal_progress
 
         with terminal_progress(sys.stderr) as on_progress:  # clears its line even on Ctrl-C
-            result = plan(problem, on_progress=on_progress)
+            result = plan(problem, on_progress=on_progress, **options)
     result.save(out)
     if not args.quiet:
         c = result.cost

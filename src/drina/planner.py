@@ -32,11 +32,19 @@ class Engine(Protocol):
     ) -> SegmentResult: ...
 
 
-def _fast_engine(**options: Any) -> Engine:
-    """The compiled engine (imported on first use: it loads numba)."""
+def _fast_engine_class() -> type:
     from drina.search.fast import FastEngine
 
-    return FastEngine(**options)
+    return FastEngine
+
+
+def _fast_engine(**options: Any) -> Engine:
+    """The compiled engine (imported on first use: it loads numba)."""
+    return _fast_engine_class()(**options)
+
+
+#: :func:`accepted_options` reads the options of the class this factory makes
+_fast_engine.options_of = _fast_engine_class  # type: ignore[attr-defined]
 
 
 #: Engines by name; each factory takes the engine's keyword options.
@@ -50,9 +58,17 @@ def register_engine(name: str, factory: Callable[..., Engine]) -> None:
 
 
 def accepted_options(factory: Callable[..., Engine] | None) -> set[str] | None:
-    """The keyword options an engine factory takes, or None when it takes any (``**options``) or cannot tell."""
+    """The keyword options an engine factory takes, or None when it takes any (``**options``) or cannot tell.
+
+    A factory that only forwards its options may name what it makes as its
+    ``options_of`` attribute (a function returning the engine class), whose
+    signature is then read instead.
+    """
     if factory is None:
         return None
+    options_of = getattr(factory, "options_of", None)
+    if options_of is not None:
+        factory = options_of()
     try:
         params = inspect.signature(factory).parameters.values()
     except (TypeError, ValueError):

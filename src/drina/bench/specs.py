@@ -25,6 +25,7 @@ import re
 from dataclasses import dataclass, field
 from typing import Any
 
+from drina.cli import option_value
 from drina.errors import InputError
 
 #: Short option names accepted for drina engines.
@@ -80,22 +81,6 @@ def _fmt(v: Any) -> str:
     return str(v).lower() if isinstance(v, bool) else str(v)
 
 
-def _value(text: str) -> Any:
-    low = text.lower()
-    if low in ("true", "yes", "on"):
-        return True
-    if low in ("false", "no", "off"):
-        return False
-    try:
-        return int(text)
-    except ValueError:
-        pass
-    try:
-        return float(text)
-    except ValueError:
-        return text
-
-
 def _bad(spec: str, what: str) -> InputError:
     return InputError(f"planner spec {spec!r}: {what}", field="planners")
 
@@ -111,7 +96,7 @@ def _options(text: str, spec: str) -> dict[str, Any]:
             raise InputError(f"planner spec {spec!r}: option {part!r} is not key=value", field="planners")
         if key in out:
             raise InputError(f"planner spec {spec!r}: option {key!r} given twice", field="planners")
-        out[key] = _value(val)
+        out[key] = option_value(val)
     return out
 
 
