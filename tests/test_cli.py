@@ -81,3 +81,23 @@ def test_bad_engine_options_exit_2(tmp_path, args, says):
     assert r.returncode == 2, r.stderr
     assert len(r.stderr.strip().splitlines()) == 1 and "Traceback" not in r.stderr and says in r.stderr
     assert not (tmp_path / "p.json").exists()
+
+
+@pytest.mark.parametrize("option,field", [("angle_weight: abc", "planner.angle_weight"),
+                                          ("straight_queue: maybe", "planner.straight_queue"),
+                                          ("lazy_steps: 3", "planner.lazy_steps"),
+                                          ("max_memory_gb: 0", "planner.max_memory_gb"),
+                                          ("refine: sometimes", "planner.refine"),
+                                          ("engine: paper, weight: -2", "planner.weight"),
+                                          ("engine: paper, weight: abc", "planner.weight")])
+def test_bad_engine_options_in_a_scenario_name_the_file_and_field(tmp_path, option, field):
+    text = (drina.scenario.scenario_path("paper-fig6-n2")).read_text()
+    assert "planner: {angle_step: 5, cost: travel, weight: 3}" in text
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(text.replace("planner: {angle_step: 5, cost: travel, weight: 3}", f"planner: {{angle_step: 5, {option}}}"))
+    r = run("plan", str(bad), "-o", str(tmp_path / "p.json"))
+    assert r.returncode == 2, r.stderr
+    line = r.stderr.strip()
+    assert len(line.splitlines()) == 1 and "Traceback" not in line
+    assert "bad.yaml" in line and field in line
+    assert not (tmp_path / "p.json").exists()

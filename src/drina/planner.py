@@ -125,7 +125,14 @@ def plan(
                          field="engine")
     opts = {k: v for k, v in from_scenario.items() if k not in ignored}
     opts.update(options)
-    eng = factory(**opts)
+    try:
+        eng = factory(**opts)
+    except InputError as exc:
+        # an option the scenario file set (and the caller did not): name the file
+        key = exc.field.removeprefix("planner.")
+        if key in from_scenario and key not in options and problem.source:
+            exc.located(file=problem.source)
+        raise
     t0 = time.perf_counter()
     checker, lattice, goal_keys = check_problem(problem)
     budget = Budget.of(problem.limits.time_limit, problem.limits.max_expansions, on_progress)

@@ -24,7 +24,7 @@ SCENARIO_FORMAT = "drina-scenario/1"
 #: Planner fields a scenario may set besides the limits and the angle step;
 #: they are passed to the engine as options.
 ENGINE_OPTIONS = {"engine", "weight", "heuristic", "cost", "successors", "anytime", "angle_weight", "align_weight",
-                  "straight_queue", "straight_weight", "lazy_steps", "shortcut", "refine"}
+                  "straight_queue", "straight_weight", "lazy_steps", "shortcut", "refine", "max_memory_gb"}
 
 
 def shipped_scenarios() -> list[str]:

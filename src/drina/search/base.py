@@ -1,13 +1,16 @@
-"""What every engine shares: the search budget, the result of one segment, progress."""
+"""What every engine shares: the search budget, the result of one segment, progress, the weight check."""
 
 from __future__ import annotations
 
+import math
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
 from numpy.typing import NDArray
+
+from drina.errors import InputError
 
 SOLVED = "solved"
 NO_PATH = "no_path"
@@ -60,3 +63,15 @@ class SegmentResult:
     generated: int
     message: str = ""
     stats: dict = field(default_factory=dict)
+
+
+def check_weight(weight: object, *, zero: bool = False) -> float:
+    """An engine's heuristic weight as a float; InputError (field ``planner.weight``) unless a finite number > 0.
+
+    With ``zero`` a weight of 0 (a Dijkstra search) is accepted too.
+    """
+    if isinstance(weight, bool) or not isinstance(weight, (int, float)) or not math.isfinite(weight) or weight < 0 \
+            or (weight == 0 and not zero):
+        what = "a number >= 0" if zero else "a positive number"
+        raise InputError(f"must be {what}, got {weight!r}", field="planner.weight")
+    return float(weight)

@@ -59,7 +59,7 @@ from drina.errors import InputError
 from drina.kinematics import module_centres
 from drina.robot import Robot
 from drina.search import fast_kernels as K
-from drina.search.base import LIMIT_REACHED, NO_PATH, SOLVED, Budget, Progress, SegmentResult
+from drina.search.base import LIMIT_REACHED, NO_PATH, SOLVED, Budget, Progress, SegmentResult, check_weight
 from drina.search.lattice import Lattice, successor_moves
 from drina.search.shortcut import shortcut
 from drina.world.collision import EPS, CollisionChecker
@@ -146,18 +146,23 @@ class FastEngine:
         shortcut: bool = True,
         refine: bool = False,
     ) -> None:
-        if isinstance(weight, bool) or not isinstance(weight, (int, float)) or not math.isfinite(weight) or weight <= 0:
-            raise InputError(f"must be a positive number, got {weight!r}", field="planner.weight")
+        check_weight(weight)
         if heuristic not in HEURISTICS:
             raise InputError(f"unknown heuristic {heuristic!r} (known: {', '.join(HEURISTICS)})", field="planner.heuristic")
         if cost not in COSTS:
             raise InputError(f"unknown cost {cost!r} (known: {', '.join(COSTS)})", field="planner.cost")
-        if not isinstance(anytime, bool):
-            raise InputError(f"must be true or false, got {anytime!r}", field="planner.anytime")
-        if not isinstance(shortcut, bool):
-            raise InputError(f"must be true or false, got {shortcut!r}", field="planner.shortcut")
-        if not isinstance(refine, bool):
-            raise InputError(f"must be true or false, got {refine!r}", field="planner.refine")
+        for name, value in (("anytime", anytime), ("shortcut", shortcut), ("refine", refine),
+                            ("lazy_steps", lazy_steps)):
+            if not isinstance(value, bool):
+                raise InputError(f"must be true or false, got {value!r}", field=f"planner.{name}")
+        if straight_queue is not None and not isinstance(straight_queue, bool):
+            raise InputError(f"must be true, false or unset, got {straight_queue!r}", field="planner.straight_queue")
+        for name, value, positive in (("angle_weight", angle_weight, False), ("straight_weight", straight_weight, False),
+                                      ("align_weight", align_weight, False), ("max_memory_gb", max_memory_gb, True)):
+            if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value) or \
+                    value < 0 or (positive and value == 0):
+                what = "a positive number" if positive else "a number >= 0"
+                raise InputError(f"must be {what}, got {value!r}", field=f"planner.{name}")
         if successors != "auto":
             successor_moves(successors, 2)  # validates the name
         self.weight = float(weight)

@@ -23,7 +23,7 @@ import time
 
 import numpy as np
 
-from drina.search.base import LIMIT_REACHED, NO_PATH, SOLVED, Budget, Progress, SegmentResult
+from drina.search.base import LIMIT_REACHED, NO_PATH, SOLVED, Budget, Progress, SegmentResult, check_weight
 from drina.search.heuristics import InnerAStar, single_module_free
 from drina.search.lattice import Lattice, paper_moves
 from drina.world.collision import CollisionChecker
@@ -35,7 +35,7 @@ class PaperEngine:
     name = "paper"
 
     def __init__(self, weight: float = 1.0) -> None:
-        self.weight = float(weight)
+        self.weight = check_weight(weight, zero=True)  # 0: Dijkstra
 
     def search(
         self,
