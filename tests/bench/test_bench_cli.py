@@ -92,3 +92,14 @@ def test_ompl_specs_are_skipped_with_a_note_when_ompl_is_missing(monkeypatch: py
     assert "paper" in [s.text for s in defaults] and notes
     with pytest.raises(InputError):
         commands.choose_specs(["ompl:RRTConnect"], False, [])
+
+
+def test_a_spec_option_its_engine_does_not_take_fails_before_any_run() -> None:
+    import drina.bench.commands as commands
+
+    with pytest.raises(InputError, match="takes no option frobnicate"):
+        commands.choose_specs(["fast", "fast:a=true,frobnicate=1"], False, [])
+    with pytest.raises(InputError, match="engine 'paper' takes no option anytime"):
+        commands.choose_specs(["paper:a=true"], False, [])
+    assert [s.text for s in commands.choose_specs(["fast:a=true,refine=true", "paper:w=2"], False, [])] == \
+        ["fast:a=true,refine=true", "paper:w=2"]

@@ -62,6 +62,17 @@ def ompl_importable(python: str | None = None) -> bool:
     return r.returncode == 0
 
 
+def _check_options(spec: PlannerSpec) -> None:
+    """Fail before any run when a drina spec names an option its engine does not take."""
+    import drina.planner as planner_mod
+
+    accepted = planner_mod.accepted_options(planner_mod.ENGINES.get(spec.name))
+    unknown = sorted(k for k in spec.options if accepted is not None and k not in accepted)
+    if unknown:
+        raise InputError(f"planner spec {spec.text!r}: engine {spec.name!r} takes no option {', '.join(unknown)} "
+                         f"(it takes: {', '.join(sorted(accepted or ()))})", field="planners")
+
+
 def choose_specs(requested: list[str] | None, quick: bool, notes: list[str]) -> list[PlannerSpec]:
     """The planner specs to run: the requested ones (checked), or the defaults that are installed."""
     engines = set(known_engines())
@@ -72,6 +83,8 @@ def choose_specs(requested: list[str] | None, quick: bool, notes: list[str]) -> 
             if s.family == "drina" and s.name not in engines:
                 known = ", ".join(sorted(engines))
                 raise InputError(f"unknown drina engine {s.name!r} in planner spec {s.text!r} (known: {known})", field="planners")
+            if s.family == "drina":
+                _check_options(s)
     else:
         specs = [parse_spec(t) for t in (QUICK_PLANNERS if quick else DEFAULT_DRINA + DEFAULT_OMPL)]
         missing = sorted({s.name for s in specs if s.family == "drina" and s.name not in engines})
