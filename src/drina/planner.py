@@ -78,6 +78,16 @@ def accepted_options(factory: Callable[..., Engine] | None) -> set[str] | None:
     return {p.name for p in params if p.kind in (inspect.Parameter.KEYWORD_ONLY, inspect.Parameter.POSITIONAL_OR_KEYWORD)}
 
 
+def check_options(name: str, options: dict[str, Any] | Any, accepted: set[str] | None = None) -> None:
+    """Raise InputError if engine ``name`` takes none of some of ``options`` (``accepted``: its options, if known)."""
+    if accepted is None:
+        accepted = accepted_options(ENGINES.get(name))
+    unknown = sorted(k for k in options if accepted is not None and k not in accepted)
+    if unknown:
+        raise InputError(f"engine {name!r} takes no option {', '.join(unknown)} (it takes: {', '.join(sorted(accepted))})",
+                         field="engine")
+
+
 def check_problem(problem: Problem) -> tuple[CollisionChecker, Lattice, list[tuple[int, ...]]]:
     """Validate start and goals against the map and the lattice; raise InputError if bad."""
     checker = CollisionChecker(problem.robot, problem.world)
@@ -119,10 +129,7 @@ def plan(
     # A scenario's options may be meant for another engine: those this one does not take are left out (and noted);
     # options given here, for this engine, must be ones it takes.
     ignored = sorted(k for k in from_scenario if accepted is not None and k not in accepted and k not in options)
-    unknown = sorted(k for k in options if accepted is not None and k not in accepted)
-    if unknown:
-        raise InputError(f"engine {name!r} takes no option {', '.join(unknown)} (it takes: {', '.join(sorted(accepted))})",
-                         field="engine")
+    check_options(name, options, accepted)
     opts = {k: v for k, v in from_scenario.items() if k not in ignored}
     opts.update(options)
     try:

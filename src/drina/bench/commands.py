@@ -64,13 +64,12 @@ def ompl_importable(python: str | None = None) -> bool:
 
 def _check_options(spec: PlannerSpec) -> None:
     """Fail before any run when a drina spec names an option its engine does not take."""
-    import drina.planner as planner_mod
+    from drina.planner import check_options
 
-    accepted = planner_mod.accepted_options(planner_mod.ENGINES.get(spec.name))
-    unknown = sorted(k for k in spec.options if accepted is not None and k not in accepted)
-    if unknown:
-        raise InputError(f"planner spec {spec.text!r}: engine {spec.name!r} takes no option {', '.join(unknown)} "
-                         f"(it takes: {', '.join(sorted(accepted or ()))})", field="planners")
+    try:
+        check_options(spec.name, spec.options)
+    except InputError as exc:
+        raise InputError(f"planner spec {spec.text!r}: {exc.problem}", field="planners") from None
 
 
 def choose_specs(requested: list[str] | None, quick: bool, notes: list[str]) -> list[PlannerSpec]:

@@ -65,13 +65,15 @@ class SegmentResult:
     stats: dict = field(default_factory=dict)
 
 
-def check_weight(weight: object, *, zero: bool = False) -> float:
-    """An engine's heuristic weight as a float; InputError (field ``planner.weight``) unless a finite number > 0.
-
-    With ``zero`` a weight of 0 (a Dijkstra search) is accepted too.
-    """
-    if isinstance(weight, bool) or not isinstance(weight, (int, float)) or not math.isfinite(weight) or weight < 0 \
-            or (weight == 0 and not zero):
+def check_number(value: object, field: str, *, zero: bool = True) -> float:
+    """An engine option that must be a finite number >= 0 (> 0 unless ``zero``), as a float; else InputError."""
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value) or value < 0 \
+            or (value == 0 and not zero):
         what = "a number >= 0" if zero else "a positive number"
-        raise InputError(f"must be {what}, got {weight!r}", field="planner.weight")
-    return float(weight)
+        raise InputError(f"must be {what}, got {value!r}", field=field)
+    return float(value)
+
+
+def check_weight(weight: object, *, zero: bool = False) -> float:
+    """An engine's heuristic weight (``planner.weight``): a finite number > 0, or >= 0 with ``zero`` (Dijkstra)."""
+    return check_number(weight, "planner.weight", zero=zero)

@@ -59,7 +59,7 @@ from drina.errors import InputError
 from drina.kinematics import module_centres
 from drina.robot import Robot
 from drina.search import fast_kernels as K
-from drina.search.base import LIMIT_REACHED, NO_PATH, SOLVED, Budget, Progress, SegmentResult, check_weight
+from drina.search.base import LIMIT_REACHED, NO_PATH, SOLVED, Budget, Progress, SegmentResult, check_number, check_weight
 from drina.search.lattice import Lattice, successor_moves
 from drina.search.shortcut import shortcut
 from drina.world.collision import EPS, CollisionChecker
@@ -157,12 +157,10 @@ class FastEngine:
                 raise InputError(f"must be true or false, got {value!r}", field=f"planner.{name}")
         if straight_queue is not None and not isinstance(straight_queue, bool):
             raise InputError(f"must be true, false or unset, got {straight_queue!r}", field="planner.straight_queue")
-        for name, value, positive in (("angle_weight", angle_weight, False), ("straight_weight", straight_weight, False),
-                                      ("align_weight", align_weight, False), ("max_memory_gb", max_memory_gb, True)):
-            if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value) or \
-                    value < 0 or (positive and value == 0):
-                what = "a positive number" if positive else "a number >= 0"
-                raise InputError(f"must be {what}, got {value!r}", field=f"planner.{name}")
+        for name, value in (("angle_weight", angle_weight), ("straight_weight", straight_weight),
+                            ("align_weight", align_weight)):
+            check_number(value, f"planner.{name}")
+        check_number(max_memory_gb, "planner.max_memory_gb", zero=False)
         if successors != "auto":
             successor_moves(successors, 2)  # validates the name
         self.weight = float(weight)
@@ -683,7 +681,7 @@ def warm_up() -> None:
     fields, the collision tests, the bound and the shortcutting; the rehash of
     a grown hash table is compiled on its own.  :class:`FastEngine` calls it when it is created, which
     :func:`drina.plan` does before the mission's time limit starts: the first
-    plan after installing spends a minute or two compiling, later processes
+    plan after installing spends a few minutes compiling, later processes
     about a second loading, and neither counts against the limit.
     """
     global _WARM
