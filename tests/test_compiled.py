@@ -45,3 +45,25 @@ def test_every_engine_kernel_has_the_options() -> None:
         for fn in found:
             assert fn.targetoptions.get("error_model") == OPTIONS["error_model"], fn.py_func.__name__
             assert isinstance(fn._cache, FunctionCache), fn.py_func.__name__
+
+
+def test_borrowed_views_share_data_and_leave_the_owner_alone() -> None:
+    import sys
+
+    from drina.compiled import borrowed
+
+    @kernel
+    def bump(a, pair):  # noqa: ANN001, ANN202
+        v = borrowed(a)
+        p = borrowed(pair)
+        v[0] += 1.0
+        p[1][2] = 7
+        return v.sum() + p[0].sum() + p[2]
+
+    a = np.array([1.0, 2.0])
+    b = np.zeros(3, dtype=np.int64)
+    before = sys.getrefcount(a), sys.getrefcount(b)
+    # the views write through to the caller's arrays; scalars in a tuple pass through unchanged
+    assert bump(a, (a, b, 5)) == 4.0 + 4.0 + 5  # a is [2, 2] after the write, seen through both views
+    assert a[0] == 2.0 and b[2] == 7
+    assert (sys.getrefcount(a), sys.getrefcount(b)) == before

@@ -16,6 +16,9 @@ from collections.abc import Callable
 from typing import Any
 
 import numba as nb
+from numba import types
+from numba.core import cgutils
+from numba.extending import intrinsic
 
 #: The options of every compiled function.
 OPTIONS: dict[str, Any] = {"cache": True, "error_model": "numpy"}
@@ -27,3 +30,39 @@ def kernel(fn: Callable | None = None, *, inline: bool = False) -> Any:
     if fn is None:
         return nb.njit(**options)
     return nb.njit(**options)(fn)
+
+
+
+def _borrow(context: Any, builder: Any, ty: Any, value: Any) -> Any:
+    if isinstance(ty, types.Array):
+        view = cgutils.create_struct_proxy(ty)(context, builder, value=value)
+        view.meminfo = cgutils.get_null_value(view.meminfo.type)
+        view.parent = cgutils.get_null_value(view.parent.type)
+        return view._getvalue()
+    if isinstance(ty, types.BaseTuple):
+        out = value
+        for i, member in enumerate(ty):
+            out = builder.insert_value(out, _borrow(context, builder, member, builder.extract_value(value, i)), i)
+        return out
+    return value
+
+
+@intrinsic
+def borrowed(typingctx: Any, x: Any) -> Any:  # pragma: no cover - compiled
+    """``x`` (an array, or a tuple of arrays and scalars) as views without an owner.
+
+    numba updates an array's reference count, atomically, wherever it cannot
+    prove the update redundant, and its pruning pass gives up on functions
+    with long paths: the collision tests updated every array of the ``Geo``
+    and ``Work`` tuples on every call (docs/engines.md).  A view whose owner
+    (meminfo) is null makes those updates no-ops.  Use it only on arrays
+    that outlive the call that borrows them: the search loop's arguments,
+    which Python holds while the loop runs.
+    """
+    if not isinstance(x, (types.Array, types.BaseTuple)):
+        return None
+
+    def codegen(context: Any, builder: Any, signature: Any, args: Any) -> Any:
+        return _borrow(context, builder, x, args[0])
+
+    return x(x), codegen

@@ -20,7 +20,7 @@ from collections import namedtuple
 
 import numpy as np
 
-from drina.compiled import kernel
+from drina.compiled import borrowed, kernel
 from drina.world.fast_geometry import (
     I_N,
     I_T,
@@ -83,11 +83,9 @@ def _hash(key, mask):  # noqa: ANN001, ANN202
     return (h ^ (h >> 29)) & mask
 
 
-@kernel
-def hash_find(htab, key):  # noqa: ANN001, ANN201
-    """The node of ``key`` (or -1) and its slot; a slot holds the key beside its node, so a probe reads one line."""
-    mask = len(htab) - 1
-    s = _hash(key, mask)
+@kernel(inline=True)
+def _probe(htab, key, s, mask):  # noqa: ANN001, ANN202
+    """From slot ``s`` on: the node of ``key`` (or -1) and its slot (or the empty slot where it would go)."""
     while True:
         k = htab[s, 0]
         if k == key:
@@ -95,6 +93,13 @@ def hash_find(htab, key):  # noqa: ANN001, ANN201
         if k < 0:
             return -1, s
         s = (s + 1) & mask
+
+
+@kernel
+def hash_find(htab, key):  # noqa: ANN001, ANN201
+    """The node of ``key`` (or -1) and its slot; a slot holds the key beside its node, so a probe reads one line."""
+    mask = len(htab) - 1
+    return _probe(htab, key, _hash(key, mask), mask)
 
 
 @kernel
@@ -496,6 +501,12 @@ def run(st, spec, geo, w, exp_limit, anytime, lazy_steps):  # noqa: ANN001, ANN2
     state (or an accepted goal) consists of checked steps.
     """
     lazy = lazy_steps
+    # views without owners: the collision tests and _edge_ok, which take these tuples, then make no
+    # atomic reference count updates (see drina.compiled.borrowed); Python holds the arrays meanwhile
+    st = borrowed(st)
+    spec = borrowed(spec)
+    geo = borrowed(geo)
+    w = borrowed(w)
     # the search state's and the spec's arrays as locals: reading a field of a tuple in the loop, or
     # passing the tuple to a function, costs atomic reference count updates of its arrays (perf, gdb)
     (nkey, ng, nh, npar, nflag, htab, heap_f, heap_g, heap_n, incons, ctr, fv, nh2, heap2_f, heap2_g, heap2_n,
@@ -531,6 +542,10 @@ def run(st, spec, geo, w, exp_limit, anytime, lazy_steps):  # noqa: ANN001, ANN2
     t_hinges = np.zeros((n, 2))
     t_cen = np.zeros((n, 2))
     t_dk = np.zeros(n, dtype=np.int64)
+    c_mi = np.zeros(M, dtype=np.int64)
+    c_key = np.zeros(M, dtype=np.int64)
+    c_slot = np.zeros(M, dtype=np.int64)
+    c_v = np.zeros(M, dtype=np.int64)
     fp = spec.fparams
     mfields = spec.mfields
     res = fp[P_RES]
@@ -539,6 +554,7 @@ def run(st, spec, geo, w, exp_limit, anytime, lazy_steps):  # noqa: ANN001, ANN2
     N = len(nkey)
     Q = len(heap_f)
     H = len(htab)
+    hmask = H - 1
     # module centres of new states: for the module heuristic, the second queue and the travel cost
     # (the paper's heuristic and cost need none)
     need_sum = hkind == H_MODULES or ctr[C_QUEUES] > 1
@@ -621,6 +637,9 @@ def run(st, spec, geo, w, exp_limit, anytime, lazy_steps):  # noqa: ANN001, ANN2
         fk(geo, xa, ya, ma, corners_a, hinges)
         centres_of(corners_a, cen_a)
         parent_bounds(geo, w, corners_a, cen_a, hinges)
+        # The children's keys and hash slots first, then their probes in a loop of their own, then the
+        # children: the probes are cache misses, and in a short loop of their own they overlap.
+        nc = 0
         for mi in range(M):
             ok = True
             for t in range(dims):
@@ -633,7 +652,20 @@ def run(st, spec, geo, w, exp_limit, anytime, lazy_steps):  # noqa: ANN001, ANN2
             if not ok or (tube and not in_tube(spec, cc, T)):
                 continue
             key = encode(spec, cc)
-            v, slot = hash_find(htab, key)
+            c_mi[nc] = mi
+            c_key[nc] = key
+            c_slot[nc] = _hash(key, hmask)
+            nc += 1
+        for c in range(nc):
+            c_v[c], c_slot[c] = _probe(htab, c_key[c], c_slot[c], hmask)
+        for c in range(nc):
+            mi = c_mi[c]
+            key = c_key[c]
+            v = c_v[c]
+            slot = c_slot[c]
+            for t in range(dims):
+                cc[t] = comps[t] + s_moves[mi, t]
+            cc[2] = cc[2] % T
             if v >= 0:
                 fl = nflag[v]
                 if (fl & CHECKED) and not (fl & VALID):
@@ -674,6 +706,9 @@ def run(st, spec, geo, w, exp_limit, anytime, lazy_steps):  # noqa: ANN001, ANN2
                     if v >= 0 and gn >= ng[v]:
                         continue
             if v < 0:
+                if htab[slot, 0] >= 0:
+                    # a sibling inserted before took the empty slot the probe found
+                    _, slot = hash_find(htab, key)
                 v = ctr[C_NODES]
                 ctr[C_NODES] = v + 1
                 hash_put(htab, slot, key, v)
