@@ -14,7 +14,7 @@ from drina.robot import ADJACENT, DIAGONAL, Robot
 from drina.search.lattice import Lattice, paper_moves
 from drina.world.collision import CollisionChecker
 from drina.world.fast_checker import FastChecker
-from drina.world.fast_geometry import clip_area, convex_hull, sat_penetration, seg_seg_dist
+from drina.world.fast_geometry import centres_blocked, clip_area, convex_hull, sat_penetration, seg_seg_dist
 from drina.world.map import Map
 
 SETTINGS = settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow])
@@ -73,6 +73,36 @@ def test_states_agree_with_the_reference(w: tuple, seed: int) -> None:
     fast = FastChecker(lat).states_valid(keys)
     assert not np.any(fast & ~ref), "the fast check accepts a state the reference rejects"
     assert np.array_equal(fast, ref)
+
+
+@SETTINGS
+@given(worlds(), st.integers(0, 2**31))
+def test_centres_reject_only_states_the_reference_rejects(w: tuple, seed: int) -> None:
+    # centres_blocked lets the search drop a new state unqueued: it must never refuse a free state
+    robot, world, lat = w
+    keys = _random_keys(lat, np.random.default_rng(seed), 400)
+    keys = keys[lat.in_bounds(keys)]
+    x, y, q = lat.states(keys)
+    ref = CollisionChecker(robot, world).states_valid(x, y, q)
+    checker = FastChecker(lat)
+    cen = module_corners(robot, x, y, q).mean(axis=2)
+    blocked = np.array([centres_blocked(checker.geo.field, checker.geo.fp, c) for c in cen], dtype=bool)
+    assert not np.any(blocked & ref), "a free state is rejected by its centres"
+    assert not np.any(blocked & checker.states_valid(keys))
+
+
+def test_centres_reject_a_module_inside_an_obstacle_a_wall_or_its_neighbour() -> None:
+    robot = Robot(3, 10.0)
+    world = Map(100.0, 60.0, (box(40.0, 0.0, 60.0, 30.0),), resolution=1.0, inflation=1.0)
+    geo = FastChecker(Lattice(robot, world, Pose(20.0, 45.0, (0.0, 0.0, 0.0)), 5.0)).geo
+
+    def blocked(*centres: tuple[float, float]) -> bool:
+        return bool(centres_blocked(geo.field, geo.fp, np.array(centres, dtype=float)))
+
+    assert not blocked((20.0, 45.0), (30.0, 45.0), (40.0, 45.0))
+    assert blocked((20.0, 45.0), (30.0, 45.0), (50.0, 15.0))  # inside the box
+    assert blocked((3.0, 45.0), (13.0, 45.0), (23.0, 45.0))  # past the wall
+    assert blocked((20.0, 45.0), (30.0, 45.0), (21.0, 46.0))  # the first and third overlap
 
 
 @SETTINGS

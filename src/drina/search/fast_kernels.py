@@ -24,6 +24,7 @@ from drina.compiled import borrowed, kernel
 from drina.world.fast_geometry import (
     I_N,
     I_T,
+    centres_blocked,
     centres_of,
     cumulative,
     fk,
@@ -547,6 +548,8 @@ def run(st, spec, geo, w, exp_limit, anytime, lazy_steps):  # noqa: ANN001, ANN2
     c_slot = np.zeros(M, dtype=np.int64)
     c_v = np.zeros(M, dtype=np.int64)
     fp = spec.fparams
+    g_field = geo.field
+    g_fp = geo.fp
     mfields = spec.mfields
     res = fp[P_RES]
     angle_coef = fp[P_ANGLE_COEF]
@@ -555,10 +558,8 @@ def run(st, spec, geo, w, exp_limit, anytime, lazy_steps):  # noqa: ANN001, ANN2
     Q = len(heap_f)
     H = len(htab)
     hmask = H - 1
-    # module centres of new states: for the module heuristic, the second queue and the travel cost
-    # (the paper's heuristic and cost need none)
+    # the module sum: for the module heuristic and the second queue (the paper's heuristic needs none)
     need_sum = hkind == H_MODULES or ctr[C_QUEUES] > 1
-    need_cen = need_sum or ckind == COST_TRAVEL
     tube = spec.tube_h.shape[0] > 1
     while True:
         if ctr[C_EXP] >= exp_limit:
@@ -693,9 +694,23 @@ def run(st, spec, geo, w, exp_limit, anytime, lazy_steps):  # noqa: ANN001, ANN2
                     gn = gu + tr
                     if gn >= ng[v]:
                         continue
-            elif need_cen:
+            else:
                 cumulative(geo, cc, mb)
                 fk_centres(geo, xb, yb, mb, cen_b)
+                if v < 0 and centres_blocked(g_field, g_fp, cen_b):
+                    # blocked, by the centres alone: remembered as tested, never queued
+                    ctr[C_STATE_TESTS] += 1
+                    if htab[slot, 0] >= 0:
+                        _, slot = hash_find(htab, key)
+                    v = ctr[C_NODES]
+                    ctr[C_NODES] = v + 1
+                    hash_put(htab, slot, key, v)
+                    nkey[v] = key
+                    ng[v] = math.inf
+                    npar[v] = -1
+                    nmove[v] = -1
+                    nflag[v] = CHECKED
+                    continue
                 if ckind == COST_TRAVEL:
                     tr = 0.0
                     for i in range(n):

@@ -793,6 +793,45 @@ def state_clear(geo, corners, cen):  # noqa: ANN001, ANN201
     return True
 
 
+@kernel(inline=True)
+def centres_blocked(field, fp, cen):  # noqa: ANN001, ANN201
+    """Whether the module centres alone show a state blocked: :func:`state_clear`'s rejections that need no corners.
+
+    A module's inscribed disc reaches past the wall threshold (then so does
+    one of its corners) or, by the clearance field, into an obstacle; or two
+    non-adjacent centres are closer than a side.  Every state this rejects,
+    :func:`state_clear` rejects too, so the search can drop such a state
+    when it first meets it instead of queueing it (most of the states a
+    search in a confined map pops are blocked).  (The field and parameters,
+    not the Geo tuple: the search loop calls this for every new state.)
+    """
+    hf = fp[F_HF]
+    wthr = fp[F_WALL_THR]
+    W = fp[F_W]
+    H = fp[F_H]
+    thr = fp[F_OBS_THR]
+    cap = fp[F_FCAP]
+    rin = fp[F_RIN]
+    n = cen.shape[0]
+    for i in range(n):
+        cx = cen[i, 0]
+        cy = cen[i, 1]
+        if cx - rin < wthr or W - cx - rin < wthr or cy - rin < wthr or H - cy - rin < wthr:
+            return True
+        fv, d = _field_near(field, hf, cx, cy)
+        if fv < cap and max(fv + d - rin, 0.0) < thr:
+            return True
+    L = fp[F_SIDE]
+    near2 = (L - 2 * EPS) * (L - 2 * EPS)
+    for a in range(n):
+        for b in range(a + 2, n):
+            dx = cen[a, 0] - cen[b, 0]
+            dy = cen[a, 1] - cen[b, 1]
+            if dx * dx + dy * dy < near2:
+                return True
+    return False
+
+
 @kernel
 def _state_clear_plain(geo, corners, cen):  # noqa: ANN001, ANN202
     """:func:`state_clear` module by module (for chains too long for its bit mask)."""
