@@ -409,7 +409,8 @@ def _edge_ok(st, spec, geo, w, parent, mi, comps, m, corners, hinges, cen, dk): 
 
 
 @kernel
-def _repair(st, spec, geo, w, u, comps, cc, m, corners, hinges, cen, dk):  # noqa: ANN001, ANN202
+def _repair(st, spec, geo, w, u, comps, cc, m, corners, hinges, cen, dk,  # noqa: ANN001, ANN202
+            cand_g, cand_p, cand_m, ucomps):  # noqa: ANN001
     """Node u's (lazily accepted) edge is not free: give it its best free edge from an expanded state, if any.
 
     Expanded in any iteration, not only closed in this one: after an ARA*
@@ -425,11 +426,7 @@ def _repair(st, spec, geo, w, u, comps, cc, m, corners, hinges, cen, dk):  # noq
     M = spec.moves.shape[0]
     bad_parent = st.npar[u]
     bad_move = st.nmove[u]
-    decode(spec, st.nkey[u], cc)
-    ucomps = cc.copy()
-    cand_g = np.empty(M)
-    cand_p = np.empty(M, dtype=np.int64)
-    cand_m = np.empty(M, dtype=np.int64)
+    decode(spec, st.nkey[u], ucomps)
     k = 0
     for mi in range(M):
         ok = True
@@ -457,18 +454,21 @@ def _repair(st, spec, geo, w, u, comps, cc, m, corners, hinges, cen, dk):  # noq
         cand_p[k] = p
         cand_m[k] = mi
         k += 1
-    # cheapest candidate first: usually the first one checked is free
-    order = np.argsort(cand_g[:k])
+    # cheapest candidate first (picked, not sorted: usually the first one checked is free)
     best = math.inf
     bp = -1
     bm = -1
-    for t in range(k):
-        c = order[t]
+    for _ in range(k):
+        c = -1
+        for t in range(k):
+            if cand_p[t] >= 0 and (c < 0 or cand_g[t] < cand_g[c]):
+                c = t
         if _edge_ok(st, spec, geo, w, cand_p[c], cand_m[c], comps, m, corners, hinges, cen, dk):
             best = cand_g[c]
             bp = cand_p[c]
             bm = cand_m[c]
             break
+        cand_p[c] = -1
     st.ng[u] = best
     st.npar[u] = bp
     st.nmove[u] = bm
@@ -547,6 +547,11 @@ def run(st, spec, geo, w, exp_limit, anytime, lazy_steps):  # noqa: ANN001, ANN2
     c_key = np.zeros(M, dtype=np.int64)
     c_slot = np.zeros(M, dtype=np.int64)
     c_v = np.zeros(M, dtype=np.int64)
+    # _repair's candidates (allocated once: it runs for every lazily accepted step found blocked)
+    r_g = np.zeros(M)
+    r_p = np.zeros(M, dtype=np.int64)
+    r_m = np.zeros(M, dtype=np.int64)
+    r_u = np.zeros(dims, dtype=np.int64)
     fp = spec.fparams
     g_field = geo.field
     g_fp = geo.fp
@@ -580,7 +585,7 @@ def run(st, spec, geo, w, exp_limit, anytime, lazy_steps):  # noqa: ANN001, ANN2
                     if _edge_ok(st, spec, geo, w, npar[gl], nmove[gl], t_comps, t_m, t_corners, t_hinges, t_cen, t_dk):
                         nflag[gl] &= ~np.uint8(UNVERIFIED)
                     else:
-                        _repair(st, spec, geo, w, gl, t_comps, t_cc, t_m, t_corners, t_hinges, t_cen, t_dk)
+                        _repair(st, spec, geo, w, gl, t_comps, t_cc, t_m, t_corners, t_hinges, t_cen, t_dk, r_g, r_p, r_m, r_u)
                     continue
                 return SOLVED if gl >= 0 and fv[V_GOAL_G] < math.inf else EXHAUSTED
         if use2:
@@ -603,7 +608,7 @@ def run(st, spec, geo, w, exp_limit, anytime, lazy_steps):  # noqa: ANN001, ANN2
                 if _edge_ok(st, spec, geo, w, npar[gl], nmove[gl], t_comps, t_m, t_corners, t_hinges, t_cen, t_dk):
                     nflag[gl] &= ~np.uint8(UNVERIFIED)
                 else:
-                    _repair(st, spec, geo, w, gl, t_comps, t_cc, t_m, t_corners, t_hinges, t_cen, t_dk)
+                    _repair(st, spec, geo, w, gl, t_comps, t_cc, t_m, t_corners, t_hinges, t_cen, t_dk, r_g, r_p, r_m, r_u)
                 continue
             return SOLVED
         if use2:
@@ -627,7 +632,7 @@ def run(st, spec, geo, w, exp_limit, anytime, lazy_steps):  # noqa: ANN001, ANN2
             if _edge_ok(st, spec, geo, w, npar[u], nmove[u], t_comps, t_m, t_corners, t_hinges, t_cen, t_dk):
                 nflag[u] &= ~np.uint8(UNVERIFIED)
             else:
-                _repair(st, spec, geo, w, u, t_comps, t_cc, t_m, t_corners, t_hinges, t_cen, t_dk)
+                _repair(st, spec, geo, w, u, t_comps, t_cc, t_m, t_corners, t_hinges, t_cen, t_dk, r_g, r_p, r_m, r_u)
                 continue
         nflag[u] |= CLOSED | EXPANDED
         ctr[C_EXP] += 1
