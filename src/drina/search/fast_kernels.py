@@ -485,6 +485,23 @@ def _repair(st, spec, geo, w, u, comps, cc, m, corners, hinges, cen, dk,  # noqa
         st.fv[V_GOAL_G] = best
 
 
+@kernel(inline=True)
+def _new_node(htab, slot, key, nkey, ng, npar, nmove, nflag, ctr, flags):  # noqa: ANN001, ANN202
+    """A new node for ``key`` in hash slot ``slot`` (the empty slot its probe found), with no parent; returns it."""
+    if htab[slot, 0] >= 0:
+        # a sibling inserted since the probe took that slot
+        _, slot = hash_find(htab, key)
+    v = ctr[C_NODES]
+    ctr[C_NODES] = v + 1
+    hash_put(htab, slot, key, v)
+    nkey[v] = key
+    ng[v] = math.inf
+    npar[v] = -1
+    nmove[v] = -1
+    nflag[v] = flags
+    return v
+
+
 @kernel
 def run(st, spec, geo, w, exp_limit, anytime, lazy_steps):  # noqa: ANN001, ANN201
     """Expand until solved, exhausted, ``exp_limit`` total expansions, or out of room; returns the reason.
@@ -705,16 +722,7 @@ def run(st, spec, geo, w, exp_limit, anytime, lazy_steps):  # noqa: ANN001, ANN2
                 if v < 0 and centres_blocked(g_field, g_fp, cen_b):
                     # blocked, by the centres alone: remembered as tested, never queued
                     ctr[C_STATE_TESTS] += 1
-                    if htab[slot, 0] >= 0:
-                        _, slot = hash_find(htab, key)
-                    v = ctr[C_NODES]
-                    ctr[C_NODES] = v + 1
-                    hash_put(htab, slot, key, v)
-                    nkey[v] = key
-                    ng[v] = math.inf
-                    npar[v] = -1
-                    nmove[v] = -1
-                    nflag[v] = CHECKED
+                    _new_node(htab, slot, key, nkey, ng, npar, nmove, nflag, ctr, CHECKED)
                     continue
                 if ckind == COST_TRAVEL:
                     tr = 0.0
@@ -726,17 +734,7 @@ def run(st, spec, geo, w, exp_limit, anytime, lazy_steps):  # noqa: ANN001, ANN2
                     if v >= 0 and gn >= ng[v]:
                         continue
             if v < 0:
-                if htab[slot, 0] >= 0:
-                    # a sibling inserted before took the empty slot the probe found
-                    _, slot = hash_find(htab, key)
-                v = ctr[C_NODES]
-                ctr[C_NODES] = v + 1
-                hash_put(htab, slot, key, v)
-                nkey[v] = key
-                ng[v] = math.inf
-                npar[v] = -1
-                nmove[v] = -1
-                nflag[v] = 0
+                v = _new_node(htab, slot, key, nkey, ng, npar, nmove, nflag, ctr, 0)
             if not (nflag[v] & HAVE):
                 # the state test waits until the state leaves the queue; centres and h are needed now
                 nflag[v] |= HAVE
