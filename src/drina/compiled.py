@@ -8,6 +8,8 @@ pruning pass from removing the atomic reference count updates of a
 function's array arguments, which then run on every call (docs/engines.md,
 "What changed the cost per expansion").  No kernel divides by zero.
 ``@kernel(inline=True)`` also inlines the function at numba's level.
+``borrowed(x)`` gives a compiled function views of its argument arrays (or
+of a tuple of them) whose reference count updates do nothing.
 """
 
 from __future__ import annotations
@@ -32,8 +34,8 @@ def kernel(fn: Callable | None = None, *, inline: bool = False) -> Any:
     return nb.njit(**options)(fn)
 
 
-
 def _borrow(context: Any, builder: Any, ty: Any, value: Any) -> Any:
+    """The LLVM value of ``value`` (of numba type ``ty``) with every array's meminfo and parent set to null."""
     if isinstance(ty, types.Array):
         view = cgutils.create_struct_proxy(ty)(context, builder, value=value)
         view.meminfo = cgutils.get_null_value(view.meminfo.type)
