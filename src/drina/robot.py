@@ -18,6 +18,8 @@ from drina.errors import InputError
 ADJACENT = "adjacent"
 DIAGONAL = "diagonal"
 HINGE_TYPES = (ADJACENT, DIAGONAL)
+#: How far (degrees) a hinge angle may pass its joint limit and still count as inside (rounding).
+JOINT_SLACK = 1e-9
 
 #: Angle, relative to a module's link direction, at which the module's 90-degree
 #: corner wedge starts at the hinge it shares with the *previous* module ...
@@ -182,7 +184,7 @@ class Robot:
                 raise InputError(f"angle {i + 1} must be a finite number, got {v!r}", field=field)
         norm = self.normalise(q)
         for i, (v, (lo, hi)) in enumerate(zip(norm[1:], self.joint_limits, strict=True)):
-            if not (lo - 1e-9 <= v <= hi + 1e-9):
+            if not (lo - JOINT_SLACK <= v <= hi + JOINT_SLACK):
                 raise InputError(
                     f"q{i + 2} = {float(q[i + 1]):g} is outside its joint range [{lo:g}, {hi:g}]",
                     field=field,

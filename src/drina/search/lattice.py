@@ -17,7 +17,7 @@ from numpy.typing import NDArray
 
 from drina.errors import InputError
 from drina.problem import Pose
-from drina.robot import Robot, wrap180
+from drina.robot import JOINT_SLACK, Robot, wrap180
 from drina.world.map import Map
 
 #: The paper's linear moves: stay, and one cell down, left, up, right.
@@ -141,11 +141,13 @@ class Lattice:
         self.q0 = q0
         lo = np.array([lim[0] for lim in robot.joint_limits])
         hi = np.array([lim[1] for lim in robot.joint_limits])
-        # Every lattice angle must pass the checkers' joint test (1e-9 degrees of slack): with a
-        # slack of 1e-9 steps instead, a start angle of -3e-9 put a state at -180.000000003 on a
-        # -180 limit, which the fast engine took and the reference checker refused (hypothesis).
-        self.k_min = np.ceil((lo - 0.5e-9 - q0[1:]) / angle_step).astype(np.int64)
-        self.k_max = np.floor((hi + 0.5e-9 - q0[1:]) / angle_step).astype(np.int64)
+        # Every lattice angle must pass the checkers' joint test (JOINT_SLACK degrees): with a slack
+        # of 1e-9 steps instead, a start angle of -3e-9 put a state at -180.000000003 on a -180
+        # limit, which the fast engine took and the reference checker refused (hypothesis).  Half
+        # the slack leaves room for the rounding of q0 + k * step.
+        slack = 0.5 * JOINT_SLACK
+        self.k_min = np.ceil((lo - slack - q0[1:]) / angle_step).astype(np.int64)
+        self.k_max = np.floor((hi + slack - q0[1:]) / angle_step).astype(np.int64)
         res = self.resolution
         self.ix_min = int(math.ceil((0.0 - origin.x) / res - 1e-9))
         self.ix_max = int(math.floor((world.width - origin.x) / res + 1e-9))

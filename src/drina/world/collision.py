@@ -29,7 +29,7 @@ import shapely
 from numpy.typing import ArrayLike, NDArray
 
 from drina.kinematics import hinge_points, module_corners
-from drina.robot import Robot
+from drina.robot import JOINT_SLACK, Robot
 from drina.world.map import Map
 
 #: Geometric tolerance (map units): touching within EPS is not a collision.
@@ -104,7 +104,7 @@ class CollisionChecker:
         """Whether every hinge angle lies in its joint range (q of shape ``S + (n,)``, canonical)."""
         q = np.asarray(q, dtype=float)
         inner = q[..., 1:]
-        return np.all((inner >= self._joint_lo - 1e-9) & (inner <= self._joint_hi + 1e-9), axis=-1)
+        return np.all((inner >= self._joint_lo - JOINT_SLACK) & (inner <= self._joint_hi + JOINT_SLACK), axis=-1)
 
     def states_valid(self, x: ArrayLike, y: ArrayLike, q: ArrayLike) -> NDArray[np.bool_]:
         """Whether each state is in its joint ranges, inside the map and free of all collisions."""
