@@ -320,3 +320,61 @@ def test_refinement_keeps_a_valid_plan_and_accounts_for_its_work() -> None:
     assert plan.stats["expansions"] >= ref["expansions"] + seg["improvements"][-1]["expansions"]
     with pytest.raises(InputError):
         FastEngine(refine="yes")
+
+
+# -- search direction ----------------------------------------------------------------------
+@settings(max_examples=8, deadline=None, suppress_health_check=[HealthCheck.filter_too_much, HealthCheck.too_slow])
+@given(small_problems())
+def test_the_reverse_search_finds_the_forward_optimum(problem: Problem) -> None:
+    """Moves are reversible and both cost models symmetric: from the goal, the same optimal cost, a valid plan."""
+    paper = drina.plan(problem, engine="paper", weight=1.0)
+    rev = drina.plan(problem, engine="fast", weight=1.0, heuristic="paper", cost="paper", successors="paper",
+                     direction="reverse")
+    assume(paper.status != "limit_reached" and rev.status != "limit_reached")
+    assert rev.status == paper.status
+    if not paper.solved:
+        return
+    assert validate_plan(rev, problem) == []
+    assert (rev.xs[0], rev.ys[0]) == (problem.start.x, problem.start.y)
+    assert (rev.xs[-1], rev.ys[-1]) == (problem.goals[0].x, problem.goals[0].y)
+    seg = rev.stats["segments"][0]
+    assert seg["direction"] == "reverse" and seg["optimal"] is True
+    assert math.isclose(rev.cost["paper_g"], paper.cost["paper_g"], rel_tol=1e-9, abs_tol=1e-9)
+
+
+def test_both_directions_go_on_with_the_cheaper_first_path_and_count_all_work() -> None:
+    problem = drina.load_scenario(SCENARIOS / "five-module.yaml").with_settings(limits=Limits(6.0, 10**8))
+    plan = drina.plan(problem, anytime=True)  # direction "auto": both, in the anytime mode
+    assert plan.solved and validate_plan(plan, problem, sample_mm=2.0) == []
+    seg = plan.stats["segments"][0]
+    probe = seg["directions"]
+    assert seg["direction"] in ("forward", "reverse")
+    costs = {d: probe[d]["cost"] if probe[d]["cost"] is not None else math.inf for d in ("forward", "reverse")}
+    other = "reverse" if seg["direction"] == "forward" else "forward"
+    assert costs[seg["direction"]] <= costs[other]
+    # the dropped direction's expansions count in the plan's
+    assert plan.stats["expansions"] >= probe[other]["expansions"] + seg["improvements"][-1]["expansions"]
+    assert plan.cost["module_travel"] <= costs[seg["direction"]] + 1e-6
+    # without the anytime mode, "auto" searches forward only
+    plain = drina.plan(problem)
+    assert plain.stats["segments"][0].get("direction") is None or plain.stats["segments"][0]["direction"] == "forward"
+    assert "directions" not in plain.stats["segments"][0]
+
+
+def test_both_directions_respect_the_expansion_limit() -> None:
+    problem = drina.load_scenario(SCENARIOS / "case1-like.yaml")
+    first = drina.plan(problem, anytime=False)
+    assert first.solved
+    limit = first.stats["expansions"] + 50  # enough for the forward search's first path, not for much more
+    plan = drina.plan(problem.with_settings(limits=Limits(30.0, limit)), anytime=True)
+    assert plan.solved and validate_plan(plan, problem, sample_mm=2.0) == []
+    assert plan.stats["expansions"] <= limit
+    plain = drina.plan(problem.with_settings(limits=Limits(30.0, limit)), direction="both")
+    assert plain.solved and plain.stats["expansions"] <= limit
+    assert plain.stats["segments"][0]["direction"] in ("forward", "reverse")
+
+
+def test_direction_is_checked() -> None:
+    with pytest.raises(InputError) as err:
+        FastEngine(direction="sideways")
+    assert err.value.field == "planner.direction"

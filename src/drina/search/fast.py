@@ -41,12 +41,20 @@ scenario's ``planner:`` section; ``docs/engines.md`` has the details):
     In the anytime mode: half of the improvement time goes to searches
     inside a tube about the best path (:func:`path_tube`), each result
     shortcut and kept when cheaper.
+``direction`` (default ``auto``)
+    ``forward``: search from the start; ``reverse``: from the goal, the path
+    turned round (each step tested the way the robot drives it); ``both``:
+    both to their first path, then go on with the cheaper (see
+    :meth:`FastEngine._both`); ``auto``: ``both`` in the anytime mode, else
+    ``forward``.
 """
 
 from __future__ import annotations
 
+import inspect
 import math
 import time
+from collections.abc import Generator
 from dataclasses import dataclass
 from typing import Any
 
@@ -101,6 +109,15 @@ REFINE_MAX_ROUNDS = 12
 #: ... and its share of the anytime mode's improvement time (the rest goes to ARA*).
 REFINE_SHARE = 0.5
 
+#: With ``direction="both"``: the reverse search's first solution may take at most this share of the time
+#: the forward search's first solution leaves, ...
+REVERSE_PROBE_SHARE = 0.25
+#: ... and at most this many times as long as the forward search took for its own (but REVERSE_PROBE_MIN_S).
+REVERSE_PROBE_RATIO = 4.0
+REVERSE_PROBE_MIN_S = 0.5
+
+DIRECTIONS = ("auto", "forward", "reverse", "both")
+
 #: With ``successors="auto"``: the paper's set up to this many modules (1,214 moves for five), else ``local``.
 AUTO_PAPER_MAX_MODULES = 5
 
@@ -114,6 +131,32 @@ def next_weight(w: float) -> float:
     """The anytime mode's weight schedule: halve the excess over 1, then 1."""
     nxt = 1.0 + (w - 1.0) / 2.0
     return 1.0 if nxt < 1.1 else nxt
+
+
+@dataclass
+class _Paused:
+    """A search paused at its first solution (see :meth:`FastEngine._both`)."""
+
+    keys: NDArray[np.int64]  # the path, lattice coordinates
+    expansions: int
+    generated: int
+    nbytes: int
+    loop_s: float
+
+
+def _resume(gen: Generator[_Paused, int, SegmentResult], spent: int = 0) -> SegmentResult:
+    """Run a search generator to its end (resuming it with ``spent`` if it is paused)."""
+    try:
+        gen.send(spent) if inspect.getgeneratorstate(gen) == inspect.GEN_SUSPENDED else next(gen)
+    except StopIteration as stop:
+        return stop.value
+    raise RuntimeError("a search paused twice")
+
+
+def _reversed(res: SegmentResult) -> SegmentResult:
+    """A reverse search's result as the forward segment's: the path from the start to the goal."""
+    return SegmentResult(res.status, np.ascontiguousarray(res.path[::-1]), res.expansions, res.generated,
+                         res.message, res.stats)
 
 
 @dataclass
@@ -145,6 +188,7 @@ class FastEngine:
         max_memory_gb: float = 1.5,
         shortcut: bool = True,
         refine: bool = False,
+        direction: str = "auto",
     ) -> None:
         check_weight(weight)
         if heuristic not in HEURISTICS:
@@ -155,6 +199,9 @@ class FastEngine:
                             ("lazy_steps", lazy_steps)):
             if not isinstance(value, bool):
                 raise InputError(f"must be true or false, got {value!r}", field=f"planner.{name}")
+        if direction not in DIRECTIONS:
+            raise InputError(f"unknown direction {direction!r} (known: {', '.join(DIRECTIONS)})",
+                             field="planner.direction")
         if straight_queue is not None and not isinstance(straight_queue, bool):
             raise InputError(f"must be true, false or unset, got {straight_queue!r}", field="planner.straight_queue")
         for name, value in (("angle_weight", angle_weight), ("straight_weight", straight_weight),
@@ -176,6 +223,7 @@ class FastEngine:
         self.max_memory = float(max_memory_gb) * 1e9
         self.shortcut = shortcut
         self.refine = refine
+        self.direction = direction
         self._prepared: dict[int, tuple[Lattice, _Prepared]] = {}
         # before any budget starts: compiling (first run after installing) or loading the kernels
         # from numba's disk cache must not eat the caller's time limit
@@ -203,7 +251,7 @@ class FastEngine:
         return prep
 
     def _spec(self, lattice: Lattice, prep: _Prepared, goal: tuple[int, ...],
-              need_fields: bool = True) -> tuple[K.Spec, NDArray[np.float64]]:
+              need_fields: bool = True, reverse: bool = False) -> tuple[K.Spec, NDArray[np.float64]]:
         robot = lattice.robot
         n = robot.modules
         T = lattice.heading_steps
@@ -252,7 +300,8 @@ class FastEngine:
         straight = straight_shape(robot)
         if straight is not None:
             shape_k = np.round((np.asarray(straight[1:]) - lattice.q0[1:]) / lattice.angle_step).astype(np.int64)
-        fparams = np.array([x0, y0, res, coef, robot.side * step_rad * self.straight_weight, self.align_weight, robot.side])
+        fparams = np.array([x0, y0, res, coef, robot.side * step_rad * self.straight_weight, self.align_weight, robot.side,
+                            1.0 if reverse else 0.0])
         no_tube = np.zeros((1, 1, n), dtype=np.int64)
         spec = K.Spec(moves, move_lin, move_cost, lo, size, stride, goal_c, goal_key, HEURISTICS[self.heuristic],
                       COSTS[self.cost], field4, mfields, fparams, shape_k, no_tube, no_tube)
@@ -268,12 +317,146 @@ class FastEngine:
         budget: Budget,
         segment: int = 0,
     ) -> SegmentResult:
+        direction = self.direction_used()
+        if direction == "forward":
+            return _resume(self._search(lattice, start, goal, budget, segment))
+        if direction == "reverse":
+            res = _resume(self._search(lattice, goal, start, budget, segment, reverse=True))
+            res.stats["direction"] = "reverse"
+            return _reversed(res)
+        return self._both(lattice, start, goal, budget, segment)
+
+    def direction_used(self) -> str:
+        """The direction searched (resolves ``auto``: ``both`` in the anytime mode, else ``forward``)."""
+        if self.direction != "auto":
+            return self.direction
+        return "both" if self.anytime else "forward"
+
+    def _both(self, lattice: Lattice, start: tuple[int, ...], goal: tuple[int, ...], budget: Budget,
+              segment: int) -> SegmentResult:
+        """Search from the start and from the goal; go on with the direction whose first path is cheaper.
+
+        The forward search runs to its first solution (in the anytime mode it
+        then pauses, its state kept); the reverse search, from the goal to the
+        start, gets at most REVERSE_PROBE_SHARE of the time left, and at most
+        REVERSE_PROBE_RATIO times the forward search's time (REVERSE_PROBE_MIN_S
+        at least), and what the forward search leaves of the memory cap, for
+        its own first solution.
+        Both first paths are shortcut (direct phase) and the cheaper one's
+        search goes on (ARA*, tube refinement) with the rest of the time; the
+        other is dropped.  Every expansion of both counts against the limits.
+        """
+        t0 = time.perf_counter()
+        fwd = self._search(lattice, start, goal, budget, segment, pause=self.anytime)
+        res_f: SegmentResult | None = None
+        try:
+            first_f: _Paused | None = next(fwd)
+        except StopIteration as stop:
+            first_f, res_f = None, stop.value
+            assert res_f is not None
+            if self.anytime or res_f.status != SOLVED or res_f.stats.get("optimal"):
+                # no path, a limit, or a path that nothing beats: nothing for the reverse search to do
+                res_f.stats["direction"] = "forward"
+                return res_f
+        now = time.perf_counter()
+        left = max(1, int(getattr(budget, "segments_left", 1)))
+        probe_deadline = now + min(REVERSE_PROBE_SHARE * max(0.0, budget.deadline - now) / left,
+                                   max(REVERSE_PROBE_MIN_S, REVERSE_PROBE_RATIO * (now - t0)))
+        # a finished search has taken its expansions off the budget; a paused one has not
+        spent_f = first_f.expansions if first_f is not None else 0
+        rev = self._search(lattice, goal, start, budget, segment, reverse=True, pause=self.anytime,
+                           first_deadline=probe_deadline,
+                           spent_before=spent_f,
+                           mem_cap=self.max_memory - (first_f.nbytes if first_f is not None else 0))
+        res_r: SegmentResult | None = None
+        try:
+            first_r: _Paused | None = next(rev)
+        except StopIteration as stop:
+            first_r, res_r = None, stop.value
+        probe_s = time.perf_counter() - now
+        # the first paths, compared after the direct shortcut phase (a finished search has shortcut its own)
+        cost_f = self._direct_cost(lattice, first_f.keys, budget.deadline) if first_f is not None else \
+            float(res_f.stats["cost_value"])  # type: ignore[union-attr]
+        if first_r is not None:
+            cost_r = self._direct_cost(lattice, np.ascontiguousarray(first_r.keys[::-1]), budget.deadline)
+        elif res_r is not None and res_r.status == SOLVED:
+            cost_r = float(res_r.stats["cost_value"])
+        else:
+            cost_r = math.inf
+        probe: dict[str, Any] = {
+            "forward": {"cost": cost_f, "expansions": first_f.expansions if first_f else res_f.expansions},  # type: ignore[union-attr]
+            "reverse": {"cost": cost_r if math.isfinite(cost_r) else None,
+                        "expansions": first_r.expansions if first_r else res_r.expansions,  # type: ignore[union-attr]
+                        "time_s": round(probe_s, 6),
+                        "ended": "solved" if math.isfinite(cost_r) else res_r.message},  # type: ignore[union-attr]
+        }
+        if cost_r < cost_f - 1e-9:
+            fwd.close()
+            direction, dropped = "reverse", first_f if first_f is not None else res_f
+        else:
+            rev.close()
+            direction, dropped = "forward", first_r if first_r is not None else res_r
+        assert dropped is not None
+        if isinstance(dropped, _Paused):
+            budget.expansions -= dropped.expansions  # a paused search has not taken its expansions off yet
+        d_exp, d_gen = dropped.expansions, dropped.generated
+        d_loop = dropped.loop_s if isinstance(dropped, _Paused) else float(dropped.stats.get("loop_s", 0.0))
+        if direction == "reverse":
+            res = _resume(rev) if first_r is not None else res_r
+        else:
+            res = _resume(fwd, d_exp) if first_f is not None else res_f
+        assert res is not None
+        res.stats["direction"] = direction
+        res.stats["directions"] = probe
+        res.expansions += d_exp
+        res.generated += d_gen
+        if "loop_s" in res.stats:
+            res.stats["loop_s"] = round(float(res.stats["loop_s"]) + d_loop, 6)
+        res.stats["directions_s"] = round(time.perf_counter() - t0, 6)
+        return _reversed(res) if direction == "reverse" else res
+
+    def _direct_cost(self, lattice: Lattice, keys: NDArray[np.int64], deadline: float) -> float:
+        """A path's cost after the direct shortcut phase (what :meth:`_both` compares)."""
+        if not (self.shortcut and self.successor_set(lattice.robot.modules) in SHORTCUT_SETS and len(keys) > 2):
+            return self._path_cost(lattice, None, keys)
+        prep = self._prepare(lattice)
+        out, _ = shortcut(prep.geo, make_work(lattice.robot.modules), keys, (lattice.origin.x, lattice.origin.y),
+                          lattice.resolution, COSTS[self.cost], lattice.robot.side * math.radians(lattice.angle_step),
+                          deadline=deadline, partial=False,
+                          diagonal=self.successor_set(lattice.robot.modules) == "diagonal")
+        return min(self._path_cost(lattice, None, out), self._path_cost(lattice, None, keys))
+
+    def _search(
+        self,
+        lattice: Lattice,
+        start: tuple[int, ...],
+        goal: tuple[int, ...],
+        budget: Budget,
+        segment: int = 0,
+        reverse: bool = False,
+        pause: bool = False,
+        first_deadline: float | None = None,
+        spent_before: int = 0,
+        mem_cap: float | None = None,
+    ) -> Generator[_Paused, int, SegmentResult]:
+        """One direction's search (a generator: with ``pause``, it yields once, at its first solution).
+
+        With ``reverse`` the search runs from ``start`` (the segment's goal) to
+        ``goal`` (the segment's start), testing each step in the direction the
+        robot will drive it; its path is returned in the search's order.
+
+        ``first_deadline`` ends the search if no path is found by then;
+        ``spent_before`` expansions of the limit are someone else's; ``mem_cap``
+        replaces the engine's memory cap.  Resumed with ``send(n)``, it takes
+        ``n`` more expansions off its limit (spent by the other direction).
+        """
         t0 = time.perf_counter()
         robot = lattice.robot
         n = robot.modules
         prep = self._prepare(lattice)
         queues = 2 if self._use_straight_queue(robot) else 1
-        spec, goal_centres = self._spec(lattice, prep, goal, need_fields=self.heuristic == "modules" or queues > 1)
+        spec, goal_centres = self._spec(lattice, prep, goal, need_fields=self.heuristic == "modules" or queues > 1,
+                                        reverse=reverse)
         geo = prep.geo
         work = make_work(n)
         stats: dict[str, Any] = {
@@ -299,7 +482,8 @@ class FastEngine:
             return SegmentResult(NO_PATH, empty, 0, 0, f"a single module cannot reach the goal: {blocked}", stats)
         stats["queues"] = queues
         st = _start_search(spec, geo, work, start_c, s_centres, h0, self.weight, queues)
-        limit = budget.expansions
+        limit = budget.expansions - spent_before
+        cap = self.max_memory if mem_cap is None else mem_cap
         chunk = 256
         last_report = time.perf_counter()
         improvements: list[dict[str, Any]] = []
@@ -313,7 +497,7 @@ class FastEngine:
         t_loop = time.perf_counter()
         while True:
             now = time.perf_counter()
-            if now >= seg_deadline:
+            if now >= seg_deadline or (first_deadline is not None and best_path is None and now >= first_deadline):
                 status, message = LIMIT_REACHED, "time limit reached"
                 break
             if st.ctr[K.C_EXP] >= limit:
@@ -330,10 +514,10 @@ class FastEngine:
             # lazy step checks until the first solution; the anytime mode's later iterations re-parent states
             # whose descendants may lie on the returned path, so they check every step when they offer it
             code, grown, chunk = self._chunk(st, spec, geo, work, min(limit, before + chunk), chunk, self.anytime,
-                                             lazy and not completed)
+                                             lazy and not completed, cap)
             if code == K.NEED_ROOM:
                 if grown is None:
-                    status, message = LIMIT_REACHED, f"memory limit ({self.max_memory / 1e9:g} GB) reached"
+                    status, message = LIMIT_REACHED, f"memory limit ({cap / 1e9:g} GB) reached"
                     break
                 st = grown
                 continue
@@ -365,6 +549,11 @@ class FastEngine:
             if not self.anytime or weight <= 1.0 or bound == 1.0:
                 break
             if len(completed) == 1:
+                if pause:
+                    # hand over (see _both); resumed, the other direction's expansions come off the limit
+                    limit -= yield _Paused(K.decode_many(spec, path), int(st.ctr[K.C_EXP]), int(st.ctr[K.C_GEN]),
+                                           _nbytes(st), time.perf_counter() - t_loop)
+                    now = time.perf_counter()
                 # the improvement phase gets this segment's share of the remaining time
                 left = max(1, int(getattr(budget, "segments_left", 1)))
                 seg_deadline = now + (budget.deadline - now) / left
@@ -413,7 +602,7 @@ class FastEngine:
             return SegmentResult(status, empty, expansions, int(st.ctr[K.C_GEN]), message, stats)
         keys = K.decode_many(spec, best_path)
         if self.shortcut and stats["successors"] in SHORTCUT_SETS and len(keys) > 2:
-            keys = self._shortcut(lattice, geo, work, keys, stats, budget.deadline)
+            keys = self._shortcut(lattice, geo, work, keys, stats, budget.deadline, reverse)
         generated = int(st.ctr[K.C_GEN])
         if refine_deadline is not None and not stats["optimal"] and len(keys) > 2:
             st = grown = None  # the tube searches get the memory cap to themselves
@@ -424,7 +613,7 @@ class FastEngine:
         return SegmentResult(SOLVED, keys, expansions, generated, "", stats)
 
     def _chunk(self, st: K.SearchState, spec: K.Spec, geo: Geo, work: Any, limit: int, chunk: int, anytime: bool,
-               lazy: bool) -> tuple[int, K.SearchState | None, int]:
+               lazy: bool, cap: float) -> tuple[int, K.SearchState | None, int]:
         """One call of the compiled loop, up to ``limit`` expansions in all; (its code, state, next chunk).
 
         The next chunk is sized to take about 0.1 s.  When the loop asks for
@@ -441,7 +630,7 @@ class FastEngine:
         if code != K.NEED_ROOM:
             return code, st, chunk
         grown = _grow(st)
-        return code, (None if grown is None or _nbytes(grown) > self.max_memory else grown), chunk
+        return code, (None if grown is None or _nbytes(grown) > cap else grown), chunk
 
     def _angle_coef(self, lattice: Lattice) -> float:
         """The heuristics' angle-term coefficient (per angle step)."""
@@ -480,7 +669,8 @@ class FastEngine:
                 why = "expansions"
                 break
             limit = min(budget.expansions, int(st.ctr[K.C_EXP]) + chunk)
-            code, grown, chunk = self._chunk(st, tspec, geo, work, limit, chunk, False, self.lazy_steps)
+            code, grown, chunk = self._chunk(st, tspec, geo, work, limit, chunk, False, self.lazy_steps,
+                                             self.max_memory)
             if code == K.NEED_ROOM:
                 if grown is None:
                     why = "memory"
@@ -521,7 +711,7 @@ class FastEngine:
             cost = None
             if path is not None:
                 if self.shortcut and self.successor_set(lattice.robot.modules) in SHORTCUT_SETS and len(path) > 2:
-                    path = self._shortcut(lattice, geo, work, path, {}, deadline)
+                    path = self._shortcut(lattice, geo, work, path, {}, deadline, spec.fparams[K.P_REVERSE] != 0.0)
                 cost = self._path_cost(lattice, None, path)
             rounds.append({"radius": radius, "halfwidth": halfwidth, "ended": why, "expansions": expansions,
                            "cost": cost, "time_s": round(time.perf_counter() - t0, 6)})
@@ -539,8 +729,15 @@ class FastEngine:
         return best
 
     def _shortcut(self, lattice: Lattice, geo: Geo, work: Any, keys: NDArray[np.int64], stats: dict[str, Any],
-                  deadline: float) -> NDArray[np.int64]:
-        """The found path with its wiggles cut out (:mod:`drina.search.shortcut`); the stats say what it saved."""
+                  deadline: float, reverse: bool = False) -> NDArray[np.int64]:
+        """The found path with its wiggles cut out (:mod:`drina.search.shortcut`); the stats say what it saved.
+
+        A reverse search's path (``reverse``) is shortcut the way the robot
+        drives it, and returned in the search's order.
+        """
+        if reverse:
+            return np.ascontiguousarray(self._shortcut(lattice, geo, work, np.ascontiguousarray(keys[::-1]), stats,
+                                                       deadline)[::-1])
         t0 = time.perf_counter()
         before = self._path_cost(lattice, None, keys)
         out, passes = shortcut(geo, work, keys, (lattice.origin.x, lattice.origin.y), lattice.resolution,

@@ -62,7 +62,9 @@ Spec = namedtuple(
 )
 # Spec.tube_c, tube_h (nx, ny, n): a tube about a path (see in_tube), or arrays of shape (1, 1, n): no tube
 # Spec.fparams slots
-P_X0, P_Y0, P_RES, P_ANGLE_COEF, P_SHAPE_COEF, P_ALIGN, P_SIDE = range(7)
+P_X0, P_Y0, P_RES, P_ANGLE_COEF, P_SHAPE_COEF, P_ALIGN, P_SIDE, P_REVERSE = range(8)
+# (P_REVERSE: 1 when the search runs from the goal to the start; each step is then tested from the child to
+# the parent, the direction the robot will drive it, since the execution model is not symmetric in time)
 
 
 def new_state(nodes: int, heap: int, hash_slots: int, weight: float, queues: int = 1, modules: int = 2) -> SearchState:
@@ -390,22 +392,30 @@ def add_start(st, spec, geo, w, start_key, h0, h2):  # noqa: ANN001, ANN201
 
 
 @kernel
-def _edge_ok(st, spec, geo, w, parent, mi, comps, m, corners, hinges, cen, dk):  # noqa: ANN001, ANN202
-    """Whether the step from node ``parent`` by move ``mi`` is free along its motion."""
+def _edge_ok(st, spec, geo, w, parent, child, mi, comps, m, corners, hinges, cen, dk):  # noqa: ANN001, ANN202
+    """Whether the step between nodes ``parent`` and ``child`` (= parent + move ``mi``) is free along its motion.
+
+    Tested from the parent, or from the child by the opposite move when the
+    search runs backwards (``P_REVERSE``): the robot drives the path the
+    other way round.
+    """
     n = geo.ip[I_N]
     fp = spec.fparams
     res = fp[P_RES]
-    decode(spec, st.nkey[parent], comps)
+    back = fp[P_REVERSE] != 0.0
+    sgn = -1 if back else 1
+    decode(spec, st.nkey[child if back else parent], comps)
     x = fp[P_X0] + (comps[0] - spec.lo[0]) * res
     y = fp[P_Y0] + (comps[1] - spec.lo[1]) * res
     cumulative(geo, comps, m)
     for i in range(n):
-        dk[i] = spec.moves[mi, 2 + i]
+        dk[i] = sgn * spec.moves[mi, 2 + i]
     fk(geo, x, y, m, corners, hinges)
     centres_of(corners, cen)
     parent_bounds(geo, w, corners, cen, hinges)
     st.ctr[C_STEP_TESTS] += 1
-    return step_clear(geo, w, x, y, m, corners, cen, x + spec.moves[mi, 0] * res, y + spec.moves[mi, 1] * res, dk)
+    return step_clear(geo, w, x, y, m, corners, cen, x + sgn * spec.moves[mi, 0] * res,
+                      y + sgn * spec.moves[mi, 1] * res, dk)
 
 
 @kernel
@@ -463,7 +473,7 @@ def _repair(st, spec, geo, w, u, comps, cc, m, corners, hinges, cen, dk,  # noqa
         for t in range(k):
             if cand_p[t] >= 0 and (c < 0 or cand_g[t] < cand_g[c]):
                 c = t
-        if _edge_ok(st, spec, geo, w, cand_p[c], cand_m[c], comps, m, corners, hinges, cen, dk):
+        if _edge_ok(st, spec, geo, w, cand_p[c], u, cand_m[c], comps, m, corners, hinges, cen, dk):
             best = cand_g[c]
             bp = cand_p[c]
             bm = cand_m[c]
@@ -519,6 +529,7 @@ def run(st, spec, geo, w, exp_limit, anytime, lazy_steps):  # noqa: ANN001, ANN2
     state (or an accepted goal) consists of checked steps.
     """
     lazy = lazy_steps
+    back = spec.fparams[P_REVERSE] != 0.0
     # views without owners: the collision tests and _edge_ok, which take these tuples, then make no
     # atomic reference count updates (see drina.compiled.borrowed); Python holds the arrays meanwhile
     st = borrowed(st)
@@ -599,7 +610,7 @@ def run(st, spec, geo, w, exp_limit, anytime, lazy_steps):  # noqa: ANN001, ANN2
             else:
                 gl = ctr[C_GOAL]
                 if gl >= 0 and fv[V_GOAL_G] < math.inf and (nflag[gl] & UNVERIFIED):
-                    if _edge_ok(st, spec, geo, w, npar[gl], nmove[gl], t_comps, t_m, t_corners, t_hinges, t_cen, t_dk):
+                    if _edge_ok(st, spec, geo, w, npar[gl], gl, nmove[gl], t_comps, t_m, t_corners, t_hinges, t_cen, t_dk):
                         nflag[gl] &= ~np.uint8(UNVERIFIED)
                     else:
                         _repair(st, spec, geo, w, gl, t_comps, t_cc, t_m, t_corners, t_hinges, t_cen, t_dk, r_g, r_p, r_m, r_u)
@@ -622,7 +633,7 @@ def run(st, spec, geo, w, exp_limit, anytime, lazy_steps):  # noqa: ANN001, ANN2
         if fv[V_GOAL_G] <= fu and fv[V_GOAL_G] < math.inf:
             gl = ctr[C_GOAL]
             if nflag[gl] & UNVERIFIED:
-                if _edge_ok(st, spec, geo, w, npar[gl], nmove[gl], t_comps, t_m, t_corners, t_hinges, t_cen, t_dk):
+                if _edge_ok(st, spec, geo, w, npar[gl], gl, nmove[gl], t_comps, t_m, t_corners, t_hinges, t_cen, t_dk):
                     nflag[gl] &= ~np.uint8(UNVERIFIED)
                 else:
                     _repair(st, spec, geo, w, gl, t_comps, t_cc, t_m, t_corners, t_hinges, t_cen, t_dk, r_g, r_p, r_m, r_u)
@@ -646,7 +657,7 @@ def run(st, spec, geo, w, exp_limit, anytime, lazy_steps):  # noqa: ANN001, ANN2
         elif not (nflag[u] & VALID):
             continue  # tested (and found invalid) when it was popped before
         if nflag[u] & UNVERIFIED:
-            if _edge_ok(st, spec, geo, w, npar[u], nmove[u], t_comps, t_m, t_corners, t_hinges, t_cen, t_dk):
+            if _edge_ok(st, spec, geo, w, npar[u], u, nmove[u], t_comps, t_m, t_corners, t_hinges, t_cen, t_dk):
                 nflag[u] &= ~np.uint8(UNVERIFIED)
             else:
                 _repair(st, spec, geo, w, u, t_comps, t_cc, t_m, t_corners, t_hinges, t_cen, t_dk, r_g, r_p, r_m, r_u)
@@ -763,9 +774,14 @@ def run(st, spec, geo, w, exp_limit, anytime, lazy_steps):  # noqa: ANN001, ANN2
                 # before a path through it may be returned)
                 nflag[v] |= UNVERIFIED
             else:
-                ctr[C_STEP_TESTS] += 1
-                if not step_clear(geo, w, xa, ya, ma, corners_a, cen_a, xb, yb, dk):
-                    continue
+                if back:
+                    # (from the child: it overwrites the parent's bounds in w, which only forward tests read)
+                    if not _edge_ok(st, spec, geo, w, u, v, mi, t_comps, t_m, t_corners, t_hinges, t_cen, t_dk):
+                        continue
+                else:
+                    ctr[C_STEP_TESTS] += 1
+                    if not step_clear(geo, w, xa, ya, ma, corners_a, cen_a, xb, yb, dk):
+                        continue
             ctr[C_GEN] += 1
             ng[v] = gn
             npar[v] = u
