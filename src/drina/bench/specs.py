@@ -10,7 +10,7 @@ Examples: ``fast``, ``fast:w=2``, ``fast:w=2,h=modules``, ``paper``,
 ``ompl:RRTConnect``, ``ompl:RRT*:run=budget``.
 
 Keys for drina engines (short forms in brackets): ``weight`` (w), ``heuristic``
-(h), ``cost`` (c), ``successors`` (s), ``anytime`` (a); they are passed to
+(h), ``cost`` (c), ``successors`` (s), ``anytime`` (a), ``direction`` (d); they are passed to
 :func:`drina.plan` as engine options and override the scenario's own
 ``planner`` options.  Keys for OMPL planners: ``run`` (``first``: stop at the
 first exact solution, the default; ``budget``: use the whole time budget, as
@@ -29,7 +29,7 @@ from drina.cli import option_value
 from drina.errors import InputError
 
 #: Short option names accepted for drina engines.
-DRINA_KEYS = {"w": "weight", "h": "heuristic", "c": "cost", "s": "successors", "a": "anytime"}
+DRINA_KEYS = {"w": "weight", "h": "heuristic", "c": "cost", "s": "successors", "a": "anytime", "d": "direction"}
 #: The OMPL planners drina bench knows, by canonical name, with accepted aliases.
 OMPL_PLANNERS = {
     "RRTConnect": ("rrtconnect",),
