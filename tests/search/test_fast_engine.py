@@ -344,7 +344,7 @@ def test_the_reverse_search_finds_the_forward_optimum(problem: Problem) -> None:
 
 def test_both_directions_go_on_with_the_cheaper_first_path_and_count_all_work() -> None:
     problem = drina.load_scenario(SCENARIOS / "five-module.yaml").with_settings(limits=Limits(6.0, 10**8))
-    plan = drina.plan(problem, anytime=True)  # direction "auto": both, in the anytime mode
+    plan = drina.plan(problem, anytime=True, direction="both")
     assert plan.solved and validate_plan(plan, problem, sample_mm=2.0) == []
     seg = plan.stats["segments"][0]
     probe = seg["directions"]
@@ -355,10 +355,9 @@ def test_both_directions_go_on_with_the_cheaper_first_path_and_count_all_work() 
     # the dropped direction's expansions count in the plan's
     assert plan.stats["expansions"] >= probe[other]["expansions"] + seg["improvements"][-1]["expansions"]
     assert plan.cost["module_travel"] <= costs[seg["direction"]] + 1e-6
-    # without the anytime mode, "auto" searches forward only
-    plain = drina.plan(problem)
-    assert plain.stats["segments"][0].get("direction") is None or plain.stats["segments"][0]["direction"] == "forward"
-    assert "directions" not in plain.stats["segments"][0]
+    # by default, forward only
+    plain = drina.plan(problem, anytime=True)
+    assert "direction" not in plain.stats["segments"][0] and "directions" not in plain.stats["segments"][0]
 
 
 def test_both_directions_respect_the_expansion_limit() -> None:
@@ -366,7 +365,7 @@ def test_both_directions_respect_the_expansion_limit() -> None:
     first = drina.plan(problem, anytime=False)
     assert first.solved
     limit = first.stats["expansions"] + 50  # enough for the forward search's first path, not for much more
-    plan = drina.plan(problem.with_settings(limits=Limits(30.0, limit)), anytime=True)
+    plan = drina.plan(problem.with_settings(limits=Limits(30.0, limit)), anytime=True, direction="both")
     assert plan.solved and validate_plan(plan, problem, sample_mm=2.0) == []
     assert plan.stats["expansions"] <= limit
     plain = drina.plan(problem.with_settings(limits=Limits(30.0, limit)), direction="both")

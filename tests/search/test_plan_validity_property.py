@@ -59,7 +59,7 @@ def test_every_returned_plan_is_valid(problem, engine):
 @settings(max_examples=10, deadline=None,
           suppress_health_check=[HealthCheck.filter_too_much, HealthCheck.too_slow, HealthCheck.data_too_large])
 @given(problems(), st.sampled_from(["modules", "paper"]), st.booleans(), st.sampled_from(["paper", "diagonal"]),
-       st.sampled_from(["auto", "forward", "reverse", "both"]))
+       st.sampled_from(["forward", "reverse", "both"]))
 def test_anytime_and_shortcut_plans_are_valid(problem, heuristic, lazy, successors, direction):
     """The fast engine's anytime mode re-parents states after the first solution, and shortcutting rewrites
     the path (with diagonal steps too); a reverse search's path is turned round: the returned plan must still

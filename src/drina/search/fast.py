@@ -41,12 +41,11 @@ scenario's ``planner:`` section; ``docs/engines.md`` has the details):
     In the anytime mode: half of the improvement time goes to searches
     inside a tube about the best path (:func:`path_tube`), each result
     shortcut and kept when cheaper.
-``direction`` (default ``auto``)
+``direction`` (default ``forward``)
     ``forward``: search from the start; ``reverse``: from the goal, the path
     turned round (each step tested the way the robot drives it); ``both``:
     both to their first path, then go on with the cheaper (see
-    :meth:`FastEngine._both`); ``auto``: ``both`` in the anytime mode, else
-    ``forward``.
+    :meth:`FastEngine._both`).
 """
 
 from __future__ import annotations
@@ -116,7 +115,7 @@ REVERSE_PROBE_SHARE = 0.25
 REVERSE_PROBE_RATIO = 4.0
 REVERSE_PROBE_MIN_S = 0.5
 
-DIRECTIONS = ("auto", "forward", "reverse", "both")
+DIRECTIONS = ("forward", "reverse", "both")
 
 #: With ``successors="auto"``: the paper's set up to this many modules (1,214 moves for five), else ``local``.
 AUTO_PAPER_MAX_MODULES = 5
@@ -188,7 +187,7 @@ class FastEngine:
         max_memory_gb: float = 1.5,
         shortcut: bool = True,
         refine: bool = False,
-        direction: str = "auto",
+        direction: str = "forward",
     ) -> None:
         check_weight(weight)
         if heuristic not in HEURISTICS:
@@ -317,7 +316,7 @@ class FastEngine:
         budget: Budget,
         segment: int = 0,
     ) -> SegmentResult:
-        direction = self.direction_used()
+        direction = self.direction
         if direction == "forward":
             return _resume(self._search(lattice, start, goal, budget, segment))
         if direction == "reverse":
@@ -325,12 +324,6 @@ class FastEngine:
             res.stats["direction"] = "reverse"
             return _reversed(res)
         return self._both(lattice, start, goal, budget, segment)
-
-    def direction_used(self) -> str:
-        """The direction searched (resolves ``auto``: ``both`` in the anytime mode, else ``forward``)."""
-        if self.direction != "auto":
-            return self.direction
-        return "both" if self.anytime else "forward"
 
     def _both(self, lattice: Lattice, start: tuple[int, ...], goal: tuple[int, ...], budget: Budget,
               segment: int) -> SegmentResult:
