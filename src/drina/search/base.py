@@ -52,6 +52,10 @@ class Budget:
     def out_of_time(self) -> bool:
         return time.perf_counter() >= self.deadline
 
+    def share_left(self, now: float) -> float:
+        """This segment's share of the time left at ``now``: what remains over the segments still to plan."""
+        return max(0.0, self.deadline - now) / max(1, self.segments_left)
+
 
 @dataclass
 class SegmentResult:

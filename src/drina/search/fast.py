@@ -352,8 +352,7 @@ class FastEngine:
                 res_f.stats["direction"] = "forward"
                 return res_f
         now = time.perf_counter()
-        left = max(1, int(getattr(budget, "segments_left", 1)))
-        probe_deadline = now + min(REVERSE_PROBE_SHARE * max(0.0, budget.deadline - now) / left,
+        probe_deadline = now + min(REVERSE_PROBE_SHARE * budget.share_left(now),
                                    max(REVERSE_PROBE_MIN_S, REVERSE_PROBE_RATIO * (now - t0)))
         # a finished search has taken its expansions off the budget; a paused one has not
         spent_f = first_f.expansions if first_f is not None else 0
@@ -368,10 +367,10 @@ class FastEngine:
             first_r, res_r = None, stop.value
         probe_s = time.perf_counter() - now
         # the first paths, compared after the direct shortcut phase (a finished search has shortcut its own)
-        cost_f = self._direct_cost(lattice, first_f.keys, budget.deadline) if first_f is not None else \
+        cost_f = self._direct_cost(lattice, first_f.keys, budget.deadline, False) if first_f is not None else \
             float(res_f.stats["cost_value"])  # type: ignore[union-attr]
         if first_r is not None:
-            cost_r = self._direct_cost(lattice, np.ascontiguousarray(first_r.keys[::-1]), budget.deadline)
+            cost_r = self._direct_cost(lattice, first_r.keys, budget.deadline, True)
         elif res_r is not None and res_r.status == SOLVED:
             cost_r = float(res_r.stats["cost_value"])
         else:
@@ -408,16 +407,16 @@ class FastEngine:
         res.stats["directions_s"] = round(time.perf_counter() - t0, 6)
         return _reversed(res) if direction == "reverse" else res
 
-    def _direct_cost(self, lattice: Lattice, keys: NDArray[np.int64], deadline: float) -> float:
+    def _direct_cost(self, lattice: Lattice, keys: NDArray[np.int64], deadline: float, reverse: bool) -> float:
         """A path's cost after the direct shortcut phase (what :meth:`_both` compares)."""
-        if not (self.shortcut and self.successor_set(lattice.robot.modules) in SHORTCUT_SETS and len(keys) > 2):
-            return self._path_cost(lattice, None, keys)
-        prep = self._prepare(lattice)
-        out, _ = shortcut(prep.geo, make_work(lattice.robot.modules), keys, (lattice.origin.x, lattice.origin.y),
-                          lattice.resolution, COSTS[self.cost], lattice.robot.side * math.radians(lattice.angle_step),
-                          deadline=deadline, partial=False,
-                          diagonal=self.successor_set(lattice.robot.modules) == "diagonal")
-        return min(self._path_cost(lattice, None, out), self._path_cost(lattice, None, keys))
+        if self._shortcuts(lattice, keys):
+            keys = self._shortcut(lattice, self._prepare(lattice).geo, make_work(lattice.robot.modules), keys, {},
+                                  deadline, reverse, partial=False)
+        return self._path_cost(lattice, None, keys)
+
+    def _shortcuts(self, lattice: Lattice, keys: NDArray[np.int64]) -> bool:
+        """Whether a path of ``keys`` gets shortcut (the option, a successor set with direct paths, a stretch)."""
+        return self.shortcut and self.successor_set(lattice.robot.modules) in SHORTCUT_SETS and len(keys) > 2
 
     def _search(
         self,
@@ -548,8 +547,7 @@ class FastEngine:
                                            _nbytes(st), time.perf_counter() - t_loop)
                     now = time.perf_counter()
                 # the improvement phase gets this segment's share of the remaining time
-                left = max(1, int(getattr(budget, "segments_left", 1)))
-                seg_deadline = now + (budget.deadline - now) / left
+                seg_deadline = now + budget.share_left(now)
                 if self.shortcut:
                     # leave the shortcutting of the final path some of that time
                     share = seg_deadline - now
@@ -594,7 +592,7 @@ class FastEngine:
         if status != SOLVED or best_path is None:
             return SegmentResult(status, empty, expansions, int(st.ctr[K.C_GEN]), message, stats)
         keys = K.decode_many(spec, best_path)
-        if self.shortcut and stats["successors"] in SHORTCUT_SETS and len(keys) > 2:
+        if self._shortcuts(lattice, keys):
             keys = self._shortcut(lattice, geo, work, keys, stats, budget.deadline, reverse)
         generated = int(st.ctr[K.C_GEN])
         if refine_deadline is not None and not stats["optimal"] and len(keys) > 2:
@@ -703,7 +701,7 @@ class FastEngine:
             loop_s += took
             cost = None
             if path is not None:
-                if self.shortcut and self.successor_set(lattice.robot.modules) in SHORTCUT_SETS and len(path) > 2:
+                if self._shortcuts(lattice, path):
                     path = self._shortcut(lattice, geo, work, path, {}, deadline, spec.fparams[K.P_REVERSE] != 0.0)
                 cost = self._path_cost(lattice, None, path)
             rounds.append({"radius": radius, "halfwidth": halfwidth, "ended": why, "expansions": expansions,
@@ -722,25 +720,28 @@ class FastEngine:
         return best
 
     def _shortcut(self, lattice: Lattice, geo: Geo, work: Any, keys: NDArray[np.int64], stats: dict[str, Any],
-                  deadline: float, reverse: bool = False) -> NDArray[np.int64]:
+                  deadline: float, reverse: bool = False, partial: bool | None = None) -> NDArray[np.int64]:
         """The found path with its wiggles cut out (:mod:`drina.search.shortcut`); the stats say what it saved.
 
         A reverse search's path (``reverse``) is shortcut the way the robot
-        drives it, and returned in the search's order.
+        drives it, and returned in the search's order.  ``partial`` (default:
+        in the anytime mode) runs the second, partial phase too.
         """
+        if partial is None:
+            partial = self.anytime
         if reverse:
             return np.ascontiguousarray(self._shortcut(lattice, geo, work, np.ascontiguousarray(keys[::-1]), stats,
-                                                       deadline)[::-1])
+                                                       deadline, partial=partial)[::-1])
         t0 = time.perf_counter()
         before = self._path_cost(lattice, None, keys)
         out, passes = shortcut(geo, work, keys, (lattice.origin.x, lattice.origin.y), lattice.resolution,
                                COSTS[self.cost], lattice.robot.side * math.radians(lattice.angle_step),
-                               deadline=deadline, partial=self.anytime,
+                               deadline=deadline, partial=partial,
                                diagonal=self.successor_set(lattice.robot.modules) == "diagonal")
         after = self._path_cost(lattice, None, out)
         if not after < before:
             out, after = keys, before
-        stats["shortcut"] = {"partial": self.anytime, "cost_before": before, "cost_after": after,
+        stats["shortcut"] = {"partial": partial, "cost_before": before, "cost_after": after,
                              "states_before": int(len(keys)),
                              "states_after": int(len(out)), "passes": passes,
                              "time_s": round(time.perf_counter() - t0, 6)}
