@@ -377,3 +377,52 @@ def test_direction_is_checked() -> None:
     with pytest.raises(InputError) as err:
         FastEngine(direction="sideways")
     assert err.value.field == "planner.direction"
+
+
+# -- seeding the diagonal set with the paper's moves -------------------------------------------
+def test_a_diagonal_anytime_search_starts_from_a_paper_path_and_counts_its_work() -> None:
+    """The paper's moves are a subset of the diagonal set's: its first path (found on the smaller set) is a
+    path of the diagonal lattice, shortcut on diagonal moves, and the diagonal search improves on it."""
+    problem = drina.load_scenario(SCENARIOS / "case1-like.yaml").with_settings(limits=Limits(4.0, 10**8))
+    plan = drina.plan(problem, successors="diagonal", anytime=True)
+    assert plan.solved and validate_plan(plan, problem, sample_mm=2.0) == []
+    seg = plan.stats["segments"][0]
+    seed = seg["seed"]
+    assert seed["successors"] == "paper" and seed["status"] == "solved" and seed["moves"] < seg["moves"]
+    assert seed["cost_after_shortcut"] <= seed["cost"]
+    first = seg["improvements"][0]
+    assert first["successors"] == "paper" and first["cost"] == seed["cost_after_shortcut"]
+    # the seed's expansions count in the segment's, and every later improvement is cheaper
+    assert plan.stats["expansions"] >= seed["expansions"]
+    costs = [imp["cost"] for imp in seg["improvements"]]
+    assert costs == sorted(costs, reverse=True)
+    assert plan.cost["module_travel"] <= seed["cost_after_shortcut"] + 1e-6
+    # seed: none, or a search that is not anytime, searches the diagonal set from the start
+    for options in ({"anytime": True, "seed": "none"}, {"anytime": False}):
+        plain = drina.plan(problem, successors="diagonal", **options)
+        assert plain.solved and "seed" not in plain.stats["segments"][0]
+
+
+def test_a_seeded_search_respects_the_expansion_limit_in_every_direction() -> None:
+    problem = drina.load_scenario(SCENARIOS / "case1-like.yaml")
+    first = drina.plan(problem, successors="paper")
+    limit = first.stats["expansions"] + 40
+    for direction in ("forward", "reverse", "both"):
+        plan = drina.plan(problem.with_settings(limits=Limits(30.0, limit)), successors="diagonal", anytime=True,
+                          direction=direction)
+        assert plan.stats["expansions"] <= limit
+        if plan.solved:
+            assert validate_plan(plan, problem, sample_mm=2.0) == []
+    # seed: paper without the anytime mode: the seed's path, shortcut on diagonal moves, is the plan
+    plan = drina.plan(problem, successors="diagonal", seed="paper")
+    assert plan.solved and validate_plan(plan, problem, sample_mm=2.0) == []
+    assert plan.stats["segments"][0]["seed"]["expansions"] == plan.stats["expansions"]
+
+
+def test_seed_is_checked() -> None:
+    with pytest.raises(InputError) as err:
+        FastEngine(seed="random")
+    assert err.value.field == "planner.seed"
+    with pytest.raises(InputError) as err:
+        FastEngine(seed="paper", successors="paper")
+    assert err.value.field == "planner.seed" and "diagonal" in str(err.value)

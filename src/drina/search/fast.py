@@ -50,6 +50,7 @@ scenario's ``planner:`` section; ``docs/engines.md`` has the details):
 
 from __future__ import annotations
 
+import dataclasses
 import inspect
 import math
 import time
@@ -116,6 +117,9 @@ REVERSE_PROBE_RATIO = 4.0
 REVERSE_PROBE_MIN_S = 0.5
 
 DIRECTIONS = ("forward", "reverse", "both")
+
+#: ``seed``: ``auto`` is ``paper`` for the diagonal set in the anytime mode, else ``none``.
+SEEDS = ("auto", "none", "paper")
 
 #: With ``successors="auto"``: the paper's set up to this many modules (1,214 moves for five), else ``local``.
 AUTO_PAPER_MAX_MODULES = 5
@@ -188,6 +192,7 @@ class FastEngine:
         shortcut: bool = True,
         refine: bool = False,
         direction: str = "forward",
+        seed: str = "auto",
     ) -> None:
         check_weight(weight)
         if heuristic not in HEURISTICS:
@@ -201,6 +206,11 @@ class FastEngine:
         if direction not in DIRECTIONS:
             raise InputError(f"unknown direction {direction!r} (known: {', '.join(DIRECTIONS)})",
                              field="planner.direction")
+        if seed not in SEEDS:
+            raise InputError(f"unknown seed {seed!r} (known: {', '.join(SEEDS)})", field="planner.seed")
+        if seed == "paper" and successors != "diagonal":
+            raise InputError("seed: paper needs successors: diagonal (the paper's moves are a subset of those only)",
+                             field="planner.seed")
         if straight_queue is not None and not isinstance(straight_queue, bool):
             raise InputError(f"must be true, false or unset, got {straight_queue!r}", field="planner.straight_queue")
         for name, value in (("angle_weight", angle_weight), ("straight_weight", straight_weight),
@@ -223,6 +233,7 @@ class FastEngine:
         self.shortcut = shortcut
         self.refine = refine
         self.direction = direction
+        self.seed = seed
         self._prepared: dict[int, tuple[Lattice, _Prepared]] = {}
         # before any budget starts: compiling (first run after installing) or loading the kernels
         # from numba's disk cache must not eat the caller's time limit
@@ -473,11 +484,9 @@ class FastEngine:
         if blocked:
             return SegmentResult(NO_PATH, empty, 0, 0, f"a single module cannot reach the goal: {blocked}", stats)
         stats["queues"] = queues
-        st = _start_search(spec, geo, work, start_c, s_centres, h0, self.weight, queues)
         limit = budget.expansions - spent_before
         cap = self.max_memory if mem_cap is None else mem_cap
         chunk = 256
-        last_report = time.perf_counter()
         improvements: list[dict[str, Any]] = []
         completed: list[float] = []  # weights whose iteration finished
         weight = self.weight
@@ -486,8 +495,49 @@ class FastEngine:
         lazy = self.lazy_steps
         refine_deadline: float | None = None
         status, message = NO_PATH, "the search space was exhausted"
+        improving = False  # in the anytime mode's improvement phase
+        seeded = self._seeds(n)
+        seed_exp = seed_gen = 0
+        seed_loop = 0.0
+        if seeded:
+            # the first path on the paper's moves (a subset of this set's), then this set's search improves on it
+            sres = self._seed_search(lattice, start, goal, budget, segment, reverse, first_deadline, spent_before, cap)
+            seed_exp, seed_gen = sres.expansions, sres.generated
+            seed_loop = float(sres.stats.get("loop_s", 0.0))
+            seed_stats: dict[str, Any] = {"successors": "paper", "moves": sres.stats.get("moves"),
+                                          "status": sres.status, "expansions": seed_exp,
+                                          "search_s": sres.stats.get("search_s"), "loop_s": seed_loop}
+            if sres.status != SOLVED:
+                budget.expansions -= seed_exp
+                sres.stats["seed"] = seed_stats
+                return sres
+            keys0 = sres.path
+            seed_stats["cost"] = self._path_cost(lattice, None, keys0)
+            if self.anytime and self._shortcuts(lattice, keys0):
+                # on this set's direct paths: the incumbent that prunes the search below
+                keys0 = self._shortcut(lattice, geo, work, keys0, {}, budget.deadline, reverse)
+            cost0 = self._path_cost(lattice, None, keys0)
+            seed_stats["cost_after_shortcut"] = cost0
+            stats["seed"] = seed_stats
+            best_path = np.array([K.encode(spec, row) for row in keys0], dtype=np.int64)
+            improvements.append({"time_s": round(time.perf_counter() - t0, 6), "weight": self.weight, "cost": cost0,
+                                 "bound": None, "expansions": seed_exp, "successors": "paper"})
+            status, message = SOLVED, ""
+            limit -= seed_exp
+            if self.anytime:
+                improving = True
+                if pause:
+                    limit -= yield _Paused(keys0, seed_exp, seed_gen, 0, seed_loop)
+                seg_deadline, refine_deadline = self._improvement_deadlines(budget, time.perf_counter())
+                if self.heuristic == "modules" and spec.fparams[K.P_ANGLE_COEF] > 0:
+                    spec.fparams[K.P_ANGLE_COEF] = 0.0
+                    h0 = float(K.heuristic(spec, start_c, s_centres, lattice.heading_steps))
+        st = _start_search(spec, geo, work, start_c, s_centres, h0, self.weight, queues)
+        if seeded and self._prunes():
+            st.fv[K.V_PRUNE] = improvements[-1]["cost"]
+        last_report = time.perf_counter()
         t_loop = time.perf_counter()
-        while True:
+        while not seeded or self.anytime:
             now = time.perf_counter()
             if now >= seg_deadline or (first_deadline is not None and best_path is None and now >= first_deadline):
                 status, message = LIMIT_REACHED, "time limit reached"
@@ -540,22 +590,14 @@ class FastEngine:
             status, message = SOLVED, ""
             if not self.anytime or weight <= 1.0 or bound == 1.0:
                 break
-            if len(completed) == 1:
+            if not improving:
+                improving = True
                 if pause:
                     # hand over (see _both); resumed, the other direction's expansions come off the limit
                     limit -= yield _Paused(K.decode_many(spec, path), int(st.ctr[K.C_EXP]), int(st.ctr[K.C_GEN]),
                                            _nbytes(st), time.perf_counter() - t_loop)
                     now = time.perf_counter()
-                # the improvement phase gets this segment's share of the remaining time
-                seg_deadline = now + budget.share_left(now)
-                if self.shortcut:
-                    # leave the shortcutting of the final path some of that time
-                    share = seg_deadline - now
-                    seg_deadline -= min(SHORTCUT_RESERVE_MAX_S, SHORTCUT_RESERVE * share)
-                if self.refine:
-                    # and the tube refinement its share of what is left
-                    refine_deadline = seg_deadline
-                    seg_deadline = now + (1.0 - REFINE_SHARE) * (seg_deadline - now)
+                seg_deadline, refine_deadline = self._improvement_deadlines(budget, now)
                 if self.heuristic == "modules" and spec.fparams[K.P_ANGLE_COEF] > 0:
                     # the angle term overestimates module travel: improve without it
                     spec.fparams[K.P_ANGLE_COEF] = 0.0
@@ -570,8 +612,8 @@ class FastEngine:
             stats["stopped"] = "memory limit" if message.startswith("memory") else \
                 "time limit" if message.startswith("time") else "expansion limit"
             status, message = SOLVED, ""
-        stats["loop_s"] = round(time.perf_counter() - t_loop, 6)
-        expansions = int(st.ctr[K.C_EXP])
+        stats["loop_s"] = round(time.perf_counter() - t_loop + seed_loop, 6)
+        expansions = int(st.ctr[K.C_EXP]) + seed_exp
         budget.expansions -= expansions
         stats["nodes"] = int(st.ctr[K.C_NODES])
         stats["state_tests"] = int(st.ctr[K.C_STATE_TESTS])
@@ -583,18 +625,19 @@ class FastEngine:
             stats["final_weight"] = final["weight"]
             stats["cost_value"] = final["cost"]
             stats["bound"] = final["bound"]
-            stats["optimal"] = bool(stats["admissible"] and (min(completed) <= 1.0 or final["bound"] == 1.0))
+            stats["optimal"] = bool(stats["admissible"] and ((completed and min(completed) <= 1.0)
+                                                             or final["bound"] == 1.0))
             if self.anytime:
                 stats["improvements"] = improvements
                 stats["weights_completed"] = completed
         else:
             stats["optimal"] = False
         if status != SOLVED or best_path is None:
-            return SegmentResult(status, empty, expansions, int(st.ctr[K.C_GEN]), message, stats)
+            return SegmentResult(status, empty, expansions, int(st.ctr[K.C_GEN]) + seed_gen, message, stats)
         keys = K.decode_many(spec, best_path)
         if self._shortcuts(lattice, keys):
             keys = self._shortcut(lattice, geo, work, keys, stats, budget.deadline, reverse)
-        generated = int(st.ctr[K.C_GEN])
+        generated = int(st.ctr[K.C_GEN]) + seed_gen
         if refine_deadline is not None and not stats["optimal"] and len(keys) > 2:
             st = grown = None  # the tube searches get the memory cap to themselves
             keys = self._refine(lattice, spec, geo, work, keys, stats, refine_deadline, budget)
@@ -602,6 +645,41 @@ class FastEngine:
             expansions += stats["refine"]["expansions"]
             stats["loop_s"] = round(stats["loop_s"] + stats["refine"]["loop_s"], 6)
         return SegmentResult(SOLVED, keys, expansions, generated, "", stats)
+
+    def _improvement_deadlines(self, budget: Budget, now: float) -> tuple[float, float | None]:
+        """When the anytime mode's ARA* iterations, and its tube refinement (if on), must stop."""
+        # the improvement phase gets this segment's share of the remaining time
+        seg_deadline = now + budget.share_left(now)
+        if self.shortcut:
+            # leave the shortcutting of the final path some of that time
+            seg_deadline -= min(SHORTCUT_RESERVE_MAX_S, SHORTCUT_RESERVE * (seg_deadline - now))
+        if not self.refine:
+            return seg_deadline, None
+        # and the tube refinement its share of what is left
+        return now + (1.0 - REFINE_SHARE) * (seg_deadline - now), seg_deadline
+
+    def _seeds(self, modules: int) -> bool:
+        """Whether the first path is sought on the paper's moves (option ``seed``)."""
+        if self.seed == "auto":
+            return self.anytime and self.successor_set(modules) == "diagonal"
+        return self.seed == "paper"
+
+    def _seed_search(self, lattice: Lattice, start: tuple[int, ...], goal: tuple[int, ...], budget: Budget,
+                     segment: int, reverse: bool, first_deadline: float | None, spent_before: int,
+                     mem_cap: float) -> SegmentResult:
+        """The first path on the paper's moves: this search without its anytime mode, shortcutting or refinement.
+
+        Same weight, heuristic, cost, queues, step checks and direction; its
+        path is in the search's order.  Its expansions are left on ``budget``
+        (the caller counts them with its own).
+        """
+        eng = FastEngine(weight=self.weight, heuristic=self.heuristic, cost=self.cost, successors="paper",
+                         angle_weight=self.angle_weight, straight_queue=self.straight_queue,
+                         straight_weight=self.straight_weight, align_weight=self.align_weight,
+                         lazy_steps=self.lazy_steps, max_memory_gb=mem_cap / 1e9, shortcut=False)
+        eng._prepared = self._prepared  # the map's preparation does not depend on the moves
+        return _resume(eng._search(lattice, start, goal, dataclasses.replace(budget), segment, reverse=reverse,
+                                   first_deadline=first_deadline, spent_before=spent_before))
 
     def _chunk(self, st: K.SearchState, spec: K.Spec, geo: Geo, work: Any, limit: int, chunk: int, anytime: bool,
                lazy: bool, cap: float) -> tuple[int, K.SearchState | None, int]:
