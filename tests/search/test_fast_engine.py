@@ -397,8 +397,8 @@ def test_a_diagonal_anytime_search_starts_from_a_paper_path_and_counts_its_work(
     costs = [imp["cost"] for imp in seg["improvements"]]
     assert costs == sorted(costs, reverse=True)
     assert plan.cost["module_travel"] <= seed["cost_after_shortcut"] + 1e-6
-    # seed: none, or a search that is not anytime, searches the diagonal set from the start
-    for options in ({"anytime": True, "seed": "none"}, {"anytime": False}):
+    # paper_seed false, or a search that is not anytime, searches the diagonal set from the start
+    for options in ({"anytime": True, "paper_seed": False}, {"anytime": False}):
         plain = drina.plan(problem, successors="diagonal", **options)
         assert plain.solved and "seed" not in plain.stats["segments"][0]
 
@@ -413,16 +413,16 @@ def test_a_seeded_search_respects_the_expansion_limit_in_every_direction() -> No
         assert plan.stats["expansions"] <= limit
         if plan.solved:
             assert validate_plan(plan, problem, sample_mm=2.0) == []
-    # seed: paper without the anytime mode: the seed's path, shortcut on diagonal moves, is the plan
-    plan = drina.plan(problem, successors="diagonal", seed="paper")
+    # paper_seed without the anytime mode: the seed's path, shortcut on diagonal moves, is the plan
+    plan = drina.plan(problem, successors="diagonal", paper_seed=True)
     assert plan.solved and validate_plan(plan, problem, sample_mm=2.0) == []
     assert plan.stats["segments"][0]["seed"]["expansions"] == plan.stats["expansions"]
 
 
-def test_seed_is_checked() -> None:
+def test_paper_seed_is_checked() -> None:
     with pytest.raises(InputError) as err:
-        FastEngine(seed="random")
-    assert err.value.field == "planner.seed"
+        FastEngine(paper_seed="yes")
+    assert err.value.field == "planner.paper_seed"
     with pytest.raises(InputError) as err:
-        FastEngine(seed="paper", successors="paper")
-    assert err.value.field == "planner.seed" and "diagonal" in str(err.value)
+        FastEngine(paper_seed=True, successors="paper")
+    assert err.value.field == "planner.paper_seed" and "diagonal" in str(err.value)

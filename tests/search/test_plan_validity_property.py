@@ -59,14 +59,14 @@ def test_every_returned_plan_is_valid(problem, engine):
 @settings(max_examples=10, deadline=None,
           suppress_health_check=[HealthCheck.filter_too_much, HealthCheck.too_slow, HealthCheck.data_too_large])
 @given(problems(), st.sampled_from(["modules", "paper"]), st.booleans(), st.sampled_from(["paper", "diagonal"]),
-       st.sampled_from(["forward", "reverse", "both"]), st.sampled_from(["auto", "none"]))
-def test_anytime_and_shortcut_plans_are_valid(problem, heuristic, lazy, successors, direction, seed):
+       st.sampled_from(["forward", "reverse", "both"]), st.sampled_from([None, False]))
+def test_anytime_and_shortcut_plans_are_valid(problem, heuristic, lazy, successors, direction, paper_seed):
     """The fast engine's anytime mode re-parents states after the first solution, and shortcutting rewrites
     the path (with diagonal steps too); a reverse search's path is turned round: the returned plan must still
     pass the independent check, at the cost it reports, within the expansion limit."""
     problem = problem.with_settings(limits=Limits(1.0, 3000))
     plan = drina.plan(problem, engine="fast", weight=3.0, heuristic=heuristic, anytime=True, lazy_steps=lazy,
-                      successors=successors, direction=direction, seed=seed)
+                      successors=successors, direction=direction, paper_seed=paper_seed)
     event(plan.status)
     assert plan.stats["expansions"] <= problem.limits.max_expansions
     if plan.solved:

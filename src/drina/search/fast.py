@@ -23,10 +23,10 @@ scenario's ``planner:`` section; ``docs/engines.md`` has the details):
     goal cell plus ``L * sum |dq|`` (radians).  ``modules``: the sum over all
     modules of each centre's free-space distance to its goal centre (one
     Dijkstra field per module) plus the same angle term.
-``cost`` (default ``paper``)
+``cost`` (default ``travel``)
     ``paper``: equation (6).  ``travel``: module travel, the distance moved by
     all module centres.
-``successors`` (default ``paper``)
+``successors`` (default ``auto``: ``paper`` up to five modules, ``local`` above)
     ``paper``: the 5 * 3^n - 1 moves; ``diagonal``: those and the diagonal
     linear moves, 9 * 3^n - 1; ``local``: 30 n - 16 moves; ``single``: 4 + 10 n
     moves that change at most one hinge (see :mod:`drina.search.lattice`).
@@ -46,6 +46,12 @@ scenario's ``planner:`` section; ``docs/engines.md`` has the details):
     turned round (each step tested the way the robot drives it); ``both``:
     both to their first path, then go on with the cheaper (see
     :meth:`FastEngine._both`).
+``paper_seed`` (default unset)
+    True: find the first path on the paper's moves (a subset of the
+    diagonal set's, so a path of the diagonal lattice), shortcut it on
+    diagonal moves, and let the diagonal search improve on it (pruned by its
+    cost); unset: so for ``successors="diagonal"`` in the anytime mode;
+    False: never.
 """
 
 from __future__ import annotations
@@ -118,8 +124,6 @@ REVERSE_PROBE_MIN_S = 0.5
 
 DIRECTIONS = ("forward", "reverse", "both")
 
-#: ``seed``: ``auto`` is ``paper`` for the diagonal set in the anytime mode, else ``none``.
-SEEDS = ("auto", "none", "paper")
 
 #: With ``successors="auto"``: the paper's set up to this many modules (1,214 moves for five), else ``local``.
 AUTO_PAPER_MAX_MODULES = 5
@@ -192,7 +196,7 @@ class FastEngine:
         shortcut: bool = True,
         refine: bool = False,
         direction: str = "forward",
-        seed: str = "auto",
+        paper_seed: bool | None = None,
     ) -> None:
         check_weight(weight)
         if heuristic not in HEURISTICS:
@@ -206,11 +210,11 @@ class FastEngine:
         if direction not in DIRECTIONS:
             raise InputError(f"unknown direction {direction!r} (known: {', '.join(DIRECTIONS)})",
                              field="planner.direction")
-        if seed not in SEEDS:
-            raise InputError(f"unknown seed {seed!r} (known: {', '.join(SEEDS)})", field="planner.seed")
-        if seed == "paper" and successors != "diagonal":
-            raise InputError("seed: paper needs successors: diagonal (the paper's moves are a subset of those only)",
-                             field="planner.seed")
+        if paper_seed is not None and not isinstance(paper_seed, bool):
+            raise InputError(f"must be true, false or unset, got {paper_seed!r}", field="planner.paper_seed")
+        if paper_seed and successors != "diagonal":
+            raise InputError("paper_seed needs successors: diagonal (the paper's moves are a subset of those only)",
+                             field="planner.paper_seed")
         if straight_queue is not None and not isinstance(straight_queue, bool):
             raise InputError(f"must be true, false or unset, got {straight_queue!r}", field="planner.straight_queue")
         for name, value in (("angle_weight", angle_weight), ("straight_weight", straight_weight),
@@ -233,7 +237,7 @@ class FastEngine:
         self.shortcut = shortcut
         self.refine = refine
         self.direction = direction
-        self.seed = seed
+        self.paper_seed = paper_seed
         self._prepared: dict[int, tuple[Lattice, _Prepared]] = {}
         # before any budget starts: compiling (first run after installing) or loading the kernels
         # from numba's disk cache must not eat the caller's time limit
@@ -659,10 +663,10 @@ class FastEngine:
         return now + (1.0 - REFINE_SHARE) * (seg_deadline - now), seg_deadline
 
     def _seeds(self, modules: int) -> bool:
-        """Whether the first path is sought on the paper's moves (option ``seed``)."""
-        if self.seed == "auto":
+        """Whether the first path is sought on the paper's moves (option ``paper_seed``)."""
+        if self.paper_seed is None:
             return self.anytime and self.successor_set(modules) == "diagonal"
-        return self.seed == "paper"
+        return self.paper_seed
 
     def _seed_search(self, lattice: Lattice, start: tuple[int, ...], goal: tuple[int, ...], budget: Budget,
                      segment: int, reverse: bool, first_deadline: float | None, spent_before: int,
