@@ -107,8 +107,8 @@ SHORTCUT_RESERVE_MAX_S = 1.0
 SHORTCUT_SETS = ("paper", "diagonal")
 
 #: Tube refinement (anytime mode): the tube's starting radius (grid cells) and angle half-width (angle steps), ...
-REFINE_RADIUS = 2
-REFINE_HALFWIDTH = 2
+REFINE_RADIUS = 1
+REFINE_HALFWIDTH = 1
 #: ... the weight of its searches, and the most rounds it runs.
 REFINE_WEIGHT = 1.5
 REFINE_MAX_ROUNDS = 12
