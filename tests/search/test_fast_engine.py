@@ -426,3 +426,12 @@ def test_paper_seed_is_checked() -> None:
     with pytest.raises(InputError) as err:
         FastEngine(paper_seed=True, successors="paper")
     assert err.value.field == "planner.paper_seed" and "diagonal" in str(err.value)
+
+
+def test_a_seed_that_runs_out_ends_the_segment_with_its_limit() -> None:
+    problem = drina.load_scenario(SCENARIOS / "case1-like.yaml").with_settings(limits=Limits(30.0, 20))
+    plan = drina.plan(problem, successors="diagonal", anytime=True)
+    assert plan.status == "limit_reached" and len(plan) == 0
+    seg = plan.stats["segments"][0]
+    assert seg["seed"]["status"] == "limit_reached" and seg["successors"] == "diagonal"
+    assert plan.stats["expansions"] <= 20

@@ -124,7 +124,6 @@ REVERSE_PROBE_MIN_S = 0.5
 
 DIRECTIONS = ("forward", "reverse", "both")
 
-
 #: With ``successors="auto"``: the paper's set up to this many modules (1,214 moves for five), else ``local``.
 AUTO_PAPER_MAX_MODULES = 5
 
@@ -512,9 +511,10 @@ class FastEngine:
                                           "status": sres.status, "expansions": seed_exp,
                                           "search_s": sres.stats.get("search_s"), "loop_s": seed_loop}
             if sres.status != SOLVED:
+                # no path (a module cannot reach its goal) or a limit: the seed's outcome is the segment's
                 budget.expansions -= seed_exp
-                sres.stats["seed"] = seed_stats
-                return sres
+                return SegmentResult(sres.status, empty, seed_exp, seed_gen, sres.message,
+                                     {**sres.stats, **stats, "seed": seed_stats})
             keys0 = sres.path
             seed_stats["cost"] = self._path_cost(lattice, None, keys0)
             if self.anytime and self._shortcuts(lattice, keys0):
