@@ -520,8 +520,8 @@ class FastEngine:
             if self.anytime and self._shortcuts(lattice, keys0):
                 # on this set's direct paths: the incumbent that prunes the search below
                 keys0 = self._shortcut(lattice, geo, work, keys0, {}, budget.deadline, reverse)
+                seed_stats["cost_after_shortcut"] = self._path_cost(lattice, None, keys0)
             cost0 = self._path_cost(lattice, None, keys0)
-            seed_stats["cost_after_shortcut"] = cost0
             stats["seed"] = seed_stats
             best_path = np.array([K.encode(spec, row) for row in keys0], dtype=np.int64)
             improvements.append({"time_s": round(time.perf_counter() - t0, 6), "weight": self.weight, "cost": cost0,
