@@ -56,6 +56,7 @@ scenario's ``planner:`` section; ``docs/engines.md`` has the details):
 
 from __future__ import annotations
 
+import copy
 import dataclasses
 import inspect
 import math
@@ -516,12 +517,11 @@ class FastEngine:
                 return SegmentResult(sres.status, empty, seed_exp, seed_gen, sres.message,
                                      {**sres.stats, **stats, "seed": seed_stats})
             keys0 = sres.path
-            seed_stats["cost"] = self._path_cost(lattice, None, keys0)
+            cost0 = seed_stats["cost"] = self._path_cost(lattice, None, keys0)
             if self.anytime and self._shortcuts(lattice, keys0):
                 # on this set's direct paths: the incumbent that prunes the search below
                 keys0 = self._shortcut(lattice, geo, work, keys0, {}, budget.deadline, reverse)
-                seed_stats["cost_after_shortcut"] = self._path_cost(lattice, None, keys0)
-            cost0 = self._path_cost(lattice, None, keys0)
+                cost0 = seed_stats["cost_after_shortcut"] = self._path_cost(lattice, None, keys0)
             stats["seed"] = seed_stats
             best_path = np.array([K.encode(spec, row) for row in keys0], dtype=np.int64)
             improvements.append({"time_s": round(time.perf_counter() - t0, 6), "weight": self.weight, "cost": cost0,
@@ -533,8 +533,7 @@ class FastEngine:
                 if pause:
                     limit -= yield _Paused(keys0, seed_exp, seed_gen, 0, seed_loop)
                 seg_deadline, refine_deadline = self._improvement_deadlines(budget, time.perf_counter())
-                if self.heuristic == "modules" and spec.fparams[K.P_ANGLE_COEF] > 0:
-                    spec.fparams[K.P_ANGLE_COEF] = 0.0
+                if self._drop_angle_term(spec):
                     h0 = float(K.heuristic(spec, start_c, s_centres, lattice.heading_steps))
         st = _start_search(spec, geo, work, start_c, s_centres, h0, self.weight, queues)
         if seeded and self._prunes():
@@ -602,9 +601,7 @@ class FastEngine:
                                            _nbytes(st), time.perf_counter() - t_loop)
                     now = time.perf_counter()
                 seg_deadline, refine_deadline = self._improvement_deadlines(budget, now)
-                if self.heuristic == "modules" and spec.fparams[K.P_ANGLE_COEF] > 0:
-                    # the angle term overestimates module travel: improve without it
-                    spec.fparams[K.P_ANGLE_COEF] = 0.0
+                if self._drop_angle_term(spec):
                     K.recompute_h(st, spec, geo)
             if self._prunes():
                 # no state whose g + h reaches the incumbent's cost can lead to a cheaper path
@@ -662,6 +659,15 @@ class FastEngine:
         # and the tube refinement its share of what is left
         return now + (1.0 - REFINE_SHARE) * (seg_deadline - now), seg_deadline
 
+    def _drop_angle_term(self, spec: K.Spec) -> bool:
+        """For the improvement phase: the module heuristic's angle term overestimates module travel, so drop it.
+
+        Returns whether it was dropped (then h must be computed again)."""
+        if self.heuristic != "modules" or spec.fparams[K.P_ANGLE_COEF] <= 0:
+            return False
+        spec.fparams[K.P_ANGLE_COEF] = 0.0
+        return True
+
     def _seeds(self, modules: int) -> bool:
         """Whether the first path is sought on the paper's moves (option ``paper_seed``)."""
         if self.paper_seed is None:
@@ -677,11 +683,9 @@ class FastEngine:
         path is in the search's order.  Its expansions are left on ``budget``
         (the caller counts them with its own).
         """
-        eng = FastEngine(weight=self.weight, heuristic=self.heuristic, cost=self.cost, successors="paper",
-                         angle_weight=self.angle_weight, straight_queue=self.straight_queue,
-                         straight_weight=self.straight_weight, align_weight=self.align_weight,
-                         lazy_steps=self.lazy_steps, max_memory_gb=mem_cap / 1e9, shortcut=False)
-        eng._prepared = self._prepared  # the map's preparation does not depend on the moves
+        eng = copy.copy(self)  # shares the map's preparation, which does not depend on the moves
+        eng.successors, eng.paper_seed, eng.max_memory = "paper", False, mem_cap
+        eng.anytime = eng.shortcut = eng.refine = False
         return _resume(eng._search(lattice, start, goal, dataclasses.replace(budget), segment, reverse=reverse,
                                    first_deadline=first_deadline, spent_before=spent_before))
 
