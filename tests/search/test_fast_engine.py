@@ -16,7 +16,7 @@ from drina.errors import InputError
 from drina.problem import Limits, Pose, Problem
 from drina.robot import Robot
 from drina.search import fast_kernels as K
-from drina.search.fast import FastEngine, admissible, next_weight, path_tube
+from drina.search.fast import FastEngine, _grow, _nbytes, admissible, next_weight, path_tube
 from drina.search.heuristics import module_travel_lower_bound
 from drina.search.lattice import Lattice, diagonal_moves, local_moves, paper_moves, single_joint_moves, successor_moves
 from drina.validate import validate_plan
@@ -185,6 +185,27 @@ def test_anytime_says_which_limit_ended_its_improvements() -> None:
     assert plan.solved and validate_plan(plan, problem, sample_mm=2.0) == []
     seg = plan.stats["segments"][0]
     assert seg["stopped"] == "memory limit" and seg["memory_mb"] <= 50.0
+
+
+def test_growth_keeps_every_node_and_respects_the_cap() -> None:
+    state = K.new_state(8, 16, 32, 2.0, queues=2, modules=3)
+    keys = np.array([3, 17, 4096, 99, 5, 123456, 7], dtype=np.int64)
+    for v, key in enumerate(keys):
+        _, slot = K.hash_find(state.htab, key)
+        K.hash_put(state.htab, slot, key, v)
+        state.nkey[v], state.ng[v], state.ncen[v] = key, 10.0 * v, v
+    state.ctr[K.C_NODES] = len(keys)
+    before = _nbytes(state)
+    assert _grow(state, cap=before) is None  # no room: refused, and nothing changed
+    assert _nbytes(state) == before and len(state.nkey) == 8
+    grown = _grow(state, cap=3 * before)
+    assert grown is not None and len(grown.nkey) == 16 and len(grown.htab) == 64
+    assert len(grown.heap_f) == len(grown.heap2_f) == 16  # the queues were nearly empty: not grown
+    assert _nbytes(grown) <= 3 * before
+    for v, key in enumerate(keys):
+        assert K.hash_find(grown.htab, key)[0] == v  # rehashed
+        assert grown.nkey[v] == key and grown.ng[v] == 10.0 * v and (grown.ncen[v] == v).all()
+    assert K.hash_find(grown.htab, 8)[0] == -1
 
 
 # -- options, successor sets, lower bound ----------------------------------------------------

@@ -706,8 +706,7 @@ class FastEngine:
             chunk = int(min(max(64, done * 0.1 / took), 1 << 20))
         if code != K.NEED_ROOM:
             return code, st, chunk
-        grown = _grow(st)
-        return code, (None if grown is None or _nbytes(grown) > cap else grown), chunk
+        return code, _grow(st, cap), chunk
 
     def _angle_coef(self, lattice: Lattice) -> float:
         """The heuristics' angle-term coefficient (per angle step)."""
@@ -1011,8 +1010,13 @@ def _nbytes(st: K.SearchState) -> int:
     return sum(a.nbytes for a in st)
 
 
-def _grow(st: K.SearchState) -> K.SearchState | None:
-    """A copy of the search state with room for twice as many nodes and heap entries."""
+def _grow(st: K.SearchState, cap: float = math.inf) -> K.SearchState | None:
+    """The search state with room for twice as many nodes and heap entries; None (and unchanged) past ``cap`` bytes.
+
+    The arrays grow in place (``ndarray.resize``): a copy would hold the old
+    and the new arrays at once, half as much again as the cap at the last
+    growth.  Nothing else holds a view of them between calls of the loop.
+    """
     nodes = int(st.ctr[K.C_NODES])
     heap = int(max(st.ctr[K.C_HEAP], st.ctr[K.C_HEAP2]))
     N = len(st.nkey)
@@ -1025,23 +1029,16 @@ def _grow(st: K.SearchState) -> K.SearchState | None:
         newH *= 2
     if newN == N and newQ == Q and newH == H:
         newN, newQ, newH = 2 * N, 2 * Q, 2 * H
-
-    def ext(a: NDArray, size: int, fill: float | int) -> NDArray:
-        # the loop initialises every node and heap entry it creates: the new tail needs no fill
-        if size == len(a):
-            return a
-        out = np.empty((size, *a.shape[1:]), dtype=a.dtype)
-        out[: len(a)] = a
-        return out
-
-    htab = st.htab if newH == H else np.full((newH, 2), -1, dtype=np.int64)
-    grown = K.SearchState(
-        ext(st.nkey, newN, 0), ext(st.ng, newN, np.inf), ext(st.nh, newN, 0.0), ext(st.npar, newN, -1),
-        ext(st.nflag, newN, 0), htab, ext(st.heap_f, newQ, 0.0), ext(st.heap_g, newQ, 0.0), ext(st.heap_n, newQ, 0),
-        ext(st.incons, newN, 0), st.ctr, st.fv, ext(st.nh2, newN, 0.0),
-        ext(st.heap2_f, newQ if len(st.heap2_f) > 1 else 1, 0.0), ext(st.heap2_g, newQ if len(st.heap2_f) > 1 else 1, 0.0),
-        ext(st.heap2_n, newQ if len(st.heap2_f) > 1 else 1, 0), ext(st.ncen, newN, 0.0), ext(st.nmove, newN, -1),
-    )
+    node_arrays = (st.nkey, st.ng, st.nh, st.npar, st.nflag, st.incons, st.nh2, st.ncen, st.nmove)
+    heap_arrays = (st.heap_f, st.heap_g, st.heap_n) + ((st.heap2_f, st.heap2_g, st.heap2_n)
+                                                       if len(st.heap2_f) > 1 else ())
+    sizes = [(a, newN) for a in node_arrays] + [(a, newQ) for a in heap_arrays] + [(st.htab, newH)]
+    if _nbytes(st) + sum((size - len(a)) * (a.nbytes // len(a)) for a, size in sizes) > cap:
+        return None
+    for a, size in sizes:
+        if size != len(a):
+            # the loop initialises every node and heap entry it creates; resize fills the tail with zeros
+            a.resize((size, *a.shape[1:]), refcheck=False)
     if newH != H:
-        K.rehash(grown.htab, grown.nkey, nodes)
-    return grown
+        K.rehash(st.htab, st.nkey, nodes)
+    return st
