@@ -196,7 +196,7 @@ def test_growth_keeps_every_node_and_respects_the_cap() -> None:
         state.nkey[v], state.ng[v], state.ncen[v] = key, 10.0 * v, v
     state.ctr[K.C_NODES] = len(keys)
     before = _nbytes(state)
-    assert _grow(state, cap=before) is None  # no room: refused, and nothing changed
+    assert _grow(state, cap=before, room=2) is None  # no room for two more nodes: refused, and nothing changed
     assert _nbytes(state) == before and len(state.nkey) == 8
     grown = _grow(state, cap=3 * before)
     assert grown is not None and len(grown.nkey) == 16 and len(grown.htab) == 64
@@ -206,6 +206,26 @@ def test_growth_keeps_every_node_and_respects_the_cap() -> None:
         assert K.hash_find(grown.htab, key)[0] == v  # rehashed
         assert grown.nkey[v] == key and grown.ng[v] == 10.0 * v and (grown.ncen[v] == v).all()
     assert K.hash_find(grown.htab, 8)[0] == -1
+
+
+def test_a_full_queue_is_compacted_when_nothing_more_fits() -> None:
+    state = K.new_state(64, 16, 256, 1.0)
+    state.ctr[K.C_NODES] = 16
+    state.ng[:16] = np.arange(16.0)
+    for v in range(16):
+        # f = g + 1; every other node closed since it was queued, node 4 queued with a g it no longer has
+        state.ctr[K.C_HEAP] = K.heap_push(state.heap_f, state.heap_g, state.heap_n, state.ctr[K.C_HEAP],
+                                          v + 1.0, v + (0.5 if v == 4 else 0.0), v)
+        if v % 2:
+            state.nflag[v] |= K.CLOSED
+    before = _nbytes(state)
+    assert _grow(state, cap=before, room=4) is state  # nothing could grow, but half the queue was stale
+    assert _nbytes(state) == before and state.ctr[K.C_HEAP] == 7
+    popped = []
+    while state.ctr[K.C_HEAP]:
+        popped.append(int(state.heap_n[0]))
+        state.ctr[K.C_HEAP] = K.heap_pop(state.heap_f, state.heap_g, state.heap_n, state.ctr[K.C_HEAP])
+    assert popped == [0, 2, 6, 8, 10, 12, 14]  # the live entries, in order
 
 
 # -- options, successor sets, lower bound ----------------------------------------------------

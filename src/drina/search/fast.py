@@ -706,7 +706,7 @@ class FastEngine:
             chunk = int(min(max(64, done * 0.1 / took), 1 << 20))
         if code != K.NEED_ROOM:
             return code, st, chunk
-        return code, _grow(st, cap), chunk
+        return code, _grow(st, cap, len(spec.moves)), chunk
 
     def _angle_coef(self, lattice: Lattice) -> float:
         """The heuristics' angle-term coefficient (per angle step)."""
@@ -1010,12 +1010,17 @@ def _nbytes(st: K.SearchState) -> int:
     return sum(a.nbytes for a in st)
 
 
-def _grow(st: K.SearchState, cap: float = math.inf) -> K.SearchState | None:
+def _grow(st: K.SearchState, cap: float = math.inf, room: int = 0) -> K.SearchState | None:
     """The search state with room for twice as many nodes and heap entries; None (and unchanged) past ``cap`` bytes.
 
     The arrays grow in place (``ndarray.resize``): a copy would hold the old
     and the new arrays at once, half as much again as the cap at the last
     growth.  Nothing else holds a view of them between calls of the loop.
+    The hash table keeps at least four slots per node, except at the last
+    growth that fits the cap, where two are enough.  When nothing more fits,
+    the queues' stale entries are dropped instead, if that leaves a quarter
+    of them free and room for ``room`` more nodes and entries (one
+    expansion's children).
     """
     nodes = int(st.ctr[K.C_NODES])
     heap = int(max(st.ctr[K.C_HEAP], st.ctr[K.C_HEAP2]))
@@ -1032,13 +1037,39 @@ def _grow(st: K.SearchState, cap: float = math.inf) -> K.SearchState | None:
     node_arrays = (st.nkey, st.ng, st.nh, st.npar, st.nflag, st.incons, st.nh2, st.ncen, st.nmove)
     heap_arrays = (st.heap_f, st.heap_g, st.heap_n) + ((st.heap2_f, st.heap2_g, st.heap2_n)
                                                        if len(st.heap2_f) > 1 else ())
-    sizes = [(a, newN) for a in node_arrays] + [(a, newQ) for a in heap_arrays] + [(st.htab, newH)]
-    if _nbytes(st) + sum((size - len(a)) * (a.nbytes // len(a)) for a, size in sizes) > cap:
-        return None
-    for a, size in sizes:
+
+    def sizes(hash_slots: int) -> list[tuple[NDArray, int]]:
+        return [(a, newN) for a in node_arrays] + [(a, newQ) for a in heap_arrays] + [(st.htab, hash_slots)]
+
+    def total(grown: list[tuple[NDArray, int]]) -> int:
+        return _nbytes(st) + sum((size - len(a)) * (a.nbytes // len(a)) for a, size in grown)
+
+    grown = sizes(newH)
+    if total(grown) > cap:
+        # the last growth: the hash table as it is, if it stays at most half full (longer probes, twice the nodes)
+        grown = sizes(H)
+        if H < 2 * newN or total(grown) > cap:
+            return _compacted(st, room)
+        newH = H
+    for a, size in grown:
         if size != len(a):
             # the loop initialises every node and heap entry it creates; resize fills the tail with zeros
             a.resize((size, *a.shape[1:]), refcheck=False)
     if newH != H:
         K.rehash(st.htab, st.nkey, nodes)
+    return st
+
+
+def _compacted(st: K.SearchState, room: int) -> K.SearchState | None:
+    """The search state with its queues' stale entries dropped, if that makes room enough; else None."""
+    nodes = int(st.ctr[K.C_NODES])
+    if nodes + room > len(st.nkey) or 2 * (nodes + room) > len(st.htab):
+        return None  # the nodes are what is full
+    K.compact_queues(st)
+    queues = [(st.ctr[K.C_HEAP], len(st.heap_f))]
+    if st.ctr[K.C_QUEUES] > 1:
+        queues.append((st.ctr[K.C_HEAP2], len(st.heap2_f)))
+    for count, length in queues:
+        if count + room > length or count > 0.75 * length:
+            return None
     return st

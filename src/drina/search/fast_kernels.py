@@ -175,6 +175,30 @@ def heap_pop(hf, hg, hn, size):  # noqa: ANN001, ANN201
     return size
 
 
+@kernel
+def compact_queues(st):  # noqa: ANN001, ANN201
+    """Drop the queues' stale entries (closed nodes, and nodes queued again since with a lower g) in place.
+
+    A node whose g improves is queued again, and with two queues a node
+    expanded from one stays in the other: the entries that a pop would skip.
+    The queues are rebuilt from the others; entries equal in f and g may then
+    leave in another order.  Returns the number of entries dropped.
+    """
+    dropped = 0
+    for q in range(2 if st.ctr[C_QUEUES] > 1 else 1):
+        hf, hg, hn = (st.heap_f, st.heap_g, st.heap_n) if q == 0 else (st.heap2_f, st.heap2_g, st.heap2_n)
+        slot = C_HEAP if q == 0 else C_HEAP2
+        size = 0
+        for t in range(st.ctr[slot]):
+            f, g, u = hf[t], hg[t], hn[t]
+            if (st.nflag[u] & CLOSED) or g != st.ng[u]:
+                dropped += 1
+                continue
+            size = heap_push(hf, hg, hn, size, f, g, u)  # writes below t + 1 only: entry t was read first
+        st.ctr[slot] = size
+    return dropped
+
+
 # -- keys -------------------------------------------------------------------------
 @kernel
 def decode(spec, key, comps):  # noqa: ANN001, ANN201
