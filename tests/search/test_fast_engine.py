@@ -208,6 +208,24 @@ def test_growth_keeps_every_node_and_respects_the_cap() -> None:
     assert K.hash_find(grown.htab, 8)[0] == -1
 
 
+def test_a_hash_table_full_of_blocked_states_forgets_them_instead_of_growing() -> None:
+    state = K.new_state(16, 16, 64, 1.0)
+    for v, key in enumerate(range(100, 104)):
+        _, slot = K.hash_find(state.htab, key)
+        K.hash_put(state.htab, slot, key, v)
+        state.nkey[v] = key
+    state.ctr[K.C_NODES] = 4
+    for key in range(200, 226):  # states found blocked by their centres: hash entries, no nodes
+        _, slot = K.hash_find(state.htab, key)
+        K.hash_put(state.htab, slot, key, K.BLOCKED)
+    state.ctr[K.C_BLOCKED] = 26
+    assert K.hash_find(state.htab, 210)[0] == K.BLOCKED
+    before = _nbytes(state)
+    assert _grow(state, room=4) is state and _nbytes(state) == before  # nothing grew
+    assert state.ctr[K.C_BLOCKED] == 0 and K.hash_find(state.htab, 210)[0] == -1
+    assert [K.hash_find(state.htab, key)[0] for key in range(100, 104)] == [0, 1, 2, 3]
+
+
 def test_a_full_queue_is_compacted_when_nothing_more_fits() -> None:
     state = K.new_state(64, 16, 256, 1.0)
     state.ctr[K.C_NODES] = 16

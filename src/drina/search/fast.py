@@ -1011,22 +1011,30 @@ def _nbytes(st: K.SearchState) -> int:
 
 
 def _grow(st: K.SearchState, cap: float = math.inf, room: int = 0) -> K.SearchState | None:
-    """The search state with room for twice as many nodes and heap entries; None (and unchanged) past ``cap`` bytes.
+    """The search state with room for ``room`` more nodes and queue entries (one expansion's children).
 
-    The arrays grow in place (``ndarray.resize``): a copy would hold the old
-    and the new arrays at once, half as much again as the cap at the last
-    growth.  Nothing else holds a view of them between calls of the loop.
-    The hash table keeps at least four slots per node, except at the last
-    growth that fits the cap, where two are enough.  When nothing more fits,
-    the queues' stale entries are dropped instead, if that leaves a quarter
-    of them free and room for ``room`` more nodes and entries (one
-    expansion's children).
+    Returns ``st`` itself, or None (with ``st`` unchanged but for dropped
+    queue entries) when that would pass ``cap`` bytes.  When only the hash
+    table is full and its BLOCKED entries take half of it, they are dropped
+    (forgotten: such a state is tested again when it is next generated).
+    Otherwise the arrays that are filling up double, in place
+    (``ndarray.resize``): a copy would hold the old and the new arrays at
+    once, half as much again as the cap at the last growth; nothing else
+    holds a view of them between calls of the loop.  The hash table keeps
+    at least four slots per node, except at the last growth that fits the
+    cap, where two are enough.  When nothing more fits, the queues' stale
+    entries are dropped instead, if that leaves a quarter of them free.
     """
     nodes = int(st.ctr[K.C_NODES])
-    heap = int(max(st.ctr[K.C_HEAP], st.ctr[K.C_HEAP2]))
+    blocked = int(st.ctr[K.C_BLOCKED])
+    two = st.ctr[K.C_QUEUES] > 1
+    heap = int(max(st.ctr[K.C_HEAP], st.ctr[K.C_HEAP2] if two else 0))
     N = len(st.nkey)
     Q = len(st.heap_f)
     H = len(st.htab)
+    if nodes + room <= N and heap + room <= Q and 4 * (nodes + room) <= H < 2 * (nodes + blocked + room):
+        _rehash(st, nodes)
+        return st
     newN = 2 * N if nodes > N // 2 else N
     newQ = 2 * Q if heap > Q // 2 else Q
     newH = H
@@ -1056,15 +1064,23 @@ def _grow(st: K.SearchState, cap: float = math.inf, room: int = 0) -> K.SearchSt
             # the loop initialises every node and heap entry it creates; resize fills the tail with zeros
             a.resize((size, *a.shape[1:]), refcheck=False)
     if newH != H:
-        K.rehash(st.htab, st.nkey, nodes)
+        _rehash(st, nodes)
     return st
 
 
+def _rehash(st: K.SearchState, nodes: int) -> None:
+    """The hash table rebuilt from the nodes (its BLOCKED entries dropped)."""
+    K.rehash(st.htab, st.nkey, nodes)
+    st.ctr[K.C_BLOCKED] = 0
+
+
 def _compacted(st: K.SearchState, room: int) -> K.SearchState | None:
-    """The search state with its queues' stale entries dropped, if that makes room enough; else None."""
+    """The search state with its BLOCKED entries and its queues' stale entries dropped, if that makes room."""
     nodes = int(st.ctr[K.C_NODES])
     if nodes + room > len(st.nkey) or 2 * (nodes + room) > len(st.htab):
         return None  # the nodes are what is full
+    if 2 * (nodes + int(st.ctr[K.C_BLOCKED]) + room) > len(st.htab):
+        _rehash(st, nodes)
     K.compact_queues(st)
     queues = [(st.ctr[K.C_HEAP], len(st.heap_f))]
     if st.ctr[K.C_QUEUES] > 1:

@@ -38,7 +38,12 @@ from drina.world.fast_geometry import (
 CHECKED, VALID, CLOSED, INCONS, UNVERIFIED, HAVE, EAGER, EXPANDED = 1, 2, 4, 8, 16, 32, 64, 128
 # (CLOSED: expanded in this ARA* iteration; EXPANDED: in any iteration, so its own path is checked)
 # ctr slots
-C_NODES, C_HEAP, C_EXP, C_GEN, C_GOAL, C_NINC, C_STATUS, C_HEAP2, C_QUEUES, C_STATE_TESTS, C_STEP_TESTS = range(11)
+C_NODES, C_HEAP, C_EXP, C_GEN, C_GOAL, C_NINC, C_STATUS, C_HEAP2, C_QUEUES, C_STATE_TESTS, C_STEP_TESTS, C_BLOCKED = \
+    range(12)
+# (C_BLOCKED: hash entries of BLOCKED states)
+#: The hash table's node for a state its module centres alone show blocked: such a state gets no node, only its
+#: entry (which the table's spare slots hold; a rehash forgets them, and a state forgotten is tested again).
+BLOCKED = -2
 # fv slots
 V_WEIGHT, V_BEST_H, V_GOAL_G, V_PRUNE = range(4)
 # return codes
@@ -73,7 +78,7 @@ def new_state(nodes: int, heap: int, hash_slots: int, weight: float, queues: int
         np.zeros(nodes, dtype=np.int64), np.full(nodes, np.inf), np.zeros(nodes), np.full(nodes, -1, dtype=np.int64),
         np.zeros(nodes, dtype=np.uint8), np.full((hash_slots, 2), -1, dtype=np.int64),
         np.zeros(heap), np.zeros(heap), np.zeros(heap, dtype=np.int64), np.zeros(nodes, dtype=np.int64),
-        np.array([0, 0, 0, 0, -1, 0, RUNNING, 0, queues, 0, 0], dtype=np.int64), np.array([weight, np.inf, np.inf, np.inf]),
+        np.array([0, 0, 0, 0, -1, 0, RUNNING, 0, queues, 0, 0, 0], dtype=np.int64), np.array([weight, np.inf, np.inf, np.inf]),
         np.zeros(nodes), np.zeros(heap2), np.zeros(heap2), np.zeros(heap2, dtype=np.int64),
         np.zeros((nodes, modules, 2)), np.full(nodes, -1, dtype=np.int64),
     )
@@ -622,7 +627,7 @@ def run(st, spec, geo, w, exp_limit, anytime, lazy_steps):  # noqa: ANN001, ANN2
         if ctr[C_EXP] >= exp_limit:
             return CHUNK_DONE
         two = ctr[C_QUEUES] > 1
-        if ctr[C_NODES] + M > N or ctr[C_HEAP] + M > Q or 2 * (ctr[C_NODES] + M) > H:
+        if ctr[C_NODES] + M > N or ctr[C_HEAP] + M > Q or 2 * (ctr[C_NODES] + ctr[C_BLOCKED] + M) > H:
             return NEED_ROOM
         if two and ctr[C_HEAP2] + M > len(heap2_f):
             return NEED_ROOM
@@ -724,6 +729,8 @@ def run(st, spec, geo, w, exp_limit, anytime, lazy_steps):  # noqa: ANN001, ANN2
             for t in range(dims):
                 cc[t] = comps[t] + s_moves[mi, t]
             cc[2] = cc[2] % T
+            if v == BLOCKED:
+                continue
             if v >= 0:
                 fl = nflag[v]
                 if (fl & CHECKED) and not (fl & VALID):
@@ -755,9 +762,12 @@ def run(st, spec, geo, w, exp_limit, anytime, lazy_steps):  # noqa: ANN001, ANN2
                 cumulative(geo, cc, mb)
                 fk_centres(geo, xb, yb, mb, cen_b)
                 if v < 0 and centres_blocked(g_field, g_fp, cen_b):
-                    # blocked, by the centres alone: remembered as tested, never queued
+                    # blocked, by the centres alone: remembered in the hash table only, never queued
                     ctr[C_STATE_TESTS] += 1
-                    _new_node(htab, slot, key, nkey, ng, npar, nmove, nflag, ctr, CHECKED)
+                    if htab[slot, 0] >= 0:
+                        _, slot = hash_find(htab, key)  # a sibling took the slot since the probe
+                    hash_put(htab, slot, key, BLOCKED)
+                    ctr[C_BLOCKED] += 1
                     continue
                 if ckind == COST_TRAVEL:
                     tr = 0.0
