@@ -1015,8 +1015,9 @@ def _grow(st: K.SearchState, cap: float = math.inf, room: int = 0) -> K.SearchSt
 
     Returns ``st`` itself, or None (with ``st`` unchanged but for dropped
     queue entries) when that would pass ``cap`` bytes.  When only the hash
-    table is full and its BLOCKED entries take half of it, they are dropped
-    (forgotten: such a state is tested again when it is next generated).
+    table is full (half its slots taken) and the nodes alone would fill at
+    most a quarter of it, its BLOCKED entries are dropped (forgotten: such
+    a state is tested again when it is next generated).
     Otherwise the arrays that are filling up double, in place
     (``ndarray.resize``): a copy would hold the old and the new arrays at
     once, half as much again as the cap at the last growth; nothing else
