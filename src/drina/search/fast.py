@@ -382,10 +382,13 @@ class FastEngine:
             first_r, res_r = None, stop.value
         probe_s = time.perf_counter() - now
         # the first paths, compared after the direct shortcut phase (a finished search has shortcut its own)
-        cost_f = self._direct_cost(lattice, first_f.keys, budget.deadline, False) if first_f is not None else \
-            float(res_f.stats["cost_value"])  # type: ignore[union-attr]
+        direct: dict[str, NDArray[np.int64]] = {}  # the paused searches' first paths, shortcut
+        if first_f is not None:
+            direct["forward"], cost_f = self._direct(lattice, first_f.keys, budget.deadline, False)
+        else:
+            cost_f = float(res_f.stats["cost_value"])  # type: ignore[union-attr]
         if first_r is not None:
-            cost_r = self._direct_cost(lattice, first_r.keys, budget.deadline, True)
+            direct["reverse"], cost_r = self._direct(lattice, first_r.keys, budget.deadline, True)
         elif res_r is not None and res_r.status == SOLVED:
             cost_r = float(res_r.stats["cost_value"])
         else:
@@ -413,6 +416,12 @@ class FastEngine:
         else:
             res = _resume(fwd, d_exp) if first_f is not None else res_f
         assert res is not None
+        if direction in direct and res.status == SOLVED and \
+                self._path_cost(lattice, None, res.path) > probe[direction]["cost"] + 1e-9:
+            # the time ran out in the final shortcutting (a loaded machine): the probe's shortcut path is cheaper
+            res.path = direct[direction]
+            res.stats["cost_value"] = probe[direction]["cost"]
+            res.stats["plan_from"] = "first path, shortcut"
         res.stats["direction"] = direction
         res.stats["directions"] = probe
         res.expansions += d_exp
@@ -422,12 +431,13 @@ class FastEngine:
         res.stats["directions_s"] = round(time.perf_counter() - t0, 6)
         return _reversed(res) if direction == "reverse" else res
 
-    def _direct_cost(self, lattice: Lattice, keys: NDArray[np.int64], deadline: float, reverse: bool) -> float:
-        """A path's cost after the direct shortcut phase (what :meth:`_both` compares)."""
+    def _direct(self, lattice: Lattice, keys: NDArray[np.int64], deadline: float, reverse: bool,
+                ) -> tuple[NDArray[np.int64], float]:
+        """A path after the direct shortcut phase, and its cost (what :meth:`_both` compares)."""
         if self._shortcuts(lattice, keys):
             keys = self._shortcut(lattice, self._prepare(lattice).geo, make_work(lattice.robot.modules), keys, {},
                                   deadline, reverse, partial=False)
-        return self._path_cost(lattice, None, keys)
+        return keys, self._path_cost(lattice, None, keys)
 
     def _shortcuts(self, lattice: Lattice, keys: NDArray[np.int64]) -> bool:
         """Whether a path of ``keys`` gets shortcut (the option, a successor set with direct paths, a stretch)."""
