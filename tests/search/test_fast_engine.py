@@ -226,6 +226,22 @@ def test_a_hash_table_full_of_blocked_states_forgets_them_instead_of_growing() -
     assert [K.hash_find(state.htab, key)[0] for key in range(100, 104)] == [0, 1, 2, 3]
 
 
+def test_the_loop_asks_for_room_for_the_array_an_expansion_could_overflow() -> None:
+    state = K.new_state(16, 16, 64, 1.0, queues=2)
+
+    def short(m: int) -> int:
+        return int(K.short_of_room(state.ctr, len(state.nkey), len(state.heap_f), len(state.heap2_f),
+                                   len(state.htab), m))
+
+    assert short(16) == K.ROOM_OK and short(17) == K.ROOM_NODES
+    state.ctr[K.C_NODES], state.ctr[K.C_BLOCKED] = 4, 20  # the hash table: 2 * (4 + 20 + m) slots at most 64
+    assert short(8) == K.ROOM_OK and short(9) == K.ROOM_HASH
+    state.ctr[K.C_HEAP2] = 12  # the second queue counts too
+    assert short(4) == K.ROOM_OK and short(5) == K.ROOM_QUEUE
+    state.ctr[K.C_QUEUES] = 1  # unless there is one queue
+    assert short(8) == K.ROOM_OK
+
+
 def test_a_full_queue_is_compacted_when_nothing_more_fits() -> None:
     state = K.new_state(64, 16, 256, 1.0)
     state.ctr[K.C_NODES] = 16

@@ -1086,17 +1086,27 @@ def _rehash(st: K.SearchState, nodes: int) -> None:
 
 
 def _compacted(st: K.SearchState, room: int) -> K.SearchState | None:
-    """The search state with its BLOCKED entries and its queues' stale entries dropped, if that makes room."""
-    nodes = int(st.ctr[K.C_NODES])
-    if nodes + room > len(st.nkey) or 2 * (nodes + room) > len(st.htab):
-        return None  # the nodes are what is full
-    if 2 * (nodes + int(st.ctr[K.C_BLOCKED]) + room) > len(st.htab):
-        _rehash(st, nodes)
+    """The search state with its BLOCKED entries and its queues' stale entries dropped, if that makes room.
+
+    Room as the loop counts it (:func:`K.short_of_room`), and the queues must
+    come out at most three quarters full (else the next call would follow at once).
+    """
+    def short() -> int:
+        return int(K.short_of_room(st.ctr, len(st.nkey), len(st.heap_f), len(st.heap2_f), len(st.htab), room))
+
+    why = short()
+    if why == K.ROOM_NODES:
+        return None
+    if why == K.ROOM_HASH:
+        _rehash(st, int(st.ctr[K.C_NODES]))
+        if short() == K.ROOM_HASH:
+            return None  # the nodes alone fill the table
     K.compact_queues(st)
+    if short() != K.ROOM_OK:
+        return None
     queues = [(st.ctr[K.C_HEAP], len(st.heap_f))]
     if st.ctr[K.C_QUEUES] > 1:
         queues.append((st.ctr[K.C_HEAP2], len(st.heap2_f)))
-    for count, length in queues:
-        if count + room > length or count > 0.75 * length:
-            return None
+    if any(count > 0.75 * length for count, length in queues):
+        return None
     return st

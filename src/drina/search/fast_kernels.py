@@ -48,6 +48,8 @@ BLOCKED = -2
 V_WEIGHT, V_BEST_H, V_GOAL_G, V_PRUNE = range(4)
 # return codes
 RUNNING, SOLVED, EXHAUSTED, NEED_ROOM, CHUNK_DONE = range(5)
+#: short_of_room's answers
+ROOM_OK, ROOM_NODES, ROOM_HASH, ROOM_QUEUE = range(4)
 # heuristic and cost kinds
 H_PAPER, H_MODULES = 0, 1
 COST_PAPER, COST_TRAVEL = 0, 1
@@ -187,9 +189,8 @@ def compact_queues(st):  # noqa: ANN001, ANN201
     A node whose g improves is queued again, and with two queues a node
     expanded from one stays in the other: the entries that a pop would skip.
     The queues are rebuilt from the others; entries equal in f and g may then
-    leave in another order.  Returns the number of entries dropped.
+    leave in another order.
     """
-    dropped = 0
     for q in range(2 if st.ctr[C_QUEUES] > 1 else 1):
         hf, hg, hn = (st.heap_f, st.heap_g, st.heap_n) if q == 0 else (st.heap2_f, st.heap2_g, st.heap2_n)
         slot = C_HEAP if q == 0 else C_HEAP2
@@ -197,11 +198,26 @@ def compact_queues(st):  # noqa: ANN001, ANN201
         for t in range(st.ctr[slot]):
             f, g, u = hf[t], hg[t], hn[t]
             if (st.nflag[u] & CLOSED) or g != st.ng[u]:
-                dropped += 1
                 continue
             size = heap_push(hf, hg, hn, size, f, g, u)  # writes below t + 1 only: entry t was read first
         st.ctr[slot] = size
-    return dropped
+
+
+@kernel
+def short_of_room(ctr, nodes, heap, heap2, hash_slots, m):  # noqa: ANN001, ANN201
+    """Which array an expansion of at most ``m`` children could overflow, given the arrays' lengths.
+
+    ROOM_OK if none; else the first of ROOM_NODES, ROOM_HASH (kept at most
+    half full, BLOCKED entries included) and ROOM_QUEUE (either queue).  The
+    loop asks for room (NEED_ROOM) before an expansion unless ROOM_OK.
+    """
+    if ctr[C_NODES] + m > nodes:
+        return ROOM_NODES
+    if 2 * (ctr[C_NODES] + ctr[C_BLOCKED] + m) > hash_slots:
+        return ROOM_HASH
+    if ctr[C_HEAP] + m > heap or (ctr[C_QUEUES] > 1 and ctr[C_HEAP2] + m > heap2):
+        return ROOM_QUEUE
+    return ROOM_OK
 
 
 # -- keys -------------------------------------------------------------------------
@@ -627,9 +643,7 @@ def run(st, spec, geo, w, exp_limit, anytime, lazy_steps):  # noqa: ANN001, ANN2
         if ctr[C_EXP] >= exp_limit:
             return CHUNK_DONE
         two = ctr[C_QUEUES] > 1
-        if ctr[C_NODES] + M > N or ctr[C_HEAP] + M > Q or 2 * (ctr[C_NODES] + ctr[C_BLOCKED] + M) > H:
-            return NEED_ROOM
-        if two and ctr[C_HEAP2] + M > len(heap2_f):
+        if short_of_room(ctr, N, Q, len(heap2_f), H, M) != ROOM_OK:
             return NEED_ROOM
         # queue 1 (the heuristic asked for); with two queues, every other expansion from queue 2
         use2 = two and (ctr[C_EXP] & 1) == 1 and ctr[C_HEAP2] > 0
@@ -726,11 +740,11 @@ def run(st, spec, geo, w, exp_limit, anytime, lazy_steps):  # noqa: ANN001, ANN2
             key = c_key[c]
             v = c_v[c]
             slot = c_slot[c]
+            if v == BLOCKED:
+                continue
             for t in range(dims):
                 cc[t] = comps[t] + s_moves[mi, t]
             cc[2] = cc[2] % T
-            if v == BLOCKED:
-                continue
             if v >= 0:
                 fl = nflag[v]
                 if (fl & CHECKED) and not (fl & VALID):
