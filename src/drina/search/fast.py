@@ -1037,13 +1037,13 @@ def _grow(st: K.SearchState, cap: float = math.inf, room: int = 0) -> K.SearchSt
     entries are dropped instead, if that leaves a quarter of them free.
     """
     nodes = int(st.ctr[K.C_NODES])
-    blocked = int(st.ctr[K.C_BLOCKED])
     two = st.ctr[K.C_QUEUES] > 1
     heap = int(max(st.ctr[K.C_HEAP], st.ctr[K.C_HEAP2] if two else 0))
     N = len(st.nkey)
     Q = len(st.heap_f)
     H = len(st.htab)
-    if nodes + room <= N and heap + room <= Q and 4 * (nodes + room) <= H < 2 * (nodes + blocked + room):
+    if _short_of_room(st, room) == K.ROOM_HASH and 4 * (nodes + room) <= H:
+        # the BLOCKED entries fill it: drop them (a queue short of room too grows at the loop's next call)
         _rehash(st, nodes)
         return st
     newN = 2 * N if nodes > N // 2 else N
@@ -1079,6 +1079,11 @@ def _grow(st: K.SearchState, cap: float = math.inf, room: int = 0) -> K.SearchSt
     return st
 
 
+def _short_of_room(st: K.SearchState, room: int) -> int:
+    """What the search loop would find short of room for ``room`` more children (:func:`K.short_of_room`)."""
+    return int(K.short_of_room(st.ctr, len(st.nkey), len(st.heap_f), len(st.heap2_f), len(st.htab), room))
+
+
 def _rehash(st: K.SearchState, nodes: int) -> None:
     """The hash table rebuilt from the nodes (its BLOCKED entries dropped)."""
     K.rehash(st.htab, st.nkey, nodes)
@@ -1091,18 +1096,15 @@ def _compacted(st: K.SearchState, room: int) -> K.SearchState | None:
     Room as the loop counts it (:func:`K.short_of_room`), and the queues must
     come out at most three quarters full (else the next call would follow at once).
     """
-    def short() -> int:
-        return int(K.short_of_room(st.ctr, len(st.nkey), len(st.heap_f), len(st.heap2_f), len(st.htab), room))
-
-    why = short()
+    why = _short_of_room(st, room)
     if why == K.ROOM_NODES:
         return None
     if why == K.ROOM_HASH:
         _rehash(st, int(st.ctr[K.C_NODES]))
-        if short() == K.ROOM_HASH:
+        if _short_of_room(st, room) == K.ROOM_HASH:
             return None  # the nodes alone fill the table
     K.compact_queues(st)
-    if short() != K.ROOM_OK:
+    if _short_of_room(st, room) != K.ROOM_OK:
         return None
     queues = [(st.ctr[K.C_HEAP], len(st.heap_f))]
     if st.ctr[K.C_QUEUES] > 1:
