@@ -964,8 +964,8 @@ def warm_up() -> None:
 
     Two tiny searches (two modules, three grid steps past a box), an anytime
     one and an optimal one, run the search loop, its restarts, the heuristic
-    fields, the collision tests, the bound and the shortcutting; the rehash of
-    a grown hash table is compiled on its own.  :class:`FastEngine` calls it when it is created, which
+    fields, the collision tests, the bound and the shortcutting; what growing
+    the search's arrays calls from Python is compiled on its own.  :class:`FastEngine` calls it when it is created, which
     :func:`drina.plan` does before the mission's time limit starts: the first
     plan after installing spends a few minutes compiling, later processes
     about a second loading, and neither counts against the limit.
@@ -991,8 +991,12 @@ def warm_up() -> None:
                             lattice.key_of(goal, field="goal"), Budget.of(math.inf, 100_000))
         if res.status != SOLVED:  # pragma: no cover - the warm-up problem is solvable
             raise RuntimeError(f"drina's warm-up search ended {res.status}: {res.message}")
-    # The search above is too small for its hash table to grow: compile the rehash of a grown table too.
-    K.rehash(np.full((4, 2), -1, dtype=np.int64), np.zeros(1, dtype=np.int64), 1)
+    # The search above is too small for its arrays to grow: compile what growing them calls from Python too
+    # (the room test, the rehash of a grown table, the compaction of full queues).
+    state = K.new_state(1, 1, 4, 1.0)
+    _short_of_room(state, 1)
+    K.rehash(state.htab, state.nkey, 1)
+    K.compact_queues(state)
 
 
 def straight_shape(robot: Robot) -> tuple[float, ...] | None:
