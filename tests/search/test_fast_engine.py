@@ -397,6 +397,46 @@ def test_refinement_keeps_a_valid_plan_and_accounts_for_its_work() -> None:
         FastEngine(refine="yes")
 
 
+# -- split re-planning ---------------------------------------------------------------------------
+def test_split_replans_both_halves_from_the_middle_and_counts_all_work() -> None:
+    problem = drina.load_scenario(SCENARIOS / "five-module.yaml").with_settings(limits=Limits(6.0, 10**8))
+    plan = drina.plan(problem, anytime=True, split=True)
+    assert plan.solved and validate_plan(plan, problem, sample_mm=2.0) == []
+    seg = plan.stats["segments"][0]
+    split = seg["split"]
+    assert 0 < split["state"] < split["states"] - 1
+    assert [h["direction"] for h in split["halves"]] == ["reverse", "forward"][:len(split["halves"])]
+    # the halves' expansions count in the plan's, and the plan is never dearer than the path it split
+    assert split["expansions"] == sum(h["expansions"] for h in split["halves"]) > 0
+    assert plan.stats["expansions"] >= split["expansions"] + seg["improvements"][-1]["expansions"]
+    assert plan.cost["module_travel"] == pytest.approx(split["cost_after"], abs=1e-6)
+    assert split["cost_after"] <= split["cost_before"] + 1e-9
+    if "joined_cost" in split:
+        # the halves meet at the split state: joined (and shortcut), they cost at most their sum
+        assert split["cost_after"] <= split["joined_cost"] + 1e-9
+        assert split["joined_cost"] <= sum(h["cost"] for h in split["halves"]) + 1e-6
+    # only in the anytime mode
+    assert "split" not in drina.plan(problem, split=True).stats["segments"][0]
+
+
+def test_split_respects_the_expansion_limit_in_every_direction() -> None:
+    problem = drina.load_scenario(SCENARIOS / "case1-like.yaml")
+    first = drina.plan(problem, anytime=False)
+    for extra, direction in ((50, "forward"), (400, "forward"), (400, "reverse"), (400, "both")):
+        limit = first.stats["expansions"] + extra
+        plan = drina.plan(problem.with_settings(limits=Limits(30.0, limit)), anytime=True, split=True,
+                          direction=direction)
+        assert plan.stats["expansions"] <= limit
+        if plan.solved:
+            assert validate_plan(plan, problem, sample_mm=2.0) == []
+
+
+def test_split_is_checked() -> None:
+    with pytest.raises(InputError) as err:
+        FastEngine(split="yes")
+    assert err.value.field == "planner.split"
+
+
 # -- search direction ----------------------------------------------------------------------
 @settings(max_examples=8, deadline=None, suppress_health_check=[HealthCheck.filter_too_much, HealthCheck.too_slow])
 @given(small_problems())

@@ -46,6 +46,11 @@ scenario's ``planner:`` section; ``docs/engines.md`` has the details):
     turned round (each step tested the way the robot drives it); ``both``:
     both to their first path, then go on with the cheaper (see
     :meth:`FastEngine._both`).
+``split`` (default False)
+    In the anytime mode: half of the improvement time goes to planning the
+    best path's two halves again, each from the state in the middle of the
+    path outwards (see :meth:`FastEngine._split_halves`); the joined path is
+    kept when cheaper.
 ``paper_seed`` (default unset)
     True: find the first path on the paper's moves (a subset of the
     diagonal set's, so a path of the diagonal lattice), shortcut it on
@@ -125,6 +130,11 @@ REVERSE_PROBE_MIN_S = 0.5
 
 DIRECTIONS = ("forward", "reverse", "both")
 
+#: Split re-planning (``split: true``, anytime mode): its share of the improvement time, ...
+SPLIT_SHARE = 0.5
+#: ... and each half gets a share of the time left that follows its cost, but at least this much.
+SPLIT_MIN_TIME_SHARE = 0.25
+
 #: With ``successors="auto"``: the paper's set up to this many modules (1,214 moves for five), else ``local``.
 AUTO_PAPER_MAX_MODULES = 5
 
@@ -195,6 +205,7 @@ class FastEngine:
         max_memory_gb: float = 1.5,
         shortcut: bool = True,
         refine: bool = False,
+        split: bool = False,
         direction: str = "forward",
         paper_seed: bool | None = None,
     ) -> None:
@@ -203,7 +214,7 @@ class FastEngine:
             raise InputError(f"unknown heuristic {heuristic!r} (known: {', '.join(HEURISTICS)})", field="planner.heuristic")
         if cost not in COSTS:
             raise InputError(f"unknown cost {cost!r} (known: {', '.join(COSTS)})", field="planner.cost")
-        for name, value in (("anytime", anytime), ("shortcut", shortcut), ("refine", refine),
+        for name, value in (("anytime", anytime), ("shortcut", shortcut), ("refine", refine), ("split", split),
                             ("lazy_steps", lazy_steps)):
             if not isinstance(value, bool):
                 raise InputError(f"must be true or false, got {value!r}", field=f"planner.{name}")
@@ -236,6 +247,7 @@ class FastEngine:
         self.max_memory = float(max_memory_gb) * 1e9
         self.shortcut = shortcut
         self.refine = refine
+        self.split = split
         self.direction = direction
         self.paper_seed = paper_seed
         self._prepared: dict[int, tuple[Lattice, _Prepared]] = {}
@@ -431,6 +443,86 @@ class FastEngine:
         res.stats["directions_s"] = round(time.perf_counter() - t0, 6)
         return _reversed(res) if direction == "reverse" else res
 
+    def _split_halves(self, lattice: Lattice, keys: NDArray[np.int64], stats: dict[str, Any], deadline: float,
+                      budget: Budget, segment: int, reverse: bool) -> NDArray[np.int64]:
+        """Plan the two halves of a path again, each from its middle outwards; the joined path if cheaper.
+
+        A search's path is worst near its own start: there the heuristic
+        pulls every module towards a goal far away, and a weighted search
+        follows it with no regard for how the start's shape has to change;
+        near its goal the heuristic fields guide each module to its place.
+        So the path is split at the state ``m`` in the middle of its cost
+        (:meth:`_split_state`), and a reverse search from ``m`` to the
+        segment's start plans the first half (the start's shape now at that
+        search's goal end), then a forward search from ``m`` to the goal the
+        second.  Each is this engine's own search (anytime mode, seeding,
+        shortcutting and tube refinement as set; no split of its own), with
+        a share of the time to ``deadline`` that follows its half's cost (at
+        least SPLIT_MIN_TIME_SHARE); the first half's unused time goes to the
+        second.  The halves are joined at ``m``, the joined path shortcut,
+        and kept when cheaper.  ``keys`` and the result are in the search's
+        order (``reverse``: from the segment's goal).  The stats get
+        ``split``.
+        """
+        t0 = time.perf_counter()
+        drive = np.ascontiguousarray(keys[::-1]) if reverse else keys
+        before = self._path_cost(lattice, None, drive)
+        m = self._split_state(lattice, drive)
+        info: dict[str, Any] = {"state": m, "states": int(len(drive)), "cost_before": before, "halves": [],
+                                "expansions": 0, "generated": 0, "loop_s": 0.0}
+        best, best_cost = drive, before
+        eng = copy.copy(self)  # shares the map's preparation
+        eng.split = False
+        paths: list[NDArray[np.int64]] = []
+        if m is not None:
+            mid = tuple(int(v) for v in drive[m])
+            share = self._path_cost(lattice, None, drive[:m + 1]) / before if before > 0 else 0.5
+            share = min(max(share, SPLIT_MIN_TIME_SHARE), 1.0 - SPLIT_MIN_TIME_SHARE)
+            ends = (tuple(int(v) for v in drive[0]), tuple(int(v) for v in drive[-1]))
+            for half, end in enumerate(ends):
+                now = time.perf_counter()
+                if now >= deadline or budget.expansions <= 0:
+                    break
+                sub = Budget(deadline=now + share * (deadline - now) if half == 0 else deadline,
+                             expansions=budget.expansions, started=budget.started, on_progress=budget.on_progress,
+                             progress_every=budget.progress_every)
+                # the first half from m back to the start, tested the way the robot drives it
+                res = _resume(eng._search(lattice, mid, end, sub, segment, reverse=half == 0))
+                spent = budget.expansions - sub.expansions
+                budget.expansions = sub.expansions
+                info["expansions"] += spent
+                info["generated"] += res.generated
+                info["loop_s"] += float(res.stats.get("loop_s", 0.0))
+                info["halves"].append({"direction": "reverse" if half == 0 else "forward", "status": res.status,
+                                       "expansions": spent,
+                                       "cost": res.stats.get("cost_value") if res.status == SOLVED else None,
+                                       "stopped": res.stats.get("stopped"),
+                                       "time_s": round(time.perf_counter() - now, 6)})
+                if res.status != SOLVED:
+                    break
+                paths.append(np.ascontiguousarray(res.path[::-1]) if half == 0 else res.path)
+        if len(paths) == 2:
+            joined = np.ascontiguousarray(np.concatenate([paths[0], paths[1][1:]]))
+            if self._shortcuts(lattice, joined):
+                joined = self._shortcut(lattice, self._prepare(lattice).geo, make_work(lattice.robot.modules),
+                                        joined, {}, budget.deadline)
+            info["joined_cost"] = cost = self._path_cost(lattice, None, joined)
+            if cost < best_cost - 1e-9 * max(1.0, best_cost):
+                best, best_cost = joined, cost
+        info["cost_after"] = best_cost
+        info["loop_s"] = round(info["loop_s"], 6)
+        info["time_s"] = round(time.perf_counter() - t0, 6)
+        stats["split"] = info
+        stats["cost_value"] = best_cost
+        return np.ascontiguousarray(best[::-1]) if reverse else best
+
+    def _split_state(self, lattice: Lattice, keys: NDArray[np.int64]) -> int | None:
+        """Where :meth:`_split_halves` splits a path: the inner state nearest the middle of its cost (None: none)."""
+        cum = np.cumsum([0.0] + [self._path_cost(lattice, None, keys[k - 1:k + 1]) for k in range(1, len(keys))])
+        if len(keys) < 3 or cum[-1] <= 0:
+            return None
+        return int(np.clip(np.argmin(np.abs(cum - cum[-1] / 2)), 1, len(keys) - 2))
+
     def _direct(self, lattice: Lattice, keys: NDArray[np.int64], deadline: float, reverse: bool,
                 ) -> tuple[NDArray[np.int64], float]:
         """A path after the direct shortcut phase, and its cost (what :meth:`_both` compares)."""
@@ -508,6 +600,7 @@ class FastEngine:
         seg_deadline = budget.deadline
         lazy = self.lazy_steps
         refine_deadline: float | None = None
+        split_deadline: float | None = None
         status, message = NO_PATH, "the search space was exhausted"
         improving = False  # in the anytime mode's improvement phase
         seeded = self._seeds(n)
@@ -542,7 +635,7 @@ class FastEngine:
                 improving = True
                 if pause:
                     limit -= yield _Paused(keys0, seed_exp, seed_gen, 0, seed_loop)
-                seg_deadline, refine_deadline = self._improvement_deadlines(budget, time.perf_counter())
+                seg_deadline, refine_deadline, split_deadline = self._improvement_deadlines(budget, time.perf_counter())
                 if self._drop_angle_term(spec):
                     h0 = float(K.heuristic(spec, start_c, s_centres, lattice.heading_steps))
         st = _start_search(spec, geo, work, start_c, s_centres, h0, self.weight, queues)
@@ -610,7 +703,7 @@ class FastEngine:
                     limit -= yield _Paused(K.decode_many(spec, path), int(st.ctr[K.C_EXP]), int(st.ctr[K.C_GEN]),
                                            _nbytes(st), time.perf_counter() - t_loop)
                     now = time.perf_counter()
-                seg_deadline, refine_deadline = self._improvement_deadlines(budget, now)
+                seg_deadline, refine_deadline, split_deadline = self._improvement_deadlines(budget, now)
                 if self._drop_angle_term(spec):
                     K.recompute_h(st, spec, geo)
             if self._prunes():
@@ -655,19 +748,29 @@ class FastEngine:
             # the tube searches' expansions and loop time count with the first search's
             expansions += stats["refine"]["expansions"]
             stats["loop_s"] = round(stats["loop_s"] + stats["refine"]["loop_s"], 6)
+        if split_deadline is not None and not stats["optimal"] and len(keys) > 2:
+            st = grown = None  # the halves' searches get the memory cap to themselves
+            keys = self._split_halves(lattice, keys, stats, split_deadline, budget, segment, reverse)
+            expansions += stats["split"]["expansions"]
+            generated += stats["split"]["generated"]
+            stats["loop_s"] = round(stats["loop_s"] + stats["split"]["loop_s"], 6)
         return SegmentResult(SOLVED, keys, expansions, generated, "", stats)
 
-    def _improvement_deadlines(self, budget: Budget, now: float) -> tuple[float, float | None]:
-        """When the anytime mode's ARA* iterations, and its tube refinement (if on), must stop."""
+    def _improvement_deadlines(self, budget: Budget, now: float) -> tuple[float, float | None, float | None]:
+        """When the anytime mode's ARA* iterations, its tube refinement and its split re-planning (if on) must stop."""
         # the improvement phase gets this segment's share of the remaining time
         seg_deadline = now + budget.share_left(now)
         if self.shortcut:
             # leave the shortcutting of the final path some of that time
             seg_deadline -= min(SHORTCUT_RESERVE_MAX_S, SHORTCUT_RESERVE * (seg_deadline - now))
+        split_deadline = None
+        if self.split:
+            # the split re-planning gets the last share of it
+            split_deadline, seg_deadline = seg_deadline, now + (1.0 - SPLIT_SHARE) * (seg_deadline - now)
         if not self.refine:
-            return seg_deadline, None
+            return seg_deadline, None, split_deadline
         # and the tube refinement its share of what is left
-        return now + (1.0 - REFINE_SHARE) * (seg_deadline - now), seg_deadline
+        return now + (1.0 - REFINE_SHARE) * (seg_deadline - now), seg_deadline, split_deadline
 
     def _drop_angle_term(self, spec: K.Spec) -> bool:
         """For the improvement phase: the module heuristic's angle term overestimates module travel, so drop it.
@@ -695,7 +798,7 @@ class FastEngine:
         """
         eng = copy.copy(self)  # shares the map's preparation, which does not depend on the moves
         eng.successors, eng.paper_seed, eng.max_memory = "paper", False, mem_cap
-        eng.anytime = eng.shortcut = eng.refine = False
+        eng.anytime = eng.shortcut = eng.refine = eng.split = False
         return _resume(eng._search(lattice, start, goal, dataclasses.replace(budget), segment, reverse=reverse,
                                    first_deadline=first_deadline, spent_before=spent_before))
 
