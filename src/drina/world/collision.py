@@ -24,6 +24,8 @@ test is sound and conservative by at most ``r a^2 / 8`` for a corner at radius
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 import shapely
 from numpy.typing import ArrayLike, NDArray
@@ -126,61 +128,42 @@ class CollisionChecker:
         Both end states must already be valid.  q1 turns the short way round;
         the other angles turn inside their joint ranges.
         """
-        xa, ya, xb, yb = (np.atleast_1d(np.asarray(v, dtype=float)) for v in (xa, ya, xb, yb))
-        qa = np.atleast_2d(np.asarray(qa, dtype=float))
-        qb = np.atleast_2d(np.asarray(qb, dtype=float))
-        dq = qb - qa
-        dq[:, 0] = (dq[:, 0] + 180.0) % 360.0 - 180.0
-        ok = self.joints_in_range(qa) & self.joints_in_range(qb)
-        n = self.robot.modules
-        # Phase 0: translate with the start angles.
-        moving = ok & ((xa != xb) | (ya != yb))
-        if moving.any():
-            i = np.flatnonzero(moving)
-            c0 = module_corners(self.robot, xa[i], ya[i], qa[i])
-            c1 = module_corners(self.robot, xb[i], yb[i], qa[i])
-            pts = np.concatenate((c0, c1), axis=-2)  # (m, n, 8, 2)
-            ok[i] &= self._hulls_clear(pts, np.ones(n, dtype=bool))
-        # Phases 1..n: turn hinge j from qa_j to qb_j, earlier hinges already at qb.
-        for j in range(n):
-            turning = ok & (dq[:, j] != 0.0)
-            if not turning.any():
+        ok = self.joints_in_range(np.atleast_2d(np.asarray(qa, dtype=float))) & \
+            self.joints_in_range(np.atleast_2d(np.asarray(qb, dtype=float)))
+        # each phase only for the steps that passed the phases before it
+        for piece in motion_pieces(self.robot, xa, ya, qa, xb, yb, qb):
+            keep = ok[piece.index]
+            if not keep.any():
                 continue
-            i = np.flatnonzero(turning)
-            q0 = np.concatenate((qa[i, :j] + dq[i, :j], qa[i, j:]), axis=1)
-            q1 = q0.copy()
-            q1[:, j] += dq[i, j]
-            c0 = module_corners(self.robot, xb[i], yb[i], q0)
-            c1 = module_corners(self.robot, xb[i], yb[i], q1)
-            if j == 0:
-                centre = np.stack((xb[i], yb[i]), axis=-1)
-            else:
-                centre = hinge_points(self.robot, xb[i], yb[i], q0)[:, j, :]
-            half = np.radians(np.abs(dq[i, j])) / 2.0
-            scale = 1.0 / np.cos(half) ** 2
-            cc = centre[:, None, None, :]
-            apex = cc + ((c0 + c1) / 2.0 - cc) * scale[:, None, None, None]
-            pts = np.concatenate((c0, c1, apex), axis=-2)  # (m, n, 12, 2)
-            mov = np.arange(n) >= j
-            clear = self._hulls_clear(pts, mov)
-            fixed_mods = [a for a in range(n) if not mov[a]]
-            cross = [(a, b) for a in fixed_mods for b in range(n) if mov[b] and b > a + 1]
-            if cross and clear.any():
-                sub = np.flatnonzero(clear)
-                ca = np.array([a for a, _ in cross])
-                cb = np.array([b for _, b in cross])
-                sq = c0[sub][:, ca]  # (s, pairs, 4, 2): the modules that stay put
-                hp = pts[sub][:, cb]  # (s, pairs, 12, 2): the swept hull points of the others
-                # Only pairs whose bounding boxes overlap can overlap.
-                close = np.all((sq.min(axis=2) < hp.max(axis=2) - EPS) & (hp.min(axis=2) < sq.max(axis=2) - EPS), axis=-1)
-                if close.any():
-                    si, pi = np.nonzero(close)
-                    squares = shapely.polygons(sq[si, pi])
-                    hulls = shapely.convex_hull(shapely.multipoints(hp[si, pi]))
-                    overlapping = np.unique(si[_overlap(squares, hulls)])
-                    clear[sub[overlapping]] = False
-            ok[i] &= clear
+            pts = piece.points[keep]
+            clear = self._hulls_clear(pts, piece.moving)
+            if piece.joint > 0:  # modules turning about a hinge against those before it
+                clear &= self._moving_clear_of_fixed(pts, piece.start[keep], piece.moving, clear)
+            ok[piece.index[keep]] &= clear
         return ok
+
+    def _moving_clear_of_fixed(self, pts: NDArray[np.float64], c0: NDArray[np.float64], mov: NDArray[np.bool_],
+                               clear: NDArray[np.bool_]) -> NDArray[np.bool_]:
+        """Whether the swept hulls of the turning modules keep out of the modules that stay put (not neighbours)."""
+        n = self.robot.modules
+        out = np.ones(len(pts), dtype=bool)
+        fixed_mods = [a for a in range(n) if not mov[a]]
+        cross = [(a, b) for a in fixed_mods for b in range(n) if mov[b] and b > a + 1]
+        if cross and clear.any():
+            sub = np.flatnonzero(clear)
+            ca = np.array([a for a, _ in cross])
+            cb = np.array([b for _, b in cross])
+            sq = c0[sub][:, ca]  # (s, pairs, 4, 2): the modules that stay put
+            hp = pts[sub][:, cb]  # (s, pairs, 12, 2): the swept hull points of the others
+            # Only pairs whose bounding boxes overlap can overlap.
+            close = np.all((sq.min(axis=2) < hp.max(axis=2) - EPS) & (hp.min(axis=2) < sq.max(axis=2) - EPS), axis=-1)
+            if close.any():
+                si, pi = np.nonzero(close)
+                squares = shapely.polygons(sq[si, pi])
+                hulls = shapely.convex_hull(shapely.multipoints(hp[si, pi]))
+                overlapping = np.unique(si[_overlap(squares, hulls)])
+                out[sub[overlapping]] = False
+        return out
 
     def _hulls_clear(self, pts: NDArray[np.float64], moving: NDArray[np.bool_]) -> NDArray[np.bool_]:
         """Whether the convex hulls of ``pts[:, i]`` keep the inflation clearance, for moving modules i."""
@@ -202,6 +185,63 @@ class CollisionChecker:
                 bad = np.unique(hit[d < m.inflation - EPS]) // p.shape[1]
                 ok[bad] = False
         return ok
+
+
+@dataclass(frozen=True)
+class MotionPiece:
+    """One phase of a batch of steps: the steps it moves, and the points whose hull holds each module's sweep.
+
+    ``joint`` is -1 for the linear move, else the hinge (0 for q1) that
+    turns; ``points`` has shape ``(m, n, K, 2)`` (K = 8 for a translation,
+    12 for a rotation), ``start`` the modules' corners before the phase, and
+    ``moving`` marks the modules that move in it.
+    """
+
+    joint: int
+    index: NDArray[np.intp]
+    points: NDArray[np.float64]
+    start: NDArray[np.float64]
+    moving: NDArray[np.bool_]
+
+
+def motion_pieces(robot: Robot, xa: ArrayLike, ya: ArrayLike, qa: ArrayLike,
+                  xb: ArrayLike, yb: ArrayLike, qb: ArrayLike) -> list[MotionPiece]:
+    """The phases of steps a -> b under the execution model (the linear move, then each hinge from q1 to qn).
+
+    Each module's swept area in a phase lies in the convex hull of its
+    piece's points (see the module doc); q1 turns the short way round.
+    """
+    xa, ya, xb, yb = (np.atleast_1d(np.asarray(v, dtype=float)) for v in (xa, ya, xb, yb))
+    qa = np.atleast_2d(np.asarray(qa, dtype=float))
+    qb = np.atleast_2d(np.asarray(qb, dtype=float))
+    dq = qb - qa
+    dq[:, 0] = (dq[:, 0] + 180.0) % 360.0 - 180.0
+    n = robot.modules
+    pieces = []
+    i = np.flatnonzero((xa != xb) | (ya != yb))
+    if len(i):
+        c0 = module_corners(robot, xa[i], ya[i], qa[i])
+        c1 = module_corners(robot, xb[i], yb[i], qa[i])
+        pieces.append(MotionPiece(-1, i, np.concatenate((c0, c1), axis=-2), c0, np.ones(n, dtype=bool)))
+    for j in range(n):
+        i = np.flatnonzero(dq[:, j] != 0.0)
+        if not len(i):
+            continue
+        q0 = np.concatenate((qa[i, :j] + dq[i, :j], qa[i, j:]), axis=1)
+        q1 = q0.copy()
+        q1[:, j] += dq[i, j]
+        c0 = module_corners(robot, xb[i], yb[i], q0)
+        c1 = module_corners(robot, xb[i], yb[i], q1)
+        if j == 0:
+            centre = np.stack((xb[i], yb[i]), axis=-1)
+        else:
+            centre = hinge_points(robot, xb[i], yb[i], q0)[:, j, :]
+        half = np.radians(np.abs(dq[i, j])) / 2.0
+        scale = 1.0 / np.cos(half) ** 2
+        cc = centre[:, None, None, :]
+        apex = cc + ((c0 + c1) / 2.0 - cc) * scale[:, None, None, None]
+        pieces.append(MotionPiece(j, i, np.concatenate((c0, c1, apex), axis=-2), c0, np.arange(n) >= j))
+    return pieces
 
 
 def _overlap(a: NDArray, b: NDArray) -> NDArray[np.bool_]:
