@@ -95,6 +95,8 @@ def validate_plan(plan: Plan | dict[str, Any], problem: Problem, *, sample_mm: f
     res, step = world.resolution, problem.angle_step
     infl = world.inflation
     obstacles = shapely.union_all(list(world.obstacles)) if world.obstacles else None
+    # the sampled steps test against the raw obstacles through a tree of their own (same answer as the union's)
+    tree = shapely.STRtree(list(world.obstacles)) if world.obstacles else None
 
     def state_problems(k: int, sqs: list[list[complex]]) -> list[str]:
         found = []
@@ -142,7 +144,7 @@ def validate_plan(plan: Plan | dict[str, Any], problem: Problem, *, sample_mm: f
                 errors.append(f"step {k - 1}->{k}: a hinge turns by more than the angle step {step:g}")
             if abs(dx) + abs(dy) < 1e-9 and all(abs(v) < 1e-9 for v in dq):
                 errors.append(f"step {k - 1}->{k}: the robot does not move")
-            errors.extend(_step_problems(k, prev, s, dq, n, side, hinges, state_problems, sample_mm / 10.0))
+            errors.extend(_step_problems(k, prev, s, dq, n, side, hinges, world, tree, sample_mm / 10.0))
         prev = s
         if len(errors) > 20:
             errors.append("... (stopped after 20 problems)")
@@ -188,7 +190,79 @@ def validate_plan(plan: Plan | dict[str, Any], problem: Problem, *, sample_mm: f
     return errors
 
 
-def _step_problems(k, a, b, dq, n, side, hinges, state_problems, sample) -> list[str]:  # noqa: ANN001
+def squares_many(modules: int, side: float, hinges: list[str], x: np.ndarray, y: np.ndarray,
+                 q: np.ndarray) -> np.ndarray:
+    """:func:`squares_of` for many states at once: complex corners of shape ``(T, n, 4)``."""
+    d = np.exp(1j * np.radians(q[:, 0]))
+    centre = x + 1j * y
+    if modules > 1 and hinges[0] == "diagonal":
+        corner = centre - side / math.sqrt(2) * d
+    else:
+        corner = centre - side / 2 * (d + d * 1j)
+    out = np.zeros((len(x), modules, 4), dtype=complex)
+    for i in range(modules):
+        kind = hinges[i] if i < modules - 1 else "adjacent"
+        if kind == "diagonal":
+            c = corner + side * math.sqrt(2) * d
+            out[:, i] = np.stack([corner, corner + side * d * cmath.exp(-1j * math.pi / 4), c,
+                                  corner + side * d * cmath.exp(1j * math.pi / 4)], axis=-1)
+            nxt = c
+        else:
+            out[:, i] = np.stack([corner, corner + side * d, corner + side * d + side * d * 1j, corner + side * d * 1j],
+                                 axis=-1)
+            nxt = corner + side * d
+        if i + 1 < modules:
+            d = d * np.exp(1j * np.radians(q[:, i + 1]))
+            corner = nxt
+    return out
+
+
+def _samples_problem(sq: np.ndarray, world: Any, obstacles: Any) -> str | None:
+    """The first problem among sampled states' squares ``sq`` (``(T, n, 4)`` complex), or None."""
+    infl = world.inflation
+    xs, ys = sq.real, sq.imag
+    out = (xs.min(axis=2) < infl - TOL) | (ys.min(axis=2) < infl - TOL) | \
+        (xs.max(axis=2) > world.width - infl + TOL) | (ys.max(axis=2) > world.height - infl + TOL)
+    if out.any():
+        t, i = np.argwhere(out)[0]
+        return f"module {i + 1} leaves the map's inflated boundary"
+    pts = np.stack([xs, ys], axis=-1)
+    polys = shapely.polygons(pts)
+    c = sq.mean(axis=2, keepdims=True)
+    f = np.maximum(0.0, 1.0 - 2.0 * TOL / np.abs(sq[..., 1:2] - sq[..., 0:1]))
+    core = c + (sq - c) * f
+    cores = shapely.polygons(np.stack([core.real, core.imag], axis=-1))
+    if obstacles is not None and _hulls_near(pts, core, obstacles, infl):
+        flat = polys.ravel()
+        near, _ = obstacles.query(flat, predicate="dwithin", distance=infl - TOL)
+        hit, _ = obstacles.query(cores.ravel(), predicate="intersects")
+        bad = np.concatenate([near, hit])
+        if len(bad):
+            t, i = np.unravel_index(int(bad.min()), polys.shape)
+            d = min(flat[int(bad.min())].distance(g) for g in obstacles.geometries)
+            return f"module {i + 1} is {d:.4f} from an obstacle (< {infl})"
+    n = sq.shape[1]
+    pi, pj = np.triu_indices(n, 1)
+    overlap = shapely.intersects(cores[:, pi], cores[:, pj])
+    if overlap.any():
+        _, p = np.argwhere(overlap)[0]
+        return f"modules {pi[p] + 1} and {pj[p] + 1} overlap"
+    return None
+
+
+def _hulls_near(pts: np.ndarray, core: np.ndarray, obstacles: Any, infl: float) -> bool:
+    """Whether the convex hull of all samples of some module comes near an obstacle (else every sample is clear)."""
+    n = pts.shape[1]
+    hulls = shapely.convex_hull(shapely.multipoints(pts.transpose(1, 0, 2, 3).reshape(n, -1, 2)))
+    near, _ = obstacles.query(hulls, predicate="dwithin", distance=max(infl - TOL, 0.0))
+    if len(near):
+        return True
+    core_pts = np.stack([core.real, core.imag], axis=-1).transpose(1, 0, 2, 3).reshape(n, -1, 2)
+    hit, _ = obstacles.query(shapely.convex_hull(shapely.multipoints(core_pts)), predicate="intersects")
+    return bool(len(hit))
+
+
+def _step_problems(k, a, b, dq, n, side, hinges, world, obstacles, sample) -> list[str]:  # noqa: ANN001
     """Sample the step a -> b under the execution model; report the first bad sample."""
     reach = side * (n + 1) * 1.5  # a generous bound on any corner's distance to a hinge
     phases = []
@@ -200,23 +274,23 @@ def _step_problems(k, a, b, dq, n, side, hinges, state_problems, sample) -> list
         if abs(dq[j]) > 0:
             m = max(1, math.ceil(abs(math.radians(dq[j])) * reach / sample))
             phases.append((j, m))
-    q = list(a["q"])
-    x, y = a["x"], a["y"]
+    q = np.array(a["q"], dtype=float)
+    x, y = float(a["x"]), float(a["y"])
     for what, m in phases:
-        for t in range(1, m):
-            f = t / m
+        f = np.arange(1, m) / m
+        if len(f):
             if what == "move":
-                xs, ys, qs = x + dx * f, y + dy * f, q
+                xs, ys, qs = x + dx * f, y + dy * f, np.repeat(q[None, :], len(f), axis=0)
             else:
-                xs, ys = x, y
-                qs = list(q)
-                qs[what] = q[what] + dq[what] * f
-            bad = state_problems(k, squares_of(n, side, hinges, xs, ys, qs))
+                xs, ys = np.full(len(f), x), np.full(len(f), y)
+                qs = np.repeat(q[None, :], len(f), axis=0)
+                qs[:, what] = q[what] + dq[what] * f
+            bad = _samples_problem(squares_many(n, side, hinges, xs, ys, qs), world, obstacles)
             if bad:
                 where = "its linear move" if what == "move" else f"the turn of hinge q{what + 1}"
-                return [f"step {k - 1}->{k}: collision during {where}: {bad[0].split(': ', 1)[1]}"]
+                return [f"step {k - 1}->{k}: collision during {where}: {bad}"]
         if what == "move":
-            x, y = b["x"], b["y"]
+            x, y = float(b["x"]), float(b["y"])
         else:
             q[what] = q[what] + dq[what]
     return []
