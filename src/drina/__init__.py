@@ -9,6 +9,7 @@ Three lines from a scenario to a plan file::
 
 import drina.baseline  # noqa: F401  (registers the baseline engines)
 from drina.errors import DrinaError, InputError
+from drina.generator import generate
 from drina.plan import Plan
 from drina.planner import ENGINES, plan, register_engine
 from drina.problem import Limits, Pose, Problem
@@ -30,6 +31,7 @@ __all__ = [
     "Pose",
     "Problem",
     "Robot",
+    "generate",
     "load_scenario",
     "plan",
     "register_engine",

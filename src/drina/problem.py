@@ -38,6 +38,10 @@ class Problem:
     name: str = ""
     source: str = ""
     options: dict = field(default_factory=dict)
+    #: what a correct planner answers, if the scenario says (``solved`` or ``no_path``; "" when unknown)
+    expect: str = ""
+    #: the family of a generated world (``drina generate``), "" for others
+    world_family: str = ""
 
     def with_settings(self, **changes: object) -> Problem:
         """A copy with some fields replaced (limits, angle_step, world, ...)."""

@@ -21,6 +21,9 @@ from drina.world.raster import image_obstacles, ros_map_obstacles
 
 SCENARIO_FORMAT = "drina-scenario/1"
 
+#: A scenario's optional ``expect``: what a correct planner answers ("" when the file does not say).
+EXPECTATIONS = ("", "solved", "no_path")
+
 #: Planner fields a scenario may set besides the limits and the angle step;
 #: they are passed to the engine as options.
 ENGINE_OPTIONS = {"engine", "weight", "heuristic", "cost", "successors", "anytime", "angle_weight", "align_weight",
@@ -71,7 +74,8 @@ def load_scenario(name_or_path: str | Path) -> Problem:
 def parse_scenario(data: Any, *, base: Path = Path("."), source: str = "") -> Problem:
     """Build a Problem from a scenario mapping (already parsed from YAML)."""
     root = _mapping(data, "")
-    _fields(root, "", required={"format", "robot", "map", "start", "goals"}, optional={"name", "planner", "description"})
+    _fields(root, "", required={"format", "robot", "map", "start", "goals"},
+            optional={"name", "planner", "description", "expect", "world_family"})
     if root["format"] != SCENARIO_FORMAT:
         raise InputError(f"must be {SCENARIO_FORMAT!r}, got {root['format']!r}", field="format")
     robot = _robot(root["robot"])
@@ -90,7 +94,14 @@ def parse_scenario(data: Any, *, base: Path = Path("."), source: str = "") -> Pr
         raise InputError("must be a non-empty list of poses", field="goals")
     goals = tuple(_pose(g, f"goals[{i}]", robot) for i, g in enumerate(goals_raw))
     name = root.get("name", Path(source).stem if source else "scenario")
-    return Problem(robot, world, start, goals, limits, angle_step, str(name), source, options)
+    expect = root.get("expect", "")
+    if expect not in EXPECTATIONS:
+        raise InputError(f"must be one of {', '.join(e for e in EXPECTATIONS if e)}, got {expect!r}", field="expect")
+    family = root.get("world_family", "")
+    if not isinstance(family, str):
+        raise InputError(f"must be a word, got {family!r}", field="world_family")
+    return Problem(robot, world, start, goals, limits, angle_step, str(name), source, options, expect=expect,
+                   world_family=family)
 
 
 # -- pieces ---------------------------------------------------------------------
