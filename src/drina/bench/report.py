@@ -302,6 +302,14 @@ def markdown_report(rows: Sequence[dict[str, Any]], meta: dict[str, Any], notes:
         markdown_table(summary),
         "",
     ]
+    from drina.bench.world_families import family_summary, family_table
+
+    by_family = family_summary(rows)
+    if by_family:
+        parts += ["## By world family", "",
+                  "Solved: feasible worlds (`expect: solved`) with a plan; correct no_path: infeasible worlds "
+                  "(`expect: no_path`) proved so. Time percentiles over every run; travel ratios are medians over "
+                  "solved runs (witness: the generator's own path).", "", family_table(by_family), ""]
     t = targets(summary)
     if t:
         parts += ["## Targets", "", *t, ""]

@@ -48,7 +48,7 @@ RUN_FIELDS = (
     "peak_rss_mb", "plan_mem_mb",
     "module_travel", "module_travel_raw", "lower_bound", "travel_ratio", "paper_g", "solution_length",
     "path_states", "graph_states", "state_checks", "motion_checks", "verified", "ompl_status", "message",
-    "weight_reached",
+    "weight_reached", "world_family", "expect", "correct", "witness_travel", "witness_ratio",
 )
 
 
@@ -213,6 +213,10 @@ def row_of(task: Task, spec: PlannerSpec, outcome: Outcome, lower_bound: float, 
         else:
             row.update(status="crash", message=f"exit code {outcome.returncode}: {outcome.stderr_tail}")
         row.update(solved=False, time_s=round(outcome.wall_s, 6), peak_rss_mb=round(outcome.maxrss_kb / 1024.0, 2))
+        if outcome.pre:
+            row.update({k: outcome.pre[k] for k in ("world_family", "expect") if k in outcome.pre})
+            if row.get("expect"):
+                row["correct"] = False
         if outcome.pre and outcome.pre.get("maxrss_kb"):
             row["plan_mem_mb"] = round((outcome.maxrss_kb - outcome.pre["maxrss_kb"]) / 1024.0, 2)
         return row
@@ -243,6 +247,11 @@ def row_of(task: Task, spec: PlannerSpec, outcome: Outcome, lower_bound: float, 
     mt = res.get("module_travel")
     if row["solved"] and isinstance(mt, (int, float)) and lower_bound and math.isfinite(lower_bound) and lower_bound > 0:
         row["travel_ratio"] = round(float(mt) / lower_bound, 6)
+    wt = res.get("witness_travel")
+    if row["solved"] and isinstance(mt, (int, float)) and isinstance(wt, (int, float)) and wt > 0:
+        row["witness_ratio"] = round(float(mt) / wt, 6)
+    if row.get("expect"):
+        row["correct"] = row["status"] == row["expect"]
     return row
 
 
@@ -255,7 +264,7 @@ def execute(task: Task, pre_file: Path | None = None) -> dict[str, Any]:
     spec = parse_spec(task.planner)
     problem = load_scenario(task.scenario)
     problem = problem.with_settings(limits=Limits(task.time_limit, problem.limits.max_expansions))
-    out: dict[str, Any] = {"scenario_name": problem.name}
+    out: dict[str, Any] = {"scenario_name": problem.name, **world_facts(problem)}
     if spec.family == "drina":
         import drina.planner as planner_mod
 
@@ -273,7 +282,7 @@ def execute(task: Task, pre_file: Path | None = None) -> dict[str, Any]:
         if task.warmup:
             out.update(_warm_up(problem, spec))
         before = peak_rss_kb()
-        _write_pre(pre_file, before)
+        _write_pre(pre_file, before, out)
         t0 = time.perf_counter()
         plan = planner_mod.plan(problem, engine=spec.name, **spec.options)
         elapsed = time.perf_counter() - t0
@@ -314,7 +323,7 @@ def execute(task: Task, pre_file: Path | None = None) -> dict[str, Any]:
     from drina.bench.ompl_peer import solve_with_ompl
 
     before = peak_rss_kb()
-    _write_pre(pre_file, before)
+    _write_pre(pre_file, before, out)
     res = solve_with_ompl(
         problem, spec.name, time_limit=task.time_limit, seed=task.seed,
         run=str(spec.options.get("run", "first")), simplify=bool(spec.options.get("simplify", 1)),
@@ -328,6 +337,26 @@ def execute(task: Task, pre_file: Path | None = None) -> dict[str, Any]:
         if isinstance(res.get(k), float):
             res[k] = round(res[k], 6)
     out.update(res)
+    return out
+
+
+def world_facts(problem: Any) -> dict[str, Any]:
+    """A scenario's world family ("shipped" for the shipped ones), its expected answer and its witness's travel."""
+    from drina.scenario import shipped_scenarios
+
+    source = Path(problem.source) if problem.source else None
+    shipped = source is not None and source.parent.name == "scenarios" and source.stem in shipped_scenarios() \
+        and source.parent.parent.name == "drina"
+    out: dict[str, Any] = {"world_family": problem.world_family or ("shipped" if shipped else ""),
+                           "expect": problem.expect}
+    witness = source.with_name(source.stem + ".witness.plan.json") if source is not None else None
+    if witness is not None and witness.is_file():
+        from drina.plan import Plan
+
+        try:
+            out["witness_travel"] = round(Plan.load(witness).cost["module_travel"], 6)
+        except Exception:  # noqa: BLE001 - a witness we cannot read leaves the column empty
+            pass
     return out
 
 
@@ -370,9 +399,11 @@ def _warm_up(problem: Any, spec: PlannerSpec) -> dict[str, Any]:
     return out
 
 
-def _write_pre(path: Path | None, maxrss_kb: int) -> None:
+def _write_pre(path: Path | None, maxrss_kb: int, facts: dict[str, Any]) -> None:
+    """What the parent needs of a run that may not finish: memory before planning, the world's facts."""
     if path is not None:
-        path.write_text(json.dumps({"maxrss_kb": maxrss_kb}))
+        path.write_text(json.dumps({"maxrss_kb": maxrss_kb, **{k: facts[k] for k in ("world_family", "expect")
+                                                                if k in facts}}))
 
 
 def _solution_length(plan: Any) -> float:
