@@ -5,6 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field, replace
 
 from drina.robot import Robot
+from drina.trajectory.limits import Drive
 from drina.world.map import Map
 
 
@@ -38,6 +39,8 @@ class Problem:
     name: str = ""
     source: str = ""
     options: dict = field(default_factory=dict)
+    #: The drives' limits and wheels (``robot.limits``, ``robot.wheels``): used by trajectories, not by the search.
+    drive: Drive = field(default_factory=Drive)
 
     def with_settings(self, **changes: object) -> Problem:
         """A copy with some fields replaced (limits, angle_step, world, ...)."""

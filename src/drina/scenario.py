@@ -16,6 +16,7 @@ import yaml
 from drina.errors import InputError
 from drina.problem import Limits, Pose, Problem
 from drina.robot import Robot
+from drina.trajectory.limits import parse_drive
 from drina.world.map import Map
 from drina.world.raster import image_obstacles, ros_map_obstacles
 
@@ -75,6 +76,7 @@ def parse_scenario(data: Any, *, base: Path = Path("."), source: str = "") -> Pr
     if root["format"] != SCENARIO_FORMAT:
         raise InputError(f"must be {SCENARIO_FORMAT!r}, got {root['format']!r}", field="format")
     robot = _robot(root["robot"])
+    drive = parse_drive(root["robot"].get("limits"), root["robot"].get("wheels"))
     world = _map(root["map"], base)
     planner = _mapping(root.get("planner", {}) or {}, "planner")
     _fields(planner, "planner", required=set(), optional={"time_limit", "max_expansions", "angle_step"} | ENGINE_OPTIONS)
@@ -90,7 +92,7 @@ def parse_scenario(data: Any, *, base: Path = Path("."), source: str = "") -> Pr
         raise InputError("must be a non-empty list of poses", field="goals")
     goals = tuple(_pose(g, f"goals[{i}]", robot) for i, g in enumerate(goals_raw))
     name = root.get("name", Path(source).stem if source else "scenario")
-    return Problem(robot, world, start, goals, limits, angle_step, str(name), source, options)
+    return Problem(robot, world, start, goals, limits, angle_step, str(name), source, options, drive)
 
 
 # -- pieces ---------------------------------------------------------------------
@@ -137,7 +139,7 @@ def _integer(v: Any, field: str, *, minimum: int) -> int:
 
 def _robot(v: Any) -> Robot:
     d = _mapping(v, "robot")
-    _fields(d, "robot", required={"modules", "side"}, optional={"hinges", "joint_limits", "shapes"})
+    _fields(d, "robot", required={"modules", "side"}, optional={"hinges", "joint_limits", "shapes", "limits", "wheels"})
     modules = _integer(d["modules"], "robot.modules", minimum=2)
     side = _number(d["side"], "robot.side", positive=True)
     hinges = d.get("hinges") or ()
