@@ -187,7 +187,7 @@ def _load_plugins() -> None:
     """Import the modules that add sub-commands (each is optional)."""
     import importlib
 
-    for mod in ("drina.viz.commands", "drina.bench.commands", "drina.reproduce"):
+    for mod in ("drina.viz.commands", "drina.bench.commands", "drina.reproduce", "drina.trajectory.commands"):
         try:
             importlib.import_module(mod)
         except ModuleNotFoundError as exc:

@@ -25,3 +25,24 @@ def narrow_gap() -> tuple[Plan, drina.Problem]:
 def case1() -> tuple[Plan, drina.Problem]:
     """The paper's case 1 (1 cm, 5 degrees): staircases and hinge reversals to remove."""
     return _planned("paper-case1")
+
+
+@pytest.fixture(scope="session")
+def case1_file(case1: tuple[Plan, drina.Problem], tmp_path_factory: pytest.TempPathFactory):  # noqa: ANN201
+    """The case-1 plan as a file (its ``source`` names the shipped scenario)."""
+    path = tmp_path_factory.mktemp("plans") / "case1.plan.json"
+    case1[0].save(path)
+    return path
+
+
+@pytest.fixture(scope="session")
+def exported(case1_file, tmp_path_factory: pytest.TempPathFactory):  # noqa: ANN001, ANN201
+    """``drina export`` of the case-1 plan to CSV, JSON and MCAP: {suffix: path}."""
+    from drina.cli import main
+
+    folder = tmp_path_factory.mktemp("exports")
+    out = {}
+    for suffix in ("csv", "json", "mcap"):
+        out[suffix] = folder / f"case1.{suffix}"
+        assert main(["export", str(case1_file), "-o", str(out[suffix]), "-q"]) == 0
+    return out

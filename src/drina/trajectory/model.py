@@ -82,6 +82,7 @@ def make_trajectory(plan: Plan, problem: Problem, *, rate: float = DEFAULT_RATE)
                           "smoothed": round(_travel(robot, path.configs), 6)},
         "hinge_reversals": {"plan": hinge_reversals(before), "smoothed": hinge_reversals(path.configs)},
         "stops": int(path.stops.sum()),
+        "waypoints": [{"goal": g, "t": round(float(timing.t[timing.index[last]]), 6)} for g, _, last in path.segments],
     }
     return Trajectory(t, configs, rates, motion, path, timing, drive, summary)
 

@@ -100,8 +100,12 @@ class _Smoother:
         return a + f * (b - a)
 
     def arc(self, a: NDArray, v: NDArray, b: NDArray) -> NDArray:
-        """Sub-steps along the quadratic Bezier a -> b with control point v: ``(m, D)``, a excluded."""
-        m = max(2, int(math.ceil(float(np.max((np.abs(v - a) + np.abs(b - v)) / self.step)) - 1e-9)))
+        """Sub-steps along the quadratic Bezier a -> b with control point v: ``(m, D)``, a excluded.
+
+        A coordinate's rate along the curve is at most twice its larger change
+        on either side of v, so ``m`` such sub-steps stay within the sub-step size.
+        """
+        m = max(2, int(math.ceil(float(np.max(2.0 * np.maximum(np.abs(v - a), np.abs(b - v)) / self.step)) - 1e-9)))
         t = np.arange(1, m + 1)[:, None] / m
         return (1 - t) ** 2 * a + 2 * t * (1 - t) * v + t**2 * b
 
@@ -237,9 +241,9 @@ class _Smoother:
 
 
 def smooth_path(plan: Plan, problem: Problem, *, fraction: float = 0.5) -> SmoothPath:
-    """The plan's motion smoothed in continuous space (see the module's description); the plan must be solved."""
-    if not plan.solved or len(plan) == 0:
-        raise ValueError("only a solved plan can be smoothed")
+    """The motion of the plan's states smoothed in continuous space (see the module's description)."""
+    if len(plan) == 0:
+        raise ValueError("a plan without states cannot be smoothed")
     sm = _Smoother(problem, fraction)
     way = configs_of(plan)
     legs = plan.segments or [(0, 0, len(plan) - 1)]

@@ -56,6 +56,8 @@ class Timing:
     s: NDArray[np.float64]
     x: NDArray[np.float64]
     t: NDArray[np.float64]
+    #: For each configuration of the path that was timed, its index on the grid (which may have more points).
+    index: NDArray[np.intp]
 
     @property
     def duration(self) -> float:
@@ -92,21 +94,27 @@ def centre_rates(robot: Robot, configs: NDArray[np.float64], tangents: NDArray[n
     return (pb - pa) / (2.0 * eps)
 
 
-def _refined(configs: NDArray[np.float64], stops: NDArray[np.bool_]) -> tuple[NDArray, NDArray]:
-    """Insert the midpoint of every piece whose both ends are stops (so that the robot can speed up in between)."""
+def _refined(configs: NDArray[np.float64], stops: NDArray[np.bool_]) -> tuple[NDArray, NDArray, NDArray]:
+    """Insert the midpoint of every piece whose both ends are stops (so that the robot can speed up in between).
+
+    Returns the configurations, their stops, and where each given configuration went.
+    """
     both = np.flatnonzero(stops[:-1] & stops[1:])
+    k = np.arange(len(configs))
+    index = k + np.searchsorted(both, k, side="left")
     if not len(both):
-        return configs, stops
+        return configs, stops, index
     mids = (configs[both] + configs[both + 1]) / 2.0
     c = np.insert(configs, both + 1, mids, axis=0)
     st = np.insert(stops, both + 1, False)
-    return c, st
+    return c, st, index
 
 
 def time_path(robot: Robot, configs: NDArray[np.float64], stops: NDArray[np.bool_], limits: MotionLimits) -> Timing:
     """The fastest timing of the path under ``limits`` that rests at every stop (the ends are stops)."""
-    configs, stops = _refined(np.asarray(configs, dtype=float), np.asarray(stops, dtype=bool).copy())
+    stops = np.asarray(stops, dtype=bool).copy()
     stops[0] = stops[-1] = True
+    configs, stops, index = _refined(np.asarray(configs, dtype=float), stops)
     s = arc_length(configs, robot.side)
     ds = np.diff(s)
     tan = np.diff(configs, axis=0) / ds[:, None]  # (K-1, D): dC/ds on each piece
@@ -138,7 +146,7 @@ def time_path(robot: Robot, configs: NDArray[np.float64], stops: NDArray[np.bool
         x[k] = min(x[k], max(0.0, x[k + 1] - 2.0 * ds[k] * lo))
     root = np.sqrt(x)
     dt = 2.0 * ds / np.maximum(root[:-1] + root[1:], _TINY)
-    return Timing(configs, s, x, np.concatenate(([0.0], np.cumsum(dt))))
+    return Timing(configs, s, x, np.concatenate(([0.0], np.cumsum(dt))), index)
 
 
 def _cap(limit: float, factor: NDArray[np.float64]) -> NDArray[np.float64]:
