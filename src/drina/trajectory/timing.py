@@ -3,32 +3,39 @@
 The path is the dense piecewise-linear path in configuration space that
 :mod:`drina.trajectory.smoothing` hands out; ``s`` is its arc length (angles
 count as the arc a module side sweeps).  Along it the motion is fixed and
-only its speed ``sdot`` is free.  With ``x = sdot^2`` and ``u = sddot``:
+only its speed ``sdot`` is free.  With ``x = sdot^2`` and ``u = sddot``
+(constant on each linear piece of the path):
 
-- a module centre ``p(s)`` moves at ``|p'| sdot`` and accelerates at
-  ``p' u + p'' x``: ``|p'| sdot <= speed`` and ``|p' u + p'' x| <= accel``
-  (Euclidean norms, for every module);
-- a hinge ``q_j(s)`` (q2 .. qn) turns at ``q_j' sdot`` with ``q_j' u + q_j'' x``:
-  ``|q_j'| sdot <= hinge_rate`` and ``|q_j' u + q_j'' x| <= hinge_accel``.
-  (q1 turns the whole robot: the speed limit of the other modules bounds it.)
+- **speed**: a module centre ``p(s)`` moves at ``|p'| sdot <= speed``
+  (Euclidean norm, every module), a hinge ``q_j`` (q2 .. qn) turns at
+  ``|q_j'| sdot <= hinge_rate``.  q1 turns the whole robot: the other
+  modules' speed limit bounds it.  ``|p'|`` is taken at each piece's start,
+  middle and end, and the caps are :data:`SPEED_MARGIN` of the limits, so
+  the limits hold all along each piece;
+- **acceleration along the path**: on each piece ``|p'| |u| <= accel`` and
+  ``|q_j'| |u| <= hinge_accel``;
+- **acceleration across a bend**: at a grid point the direction of motion
+  changes from one piece to the next; the velocity's change there, spread
+  over the time of the half-pieces around it, ``|p'_after - p'_before| x / h``
+  (``h`` the mean length of the two pieces), stays within ``accel`` (and
+  likewise for the hinges).  A smaller grid makes this the curvature term
+  ``|p''| x`` of the continuous problem.
 
-:func:`time_path` computes the fastest ``x(s)`` on the path's grid by the
+:func:`time_path` computes the fastest ``x(s)`` under these bounds by the
 classic forward and backward passes of numerical TOPP (Bobrow, Dubowsky and
-Gibson 1985; Pham 2014): accelerate as hard as the constraints allow from
-the start, brake as hard as they allow into the end and into every stop,
-keep the lower of the two and of the speed caps.  Between grid points
-``u`` is constant.  The speed and hinge-rate limits hold everywhere along
-each linear piece (the module speed is taken at its start, middle and end,
-with a margin of :data:`SPEED_MARGIN`).  The acceleration limits are those
-of the discretised problem: they hold between grid points, and across a
-grid point only to within the grid's resolution (docs/trajectory.md gives
-the peaks measured).
+Gibson 1985; Pham 2014): the speed and bend caps bound ``x`` at every grid
+point (and rest, ``x = 0``, at every stop); forward, accelerate as hard as
+allowed from the start; backward, brake as hard as allowed into the end and
+into every stop; the profile is the lower of the two.  The bounds along the
+path and across bends are kept separately: where both are reached at once
+their sum can exceed ``accel`` (by at most a factor of 2).
 
 Why not the ``toppra`` library: its constraints are linear in ``(u, x)``
 (boxes on joint velocities and accelerations), so the Euclidean bound on a
 module centre's speed and acceleration, which is what a Smorphi's limits
-are, would have to be replaced by a conservative polygon around it; with the
-constraints this module needs the two passes are a few dozen lines of numpy.
+are, would have to be replaced by a conservative polygon around it, and it
+would add a compiled dependency; with the bounds above the two passes are a
+few lines of numpy.
 """
 
 from __future__ import annotations
@@ -124,26 +131,25 @@ def time_path(robot: Robot, configs: NDArray[np.float64], stops: NDArray[np.bool
     hinge_factor = np.abs(tan[:, 3:]).max(axis=1) if tan.shape[1] > 3 else np.zeros(len(ds))
     piece_cap = np.minimum(_cap(limits.speed, speed_factor), _cap(limits.hinge_rate, hinge_factor))
     cap = np.minimum(np.concatenate((piece_cap, [np.inf])), np.concatenate(([np.inf], piece_cap)))
-    # first and second derivatives at the grid points (from the pieces' middles)
+    # across a grid point the path bends: the velocity turns by |p'_after - p'_before| sdot
     mid = pieces[1]
-    p1 = np.concatenate((mid[:1], (mid[:-1] + mid[1:]) / 2.0, mid[-1:]))
-    p2 = np.zeros_like(p1)
     h = (ds[:-1] + ds[1:]) / 2.0
-    p2[1:-1] = (mid[1:] - mid[:-1]) / h[:, None, None]
-    q1 = np.concatenate((tan[:1, 3:], (tan[:-1, 3:] + tan[1:, 3:]) / 2.0, tan[-1:, 3:]))
-    q2 = np.zeros_like(q1)
-    q2[1:-1] = (tan[1:, 3:] - tan[:-1, 3:]) / h[:, None]
-    cap = np.minimum(cap, _accel_cap(p2, q2, limits))
+    bend = np.zeros(len(configs))
+    bend[1:-1] = np.linalg.norm(mid[1:] - mid[:-1], axis=-1).max(axis=-1) / h
+    turn = np.zeros(len(configs))
+    if tan.shape[1] > 3:
+        turn[1:-1] = np.abs(tan[1:, 3:] - tan[:-1, 3:]).max(axis=-1) / h
+    cap = np.minimum(cap, np.minimum(_cap_linear(limits.accel, bend), _cap_linear(limits.hinge_accel, turn)))
     cap[stops] = 0.0
-    bounds = _Bounds(p1, p2, q1, q2, limits)
+    # along a piece the speed changes: |p'| |u| <= accel and |q_j'| |u| <= hinge_accel
+    u_max = np.minimum(_cap_linear(limits.accel, np.linalg.norm(mid, axis=-1).max(axis=-1)),
+                       _cap_linear(limits.hinge_accel, hinge_factor))
     x = cap.copy()
     x[0] = 0.0
     for k in range(len(ds)):  # forward: accelerate as hard as allowed
-        hi = bounds(k, x[k])[1]
-        x[k + 1] = min(x[k + 1], max(0.0, x[k] + 2.0 * ds[k] * hi))
+        x[k + 1] = min(x[k + 1], x[k] + 2.0 * ds[k] * u_max[k])
     for k in range(len(ds) - 1, -1, -1):  # backward: brake as hard as allowed
-        lo = bounds(k + 1, x[k + 1])[0]
-        x[k] = min(x[k], max(0.0, x[k + 1] - 2.0 * ds[k] * lo))
+        x[k] = min(x[k], x[k + 1] + 2.0 * ds[k] * u_max[k])
     root = np.sqrt(x)
     dt = 2.0 * ds / np.maximum(root[:-1] + root[1:], _TINY)
     return Timing(configs, s, x, np.concatenate(([0.0], np.cumsum(dt))), index)
@@ -155,47 +161,7 @@ def _cap(limit: float, factor: NDArray[np.float64]) -> NDArray[np.float64]:
         return np.where(factor > _TINY, (SPEED_MARGIN * limit / np.maximum(factor, _TINY)) ** 2, np.inf)
 
 
-def _accel_cap(p2: NDArray, q2: NDArray, lim: MotionLimits) -> NDArray[np.float64]:
-    """The largest x at which the path's bends alone stay within the acceleration bounds: ``|p''| x <= accel``.
-
-    This is conservative (it leaves no room for ``u`` to help), and it keeps
-    the velocity's change across each grid point within the bound even where
-    the path's direction changes from one linear piece to the next.
-    """
+def _cap_linear(limit: float, factor: NDArray[np.float64]) -> NDArray[np.float64]:
+    """The largest value v with ``factor * v <= limit`` (infinite where the factor is 0)."""
     with np.errstate(divide="ignore"):
-        bend = np.linalg.norm(p2, axis=-1).max(axis=-1)
-        cap = np.where(bend > _TINY, lim.accel / np.maximum(bend, _TINY), np.inf)
-        if q2.shape[1]:
-            turn = np.abs(q2).max(axis=-1)
-            cap = np.minimum(cap, np.where(turn > _TINY, lim.hinge_accel / np.maximum(turn, _TINY), np.inf))
-    return cap
-
-
-class _Bounds:
-    """The interval of u = sddot that every acceleration bound allows at grid point k and speed x."""
-
-    def __init__(self, p1: NDArray, p2: NDArray, q1: NDArray, q2: NDArray, lim: MotionLimits) -> None:
-        self.a = np.einsum("knd,knd->kn", p1, p1)
-        self.pp = np.einsum("knd,knd->kn", p1, p2)
-        self.p22 = np.einsum("knd,knd->kn", p2, p2)
-        self.q1, self.q2, self.lim = q1, q2, lim
-
-    def __call__(self, k: int, x: float) -> tuple[float, float]:
-        a, acc = self.a[k], self.lim.accel
-        b, c = 2.0 * x * self.pp[k], x * x * self.p22[k] - acc * acc
-        moving = a > _TINY
-        lo, hi = -np.inf, np.inf
-        if moving.any():
-            am, bm, cm = a[moving], b[moving], c[moving]
-            root = np.sqrt(np.maximum(bm * bm - 4.0 * am * cm, 0.0))
-            lo = max(lo, float(((-bm - root) / (2.0 * am)).max()))
-            hi = min(hi, float(((-bm + root) / (2.0 * am)).min()))
-        q1, q2 = self.q1[k], self.q2[k]
-        turning = np.abs(q1) > _TINY
-        if turning.any():
-            h = self.lim.hinge_accel
-            e1 = (-h - q2[turning] * x) / q1[turning]
-            e2 = (h - q2[turning] * x) / q1[turning]
-            lo = max(lo, float(np.minimum(e1, e2).max()))
-            hi = min(hi, float(np.maximum(e1, e2).min()))
-        return lo, hi
+        return np.where(factor > _TINY, limit / np.maximum(factor, _TINY), np.inf)
