@@ -43,6 +43,7 @@ class Trajectory:
     path: SmoothPath
     timing: Timing
     drive: Drive
+    rate: float = DEFAULT_RATE
     summary: dict[str, Any] = field(default_factory=dict)
 
     @property
@@ -84,7 +85,7 @@ def make_trajectory(plan: Plan, problem: Problem, *, rate: float = DEFAULT_RATE)
         "stops": int(path.stops.sum()),
         "waypoints": [{"goal": g, "t": round(float(timing.t[timing.index[last]]), 6)} for g, _, last in path.segments],
     }
-    return Trajectory(t, configs, rates, motion, path, timing, drive, summary)
+    return Trajectory(t, configs, rates, motion, path, timing, drive, rate, summary)
 
 
 def _travel(robot: Any, c: NDArray[np.float64]) -> float:

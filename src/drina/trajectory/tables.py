@@ -90,6 +90,7 @@ def to_dict(traj: Trajectory, *, scenario: str = "", source: str = "", plan_file
         "wheels": asdict(traj.drive.wheels),
         "units": UNITS,
         "duration": round(traj.duration, 6),
+        "rate": traj.rate,
         "summary": traj.summary,
         "columns": columns(n),
         "samples": [[_num(v) for v in row] for row in np.round(rows(traj), 6)],
