@@ -112,3 +112,17 @@ def test_cli_animate_bad_options(plan_file: Path, tmp_path: Path, bad: list[str]
     assert exc.value.code == 2
     assert capsys.readouterr().err.count("\n") == 1
     assert not (tmp_path / "x.gif").exists()
+
+
+def test_gif_of_the_trajectory_plays_in_real_time(planned: Plan, open_space_problem, tmp_path: Path) -> None:  # noqa: ANN001
+    from drina.trajectory.model import make_trajectory
+
+    out = animation.animate_plan(planned, tmp_path / "t.gif", problem=open_space_problem, trajectory=True, fps=5,
+                                 width=320)
+    duration = make_trajectory(planned, open_space_problem).duration
+    with Image.open(out) as im:
+        frames = im.n_frames
+        im.seek(1)
+        delay = im.info["duration"]
+    assert delay == 200  # 5 frames a second: one frame is 0.2 s of the motion
+    assert frames == int(np.floor(duration * 5 + 1e-9)) + 1 + (duration * 5 % 1 > 1e-9)

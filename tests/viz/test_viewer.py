@@ -74,3 +74,17 @@ def test_cli_view(plan_file: Path, tmp_path: Path, capsys: pytest.CaptureFixture
     assert page_data(out.read_text())["states"]["count"] > 1
     assert main(["view", str(plan_file), "-o", str(tmp_path / "v.txt")]) == 2
     assert "html" in capsys.readouterr().err
+
+
+def test_trajectory_page_holds_each_states_time(planned: Plan, open_space_problem, tmp_path: Path) -> None:  # noqa: ANN001
+    from drina.trajectory.model import make_trajectory
+
+    out = planned.write_viewer(tmp_path / "t.html", problem=open_space_problem, trajectory=True)
+    html = out.read_text()
+    data = page_data(html)
+    times = np.array(data["times"])
+    assert len(times) == data["states"]["count"] > len(planned) / 2
+    assert times[0] == 0 and np.all(np.diff(times) > 0)
+    assert times[-1] == pytest.approx(make_trajectory(planned, open_space_problem).duration, abs=1e-4)
+    assert np.diff(times)[:-1] == pytest.approx(0.05, abs=1e-4)  # 20 samples a second
+    assert "x real time" in html  # the speed menu is a multiple of real time

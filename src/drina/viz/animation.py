@@ -26,7 +26,7 @@ from drina.errors import InputError
 from drina.plan import Plan
 from drina.problem import Problem
 from drina.viz import draw
-from drina.viz.scene import Scene, as_plan, ensure_parent, make_scene, suffix_of
+from drina.viz.scene import Scene, as_plan, ensure_parent, make_scene, suffix_of, trajectory_scene
 
 ANIMATION_FORMATS = ("gif", "mp4")
 DEFAULTS = {"gif": (300, 25.0), "mp4": (1800, 30.0)}
@@ -46,11 +46,12 @@ def frame_states(scene: Scene, max_frames: int) -> NDArray[np.int64]:
 class _Renderer:
     """Draws the static background once, then each frame by blitting only the moving artists."""
 
-    def __init__(self, scene: Scene, width_px: int, dpi: float = 100.0) -> None:
+    def __init__(self, scene: Scene, width_px: int, dpi: float = 100.0, times: NDArray | None = None) -> None:
         from matplotlib.backends.backend_agg import FigureCanvasAgg
         from matplotlib.figure import Figure
 
         self.scene = scene
+        self.times = times  # seconds of each state, when the states are a trajectory's samples
         # a fixed layout (inches): room for the axis labels, a two-line title and the readout
         left, right, top, bottom = 0.62, 0.18, 0.52, 0.78
         xmin, xmax, ymin, ymax = scene.bounds()
@@ -111,8 +112,11 @@ class _Renderer:
             goal = s.segment_of(state)
             goals = len(s.plan.segments)
             where = f"   to goal {goal + 1}/{goals}" if goals > 1 else ""
+            when = f"step {state:>{len(str(s.n_states - 1))}d}/{s.n_states - 1}"
+            if self.times is not None:
+                when = f"t {self.times[state]:6.2f} s / {self.times[-1]:.2f} s"
             self.readout.set_text(
-                f"step {state:>{len(str(s.n_states - 1))}d}/{s.n_states - 1}"
+                f"{when}"
                 f"   module travel {s.travel_so_far[state]:7.1f} cm   paper g {s.paper_g_so_far[state]:6.1f}{where}"
             )
         else:
@@ -125,9 +129,10 @@ class _Renderer:
         return np.ascontiguousarray(buf[..., :3])
 
 
-def render_frames(scene: Scene, states: NDArray[np.int64], *, width_px: int = 800) -> Iterator[NDArray[np.uint8]]:
-    """RGB frames (``H x W x 3`` uint8), one per state index in ``states``."""
-    r = _Renderer(scene, width_px)
+def render_frames(scene: Scene, states: NDArray[np.int64], *, width_px: int = 800,
+                  times: NDArray | None = None) -> Iterator[NDArray[np.uint8]]:
+    """RGB frames (``H x W x 3`` uint8), one per state index in ``states`` (``times``: the states' seconds)."""
+    r = _Renderer(scene, width_px, times=times)
     for s in states:
         yield r.frame(int(s))
 
@@ -186,6 +191,10 @@ def _write_mp4(frames: Iterator[NDArray[np.uint8]], out: Path, fps: float, hold:
     return count
 
 
+#: Frames per second of a trajectory played in real time, by default.
+TRAJECTORY_FPS = {"gif": 10.0, "mp4": 25.0}
+
+
 def animate_plan(
     plan: Plan | str | Path,
     path: str | Path,
@@ -196,12 +205,15 @@ def animate_plan(
     width: int = 800,
     hold: float = 1.0,
     on_frame: Callable[[int, int], None] | None = None,
+    trajectory: bool = False,
 ) -> Path:
     """Write an animation of ``plan`` to ``path`` (``.gif``, or ``.mp4`` with the video extra).
 
     ``fps`` frames per second and ``max_frames`` (0 for every state) default per
     format (see the module's doc); ``width`` in pixels; ``hold`` seconds on the
-    last frame; ``on_frame(done, total)`` is called after each frame.
+    last frame; ``on_frame(done, total)`` is called after each frame.  With
+    ``trajectory`` it plays the smoothed, timed trajectory of ``drina export``
+    in real time instead (see :func:`drina.viz.scene.trajectory_scene`).
     """
     plan_obj, plan_file = as_plan(plan)
     out = ensure_parent(path)
@@ -210,13 +222,19 @@ def animate_plan(
         _write_mp4(iter(()), out, 1.0, 0.0)  # raises the one-line error
     default_frames, max_fps = DEFAULTS[fmt]
     scene = make_scene(plan_obj, problem, plan_file=plan_file)
-    states = frame_states(scene, default_frames if max_frames is None else max_frames)
+    times = None
+    if trajectory:
+        scene, times, fps = trajectory_scene(scene, fps or TRAJECTORY_FPS[fmt],
+                                              default_frames if max_frames is None else max_frames)
+        states = np.arange(scene.n_states, dtype=np.int64)
+    else:
+        states = frame_states(scene, default_frames if max_frames is None else max_frames)
     fps = float(fps if fps is not None else min(max_fps, max(4.0, len(states) / 8.0)))
     if not fps > 0:
         raise InputError(f"fps must be positive, got {fps}")
 
     def frames() -> Iterator[NDArray[np.uint8]]:
-        for k, f in enumerate(render_frames(scene, states, width_px=width)):
+        for k, f in enumerate(render_frames(scene, states, width_px=width, times=times)):
             yield f
             if on_frame is not None:
                 on_frame(k + 1, len(states))

@@ -74,6 +74,9 @@ def _animate_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--max-frames", type=non_negative_int, help="subsample longer plans to about this many frames, "
                                                   "waypoints kept; 0 = every state (default 300 GIF, 1800 MP4)")
     p.add_argument("--width", type=positive_int, default=800, help="width in pixels (default 800)")
+    p.add_argument("--trajectory", action="store_true",
+                   help="play the smoothed, timed trajectory (drina export's) in real time, with its time in seconds "
+                        "(default fps 10 for GIF, 25 for MP4)")
 
 
 def run_animate(args: argparse.Namespace) -> int:
@@ -88,20 +91,22 @@ def run_animate(args: argparse.Namespace) -> int:
     return _run(
         args,
         lambda: animate_plan(args.plan, out, problem=args.scenario, fps=args.fps, max_frames=args.max_frames,
-                             width=args.width, on_frame=count),
+                             width=args.width, on_frame=count, trajectory=args.trajectory),
         lambda o: f"wrote {o} ({frames[0]} frames)",
     )
 
 
 def _view_arguments(p: argparse.ArgumentParser) -> None:
     _common(p, ".html", "a self-contained HTML file")
+    p.add_argument("--trajectory", action="store_true",
+                   help="show the smoothed, timed trajectory (drina export's) and play it in real time")
 
 
 def run_view(args: argparse.Namespace) -> int:
     from drina.viz.viewer import write_viewer
 
     out = _output(args, ".html")
-    return _run(args, lambda: write_viewer(args.plan, out, problem=args.scenario),
+    return _run(args, lambda: write_viewer(args.plan, out, problem=args.scenario, trajectory=args.trajectory),
                 lambda o: f"wrote {o} (open it in a web browser; it works offline)")
 
 

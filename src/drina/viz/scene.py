@@ -265,3 +265,24 @@ def suffix_of(path: Path, allowed: tuple[str, ...], what: str) -> str:
         raise InputError(f"cannot write a {what} as {ext or 'a file without suffix'!r}: use {', '.join(allowed)}",
                          file=str(path))
     return ext
+
+
+def trajectory_scene(scene: Scene, fps: float, max_frames: int = 0) -> tuple[Scene, NDArray, float]:
+    """The scene of the plan's trajectory (``drina export``'s) sampled ``fps`` times a second, the samples' times
+    (s), and the samples per second kept: fewer when there would be more than ``max_frames`` (0: no limit).
+
+    Played at the returned rate the motion runs in real time; a long motion
+    gets fewer samples a second, not a faster clock.
+    """
+    from drina.trajectory.model import make_trajectory
+    from drina.trajectory.playback import sample_plan
+
+    if scene.problem is None:
+        raise InputError(f"playing the trajectory needs the plan's map and limits: {scene.note.split('; drawing')[0]}"
+                         "; give --scenario FILE_OR_NAME")
+    if not scene.n_states:
+        raise InputError(f"the plan is {scene.plan.status!r}: it has no trajectory to play")
+    traj = make_trajectory(scene.plan, scene.problem, rate=fps)
+    every = int(np.ceil(len(traj) / max_frames)) if max_frames > 0 and len(traj) > max_frames else 1
+    plan, times = sample_plan(traj, scene.plan, every=every)
+    return make_scene(plan, scene.problem), times, fps / every

@@ -43,8 +43,12 @@ from drina.viz.scene import (
     inflated_region,
     make_scene,
     suffix_of,
+    trajectory_scene,
 )
 from drina.viz.viewer_page import PAGE
+
+#: Samples per second of a trajectory in the viewer.
+TRAJECTORY_RATE = 20.0
 
 
 def _f32(a: np.ndarray) -> str:
@@ -65,8 +69,8 @@ def _rings(geom: shapely.Geometry, digits: int = 3) -> list[list[list[list[float
     return out
 
 
-def viewer_data(scene: Scene) -> dict[str, Any]:
-    """Everything the page needs, as a JSON-ready dict (see the module's doc)."""
+def viewer_data(scene: Scene, times: np.ndarray | None = None) -> dict[str, Any]:
+    """Everything the page needs, as a JSON-ready dict (see the module's doc); ``times``: each state's seconds."""
     plan = scene.plan
     robot = plan.robot
     n = robot.modules
@@ -99,6 +103,8 @@ def viewer_data(scene: Scene) -> dict[str, Any]:
         "style": {"obstacle": OBSTACLE_COLOUR, "inflation": INFLATION_COLOUR},
         "map": None,
     }
+    if times is not None:
+        data["times"] = np.round(np.asarray(times, dtype=float), 4).tolist()
     w = scene.world
     if w is not None:
         raw = shapely.union_all(list(w.obstacles)).intersection(w.bounds) if w.obstacles else shapely.GeometryCollection()
@@ -117,11 +123,11 @@ def _span(scene: Scene) -> float:
     return max(xmax - xmin, ymax - ymin)
 
 
-def render_page(scene: Scene) -> str:
+def render_page(scene: Scene, times: np.ndarray | None = None) -> str:
     """The viewer's HTML text."""
     from drina import __version__
 
-    data = json.dumps(viewer_data(scene), separators=(",", ":"), allow_nan=False)
+    data = json.dumps(viewer_data(scene, times), separators=(",", ":"), allow_nan=False)
     # no "<", ">" or "&" in the script element at all: the HTML parser cannot see a tag or comment in it
     data = data.replace("<", "\\u003c").replace(">", "\\u003e").replace("&", "\\u0026")
     title = f"drina viewer: {scene.plan.scenario or 'plan'} ({scene.plan.status})"
@@ -129,11 +135,20 @@ def render_page(scene: Scene) -> str:
             .replace("__DATA__", data))
 
 
-def write_viewer(plan: Plan | str | Path, path: str | Path, *, problem: str | Path | Problem | None = None) -> Path:
-    """Write the viewer of ``plan`` (a Plan or a plan file) to ``path`` (``.html``); the map is found as for plots."""
+def write_viewer(plan: Plan | str | Path, path: str | Path, *, problem: str | Path | Problem | None = None,
+                 trajectory: bool = False, rate: float = TRAJECTORY_RATE) -> Path:
+    """Write the viewer of ``plan`` (a Plan or a plan file) to ``path`` (``.html``); the map is found as for plots.
+
+    With ``trajectory`` the page shows the smoothed, timed trajectory of
+    ``drina export`` sampled ``rate`` times a second, and plays it against
+    the clock (in real time, or a multiple of it), with its time in seconds.
+    """
     plan_obj, plan_file = as_plan(plan)
     out = ensure_parent(path)
     suffix_of(out, ("html", "htm"), "viewer")
     scene = make_scene(plan_obj, problem, plan_file=plan_file)
-    out.write_text(render_page(scene), encoding="utf-8")
+    times = None
+    if trajectory:
+        scene, times, _ = trajectory_scene(scene, rate)
+    out.write_text(render_page(scene, times), encoding="utf-8")
     return out

@@ -139,11 +139,14 @@ PAGE = r"""<!DOCTYPE html>
   $("subtitle").textContent = D.subtitle;
   if (D.warning) { $("warning").hidden = false; $("warning").textContent = D.warning; }
   slider.max = String(Math.max(T - 1, 0));
-  const SPEEDS = [1, 2, 5, 10, 20, 50, 100, 200, 500, 1000, 2000, 5000, 10000];
-  let speed = SPEEDS.find((s) => s >= Math.max(T / 20, 5)) || SPEEDS[SPEEDS.length - 1];
+  // a trajectory (drina view --trajectory) has each state's time in seconds and plays against the clock
+  const TIMES = Array.isArray(D.times) && D.times.length === T ? D.times : null;
+  const SPEEDS = TIMES ? [0.25, 0.5, 1, 2, 5, 10] : [1, 2, 5, 10, 20, 50, 100, 200, 500, 1000, 2000, 5000, 10000];
+  let speed = TIMES ? 1 : (SPEEDS.find((s) => s >= Math.max(T / 20, 5)) || SPEEDS[SPEEDS.length - 1]);
+  if (TIMES) { speedSel.title = "multiple of real time"; slider.setAttribute("aria-label", "time"); }
   for (const s of SPEEDS) {
     const o = document.createElement("option");
-    o.value = String(s); o.textContent = s + " steps/s"; if (s === speed) o.selected = true;
+    o.value = String(s); o.textContent = TIMES ? s + "x real time" : s + " steps/s"; if (s === speed) o.selected = true;
     speedSel.appendChild(o);
   }
   (function legend() {
@@ -321,6 +324,8 @@ PAGE = r"""<!DOCTYPE html>
     for (let m = 0; m < n; m++) q.push(fmt(S[b + 2 + m], 1));
     const goals = D.segments.length, width = String(T - 1).length;
     let line1 = "step " + String(step).padStart(width) + " / " + (T - 1);
+    if (TIMES) line1 = "t = " + fmt(TIMES[step], 2).padStart(fmt(TIMES[T - 1], 2).length) + " s / " +
+      fmt(TIMES[T - 1], 2) + " s   (sample " + String(step).padStart(width) + " / " + (T - 1) + ")";
     if (goals > 1) line1 += "    heading for goal " + (segmentOf(step) + 1) + " of " + goals;
     if (D.waypoints.includes(step)) line1 += step === 0 ? "    (start)" : "    (goal reached)";
     readout.textContent = line1 + "\n" +
@@ -335,9 +340,18 @@ PAGE = r"""<!DOCTYPE html>
   }
 
   // -- playback --------------------------------------------------------------------------------
-  let playing = false, last = 0, acc = 0;
+  let playing = false, last = 0, acc = 0, clock = 0;
   function tick(now) {
     if (!playing) return;
+    if (TIMES) {  // the motion's own clock: show the last state whose time has come
+      clock += (now - last) / 1000 * speed; last = now;
+      let i = step;
+      while (i < T - 1 && TIMES[i + 1] <= clock) i++;
+      if (i >= T - 1) { setStep(T - 1); pause(); return; }
+      if (i !== step) setStep(i);
+      requestAnimationFrame(tick);
+      return;
+    }
     acc += (now - last) / 1000 * speed; last = now;
     if (acc >= 1) {
       const k = Math.floor(acc); acc -= k;
@@ -349,7 +363,8 @@ PAGE = r"""<!DOCTYPE html>
   function play() {
     if (T < 2 || playing) return;
     if (step >= T - 1) setStep(0);
-    playing = true; acc = 0; last = performance.now(); playBtn.innerHTML = "&#10073;&#10073; Pause";
+    playing = true; acc = 0; clock = TIMES ? TIMES[step] : 0; last = performance.now();
+    playBtn.innerHTML = "&#10073;&#10073; Pause";
     requestAnimationFrame(tick);
   }
   function pause() { playing = false; playBtn.innerHTML = "&#9654; Play"; }
@@ -373,7 +388,7 @@ PAGE = r"""<!DOCTYPE html>
   draw();
   window.drinaViewer = {
     get step() { return step; }, get frames() { return frames; }, get playing() { return playing; },
-    get speed() { return speed; }, states: T, modules: n, setStep, play, pause,
+    get speed() { return speed; }, states: T, modules: n, times: TIMES, setStep, play, pause,
     cornersAt: (i) => Array.from(cornersAt(i)), ready: true,
     toCanvas: (x, y) => [X(x), Y(y)],   // world (cm) -> canvas pixels
   };
