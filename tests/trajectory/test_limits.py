@@ -49,3 +49,11 @@ def test_unknown_fields_are_rejected() -> None:
     assert err.value.field == "robot.limits.top_speed"
     with pytest.raises(InputError):
         parse_drive(None, [1, 2])
+
+
+def test_limits_built_in_python_are_checked_too() -> None:
+    with pytest.raises(InputError) as err:
+        MotionLimits(speed=-1.0)
+    assert err.value.field == "robot.limits.speed"
+    with pytest.raises(InputError):
+        Wheels(track=0.0)

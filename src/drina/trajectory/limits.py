@@ -24,6 +24,10 @@ class MotionLimits:
     hinge_rate: float = 30.0
     hinge_accel: float = 60.0
 
+    def __post_init__(self) -> None:
+        for key in ("speed", "accel", "hinge_rate", "hinge_accel"):
+            _positive({key: getattr(self, key)}, key, 0.0, "robot.limits")
+
 
 @dataclass(frozen=True)
 class Wheels:
@@ -32,6 +36,10 @@ class Wheels:
     radius: float = 3.0
     base: float = 7.0
     track: float = 7.0
+
+    def __post_init__(self) -> None:
+        for key in ("radius", "base", "track"):
+            _positive({key: getattr(self, key)}, key, 0.0, "robot.wheels")
 
 
 @dataclass(frozen=True)
