@@ -88,8 +88,6 @@ class _Smoother:
         h = min(problem.world.resolution * fraction, MAX_SUBSTEP[0])
         a = min(problem.angle_step * fraction, MAX_SUBSTEP[1])
         self.step = np.array([h, h] + [a] * n)  # the largest sub-step per coordinate
-        # configuration-space metric: angles as the arc (cm) a module side sweeps
-        self.metric = np.array([1.0, 1.0] + [problem.robot.side * math.pi / 180.0] * n)
         self.fallbacks = 0  # legs whose smoothed version failed its last check (the plan's own states used)
 
     # -- pieces ------------------------------------------------------------------
