@@ -4,11 +4,14 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from hypothesis import HealthCheck, assume, given, settings
 
+import drina
 from drina.costs import module_travel
 from drina.trajectory.smoothing import configs_of, hinge_reversals, smooth_path
 from drina.validate import validate_plan
 from drina.world.collision import CollisionChecker
+from tests.search.test_plan_validity_property import problems
 
 _SMOOTHED: dict = {}
 
@@ -64,3 +67,19 @@ def test_hinge_reversals_counts_changes_of_direction() -> None:
     q = np.array([[0, 0, 0], [0, 0, 5], [0, 0, 10], [0, 0, 10], [0, 0, 5], [0, 5, 0], [0, 0, 5]], dtype=float)
     c = np.column_stack((np.zeros(len(q)), np.zeros(len(q)), q))
     assert hinge_reversals(c) == 2 + 1  # q3: up, (rest), down, down, up; q2: up then down
+
+
+@settings(max_examples=8, deadline=None,
+          suppress_health_check=[HealthCheck.filter_too_much, HealthCheck.too_slow, HealthCheck.data_too_large])
+@given(problems())
+def test_smoothed_random_plans_pass_both_checkers(problem) -> None:  # noqa: ANN001
+    """Random maps, robots and lattices (those of the planner's own property test)."""
+    plan = drina.plan(problem, engine="fast", weight=2.0)
+    assume(plan.solved)
+    path = smooth_path(plan, problem)
+    c = path.configs
+    checker = CollisionChecker(problem.robot, problem.world)
+    assert checker.states_valid(c[:, 0], c[:, 1], c[:, 2:]).all()
+    assert checker.steps_valid(c[:-1, 0], c[:-1, 1], c[:-1, 2:], c[1:, 0], c[1:, 1], c[1:, 2:]).all()
+    assert validate_plan(path.to_plan(plan), problem, sample_mm=1.0) == []
+    np.testing.assert_array_equal(c[[0, -1]], configs_of(plan)[[0, -1]])
