@@ -3,6 +3,7 @@
 Usage (from the repository root):
 
     python benchmarks/trajectory.py [--only NAME ...] [--validate] [--json out.json]
+    python benchmarks/trajectory.py --only tests/search/scenarios/*.yaml --validate
 
 Each shipped scenario is planned with its own settings (``drina plan NAME``),
 then turned into a trajectory as ``drina export`` does (smoothing, timing at
@@ -55,7 +56,7 @@ def grid_accelerations(robot, traj) -> tuple[float, float]:  # noqa: ANN001
 
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--only", nargs="*", help="scenario names (default: every shipped scenario)")
+    ap.add_argument("--only", nargs="*", help="scenario names or files (default: every shipped scenario)")
     ap.add_argument("--validate", action="store_true", help="also run validate_plan on each smoothed motion")
     ap.add_argument("--json", help="write the rows to this JSON file too")
     args = ap.parse_args(argv)
