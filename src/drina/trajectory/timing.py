@@ -12,7 +12,8 @@ only its speed ``sdot`` is free.  With ``x = sdot^2`` and ``u = sddot``
   modules' speed limit bounds it.  ``|p'|`` is taken at each piece's start,
   middle and end, and the caps are :data:`SPEED_MARGIN` of the limits, so
   the limits hold all along each piece;
-- **acceleration along the path**: on each piece ``|p'| |u| <= accel`` and
+- **acceleration along the path**: on each piece ``|p'| |u| <= accel`` (with
+  ``|p'|`` the largest of the three, as for the speed) and
   ``|q_j'| |u| <= hinge_accel``;
 - **acceleration across a bend**: at a grid point the direction of motion
   changes from one piece to the next; the velocity's change there, spread
@@ -142,7 +143,7 @@ def time_path(robot: Robot, configs: NDArray[np.float64], stops: NDArray[np.bool
     cap = np.minimum(cap, np.minimum(_cap_linear(limits.accel, bend), _cap_linear(limits.hinge_accel, turn)))
     cap[stops] = 0.0
     # along a piece the speed changes: |p'| |u| <= accel and |q_j'| |u| <= hinge_accel
-    u_max = np.minimum(_cap_linear(limits.accel, np.linalg.norm(mid, axis=-1).max(axis=-1)),
+    u_max = np.minimum(_cap_linear(limits.accel, speed_factor),
                        _cap_linear(limits.hinge_accel, hinge_factor))
     x = cap.copy()
     x[0] = 0.0
