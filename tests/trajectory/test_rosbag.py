@@ -59,3 +59,17 @@ def test_bag_topics_and_messages(exported, case1) -> None:  # noqa: ANN001
         assert np.cos(yaw - np.radians(col[f"m{i}_yaw"][k])) == pytest.approx(1.0)
     poses = msgs["/drina/modules"][k][1].poses
     assert len(poses) == n and poses[0].position.x == pytest.approx(col["m1_x"][k] / 100, abs=1e-8)
+
+
+def test_occupancy_grid_rows_start_at_the_bottom() -> None:
+    from shapely.geometry import box
+
+    from drina.trajectory.rosbag import occupancy
+    from drina.world.map import Map
+
+    data, width, height = occupancy(Map(10.0, 6.0, (box(0, 0, 2, 3), box(8, 5, 10, 6)), resolution=1.0))
+    assert (width, height) == (10, 6)
+    grid = data.reshape(height, width)
+    assert grid[:3, :2].tolist() == [[100, 100]] * 3  # lower-left obstacle: the first rows
+    assert grid[5, 8:].tolist() == [100, 100]  # upper-right obstacle: the last row
+    assert np.count_nonzero(grid) == 8
