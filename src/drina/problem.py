@@ -5,6 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field, replace
 
 from drina.robot import Robot
+from drina.trajectory.limits import Drive
 from drina.world.map import Map
 
 
@@ -42,6 +43,8 @@ class Problem:
     expect: str = ""
     #: the family of a generated world (``drina generate``), "" for others
     world_family: str = ""
+    #: The drives' limits and wheels (``robot.limits``, ``robot.wheels``): used by trajectories, not by the search.
+    drive: Drive = field(default_factory=Drive)
 
     def with_settings(self, **changes: object) -> Problem:
         """A copy with some fields replaced (limits, angle_step, world, ...)."""
