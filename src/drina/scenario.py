@@ -11,20 +11,45 @@ from importlib import resources
 from pathlib import Path
 from typing import Any
 
-import yaml
-
 from drina.errors import InputError
 from drina.problem import Limits, Pose, Problem
 from drina.robot import Robot
+from drina.safe_yaml import load_yaml
 from drina.world.map import Map
 from drina.world.raster import image_obstacles, ros_map_obstacles
 
 SCENARIO_FORMAT = "drina-scenario/1"
 
-#: Planner fields a scenario may set besides the limits and the angle step;
-#: they are passed to the engine as options.
-ENGINE_OPTIONS = {"engine", "weight", "heuristic", "cost", "successors", "anytime", "angle_weight", "align_weight",
-                  "straight_queue", "straight_weight", "lazy_steps", "shortcut", "refine", "max_memory_gb"}
+#: Planner fields of the scenario itself; every other ``planner:`` field must be an option of the engine
+#: (``planner.engine``, else the default engine), as its own signature says (:func:`planner_fields`).
+SCENARIO_PLANNER_FIELDS = {"time_limit", "max_expansions", "angle_step", "engine", "max_memory_gb"}
+
+#: Sane ranges of the scenario's numbers (the error names the range).
+COORDINATE = (-1e7, 1e7)  # positions and vertices (cm): 100 km
+ANGLE = (-3600.0, 3600.0)  # degrees
+SIZE = (0.0, 1e7)  # map sides (cm)
+SIDE = (0.0, 1e5)  # module side (cm)
+INFLATION = (0.0, 1e5)
+MODULES = (2, 64)
+TIME_LIMIT = (0.0, 1e7)  # seconds (four months)
+MAX_EXPANSIONS = (1, 10**13)
+NAME_LENGTH = 200
+
+
+def planner_fields(engine: Any) -> tuple[set[str] | None, str]:
+    """The ``planner:`` fields a scenario may set for ``engine`` (None: any), and the engine's name.
+
+    The engine's options are read from its own signature
+    (:func:`drina.planner.accepted_options`), so that this check and the engine
+    never disagree about which options exist.
+    """
+    from drina.planner import DEFAULT_ENGINE, ENGINES, accepted_options
+
+    name = engine if engine is not None else DEFAULT_ENGINE
+    if not isinstance(name, str) or name not in ENGINES:
+        raise InputError(f"unknown engine {name!r} (known: {', '.join(sorted(ENGINES))})", field="planner.engine")
+    options = accepted_options(ENGINES[name])
+    return (None if options is None else SCENARIO_PLANNER_FIELDS | options), name
 
 
 def shipped_scenarios() -> list[str]:
@@ -51,17 +76,7 @@ def load_scenario(name_or_path: str | Path) -> Problem:
     if not path.is_file():
         known = ", ".join(shipped_scenarios())
         raise InputError(f"no such scenario file or shipped scenario (shipped: {known})", file=file)
-    try:
-        text = path.read_text()
-    except (OSError, UnicodeDecodeError) as exc:
-        raise InputError(f"cannot read the file: {exc}", file=file) from None
-    try:
-        data = yaml.safe_load(text)
-    except yaml.YAMLError as exc:
-        mark = getattr(exc, "problem_mark", None)
-        where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
-        what = getattr(exc, "problem", None) or str(exc).splitlines()[0]
-        raise InputError(f"malformed YAML{where}: {what}", file=file) from None
+    data = load_yaml(path)
     try:
         return parse_scenario(data, base=path.parent, source=file)
     except InputError as exc:
@@ -75,22 +90,45 @@ def parse_scenario(data: Any, *, base: Path = Path("."), source: str = "") -> Pr
     if root["format"] != SCENARIO_FORMAT:
         raise InputError(f"must be {SCENARIO_FORMAT!r}, got {root['format']!r}", field="format")
     robot = _robot(root["robot"])
-    world = _map(root["map"], base)
     planner = _mapping(root.get("planner", {}) or {}, "planner")
-    _fields(planner, "planner", required=set(), optional={"time_limit", "max_expansions", "angle_step"} | ENGINE_OPTIONS)
+    from drina.memory_budget import max_memory_gb
+
+    limit_gb = max_memory_gb(planner.get("max_memory_gb"))
+    world = _map(root["map"], base, limit_gb)
+    allowed, engine = planner_fields(planner.get("engine"))
+    if allowed is not None:
+        _fields(planner, "planner", required=set(), optional=allowed, what=f"for engine {engine!r}")
     limits = Limits(
-        time_limit=_number(planner.get("time_limit", Limits.time_limit), "planner.time_limit", positive=True),
-        max_expansions=_integer(planner.get("max_expansions", Limits.max_expansions), "planner.max_expansions", minimum=1),
+        time_limit=_number(planner.get("time_limit", Limits.time_limit), "planner.time_limit", positive=True,
+                           within=TIME_LIMIT),
+        max_expansions=_integer(planner.get("max_expansions", Limits.max_expansions), "planner.max_expansions",
+                                within=MAX_EXPANSIONS),
     )
-    angle_step = _number(planner.get("angle_step", 5.0), "planner.angle_step", positive=True)
-    options = {k: planner[k] for k in ENGINE_OPTIONS if k in planner}
+    from drina.planner import ANGLE_STEP_RANGE
+
+    angle_step = _number(planner.get("angle_step", 5.0), "planner.angle_step", within=ANGLE_STEP_RANGE)
+    options = {k: v for k, v in planner.items() if k not in {"time_limit", "max_expansions", "angle_step"}}
     start = _pose(root["start"], "start", robot)
     goals_raw = root["goals"]
     if not isinstance(goals_raw, list) or not goals_raw:
         raise InputError("must be a non-empty list of poses", field="goals")
     goals = tuple(_pose(g, f"goals[{i}]", robot) for i, g in enumerate(goals_raw))
-    name = root.get("name", Path(source).stem if source else "scenario")
-    return Problem(robot, world, start, goals, limits, angle_step, str(name), source, options)
+    name = _name(root.get("name", Path(source).stem if source else "scenario"))
+    if "description" in root and not isinstance(root["description"], (str, type(None))):
+        raise InputError(f"must be text, got {type(root['description']).__name__}", field="description")
+    return Problem(robot, world, start, goals, limits, angle_step, name, source, options)
+
+
+def _name(v: Any) -> str:
+    """The free-text name: text (or a number) of at most NAME_LENGTH characters, no control characters."""
+    if isinstance(v, bool) or not isinstance(v, (str, int, float)):
+        raise InputError(f"must be text, got {type(v).__name__}", field="name")
+    text = str(v)
+    if len(text) > NAME_LENGTH:
+        raise InputError(f"must be at most {NAME_LENGTH} characters, got {len(text)}", field="name")
+    if any(ord(c) < 32 or ord(c) == 127 for c in text):
+        raise InputError("must not contain control characters (line breaks, tabs, escapes)", field="name")
+    return text
 
 
 # -- pieces ---------------------------------------------------------------------
@@ -101,83 +139,108 @@ def _mapping(v: Any, field: str) -> dict:
     return v
 
 
-def _fields(d: dict, field: str, *, required: set[str], optional: set[str]) -> None:
+def _fields(d: dict, field: str, *, required: set[str], optional: set[str], what: str = "here") -> None:
     prefix = f"{field}." if field else ""
     for k in d:
+        if not isinstance(k, str):
+            raise InputError(f"a field name must be text, got {k!r}", field=field)
         if k not in required | optional:
             allowed = ", ".join(sorted(required | optional))
-            raise InputError(f"unknown field (allowed here: {allowed})", field=f"{prefix}{k}")
+            raise InputError(f"unknown field (allowed {what}: {allowed})", field=f"{prefix}{k}")
     for k in sorted(required):
         if k not in d:
             raise InputError("missing required field", field=f"{prefix}{k}")
 
 
-def _number(v: Any, field: str, *, positive: bool = False, nonnegative: bool = False) -> float:
+def _shown(v: Any) -> str:
+    """A value for an error message, never 400 digits long."""
+    text = repr(v) if not isinstance(v, int) or abs(v) < 10**15 else f"an integer of {len(str(abs(v)))} digits"
+    return text if len(text) <= 60 else text[:57] + "..."
+
+
+def _number(v: Any, field: str, *, positive: bool = False, nonnegative: bool = False,
+            within: tuple[float, float] = COORDINATE) -> float:
+    """A finite number in ``within`` (and > 0 if ``positive``, >= 0 if ``nonnegative``)."""
     if isinstance(v, bool) or not isinstance(v, (int, float)):
-        raise InputError(f"must be a number, got {v!r}", field=field)
-    if not math.isfinite(v):
+        raise InputError(f"must be a number, got {_shown(v)}", field=field)
+    if isinstance(v, float) and not math.isfinite(v):
         raise InputError(f"must be a finite number, got {v!r}", field=field)
     if positive and v <= 0:
-        raise InputError(f"must be positive, got {v!r}", field=field)
+        raise InputError(f"must be positive, got {_shown(v)}", field=field)
     if nonnegative and v < 0:
-        raise InputError(f"must be >= 0, got {v!r}", field=field)
+        raise InputError(f"must be >= 0, got {_shown(v)}", field=field)
+    lo, hi = within
+    if not lo <= v <= hi:
+        low = "0" if lo == 0 and positive else f"{lo:g}"
+        bracket = "(" if lo == 0 and positive else "["
+        raise InputError(f"must be in {bracket}{low}, {hi:g}], got {_shown(v)}", field=field)
     return float(v)
 
 
-def _integer(v: Any, field: str, *, minimum: int) -> int:
+def _integer(v: Any, field: str, *, within: tuple[int, int]) -> int:
+    """A whole number in ``within`` (a float such as 4.0 is taken)."""
     if isinstance(v, bool) or not isinstance(v, int):
         if isinstance(v, float) and math.isfinite(v) and v == int(v):
             v = int(v)
         else:
-            raise InputError(f"must be an integer, got {v!r}", field=field)
-    if v < minimum:
-        raise InputError(f"must be at least {minimum}, got {v}", field=field)
+            raise InputError(f"must be an integer, got {_shown(v)}", field=field)
+    lo, hi = within
+    if v < lo:
+        raise InputError(f"must be at least {lo}, got {_shown(v)}", field=field)
+    if v > hi:
+        raise InputError(f"must be at most {hi:g} (the range is {lo} to {hi:g}), got {_shown(v)}", field=field)
     return int(v)
 
 
 def _robot(v: Any) -> Robot:
     d = _mapping(v, "robot")
     _fields(d, "robot", required={"modules", "side"}, optional={"hinges", "joint_limits", "shapes"})
-    modules = _integer(d["modules"], "robot.modules", minimum=2)
-    side = _number(d["side"], "robot.side", positive=True)
+    modules = _integer(d["modules"], "robot.modules", within=MODULES)
+    side = _number(d["side"], "robot.side", positive=True, within=SIDE)
     hinges = d.get("hinges") or ()
-    if not isinstance(hinges, (list, tuple)):
+    if not isinstance(hinges, (list, tuple)) or not all(isinstance(h, str) for h in hinges):
         raise InputError("must be a list of 'adjacent' / 'diagonal'", field="robot.hinges")
     limits = d.get("joint_limits") or []
     if not isinstance(limits, list) or any(not isinstance(r, list) or len(r) != 2 for r in limits):
         raise InputError("must be a list of [lo, hi] pairs, one per hinge", field="robot.joint_limits")
     for i, r in enumerate(limits):
         for j, val in enumerate(r):
-            _number(val, f"robot.joint_limits[{i}][{j}]")
+            _number(val, f"robot.joint_limits[{i}][{j}]", within=ANGLE)
     shapes_raw = _mapping(d.get("shapes", {}) or {}, "robot.shapes")
     shapes = {}
     for name, q in shapes_raw.items():
         if not isinstance(q, list):
             raise InputError("must be a list of angles", field=f"robot.shapes.{name}")
-        shapes[str(name)] = tuple(_number(a, f"robot.shapes.{name}") for a in q)
+        if len(q) != modules:
+            raise InputError(f"must be a list of {modules} angles, got {len(q)}", field=f"robot.shapes.{name}")
+        shapes[str(name)] = tuple(_number(a, f"robot.shapes.{name}", within=ANGLE) for a in q)
     return Robot(modules, side, tuple(hinges), tuple(tuple(r) for r in limits), shapes)
 
 
-def _map(v: Any, base: Path) -> Map:
+def _map(v: Any, base: Path, limit_gb: float) -> Map:
     d = _mapping(v, "map")
     _fields(d, "map", required=set(), optional={"size", "resolution", "inflation", "obstacles", "image", "ros_map"})
-    resolution = _number(d.get("resolution", 1.0), "map.resolution", positive=True)
-    inflation = _number(d.get("inflation", 2.0), "map.inflation", nonnegative=True)
+    resolution = _number(d.get("resolution", 1.0), "map.resolution", positive=True, within=SIZE)
+    inflation = _number(d.get("inflation", 2.0), "map.inflation", nonnegative=True, within=INFLATION)
     obstacles = []
     size = None
     if "ros_map" in d:
         ref = d["ros_map"]
         if not isinstance(ref, str):
             raise InputError("must be the path of a ROS map_server YAML file", field="map.ros_map")
-        polys, size, _origin = ros_map_obstacles(base / ref)
+        polys, size, _origin = ros_map_obstacles(base / ref, max_memory_gb=limit_gb)
         obstacles.extend(polys)
     if "size" in d:
         s = d["size"]
         if not isinstance(s, list) or len(s) != 2:
             raise InputError("must be [width, height]", field="map.size")
-        size = (_number(s[0], "map.size[0]", positive=True), _number(s[1], "map.size[1]", positive=True))
+        size = (_number(s[0], "map.size[0]", positive=True, within=SIZE),
+                _number(s[1], "map.size[1]", positive=True, within=SIZE))
     if size is None:
         raise InputError("missing required field (or give a ros_map)", field="map.size")
+    if resolution > min(size):
+        raise InputError(f"must be in (0, {min(size):g}] (at most the map's smaller side), got {resolution:g}",
+                         field="map.resolution")
     raw = d.get("obstacles", []) or []
     if not isinstance(raw, list):
         raise InputError("must be a list of polygons", field="map.obstacles")
@@ -201,7 +264,7 @@ def _map(v: Any, base: Path) -> Map:
             raise InputError("must be [x, y]", field="map.image.origin")
         ox = _number(origin[0], "map.image.origin[0]")
         oy = _number(origin[1], "map.image.origin[1]")
-        obstacles.extend(image_obstacles(base / img["file"], resolution, (ox, oy)))
+        obstacles.extend(image_obstacles(base / img["file"], resolution, (ox, oy), max_memory_gb=limit_gb))
     return Map(size[0], size[1], tuple(obstacles), resolution, inflation)
 
 
@@ -219,9 +282,11 @@ def _pose(v: Any, field: str, robot: Robot) -> Pose:
         if not isinstance(q, list):
             raise InputError(f"must be a list of {robot.modules} angles", field=f"{field}.q")
         for i, a in enumerate(q):
-            _number(a, f"{field}.q[{i}]")
+            _number(a, f"{field}.q[{i}]", within=ANGLE)
         return Pose(x, y, robot.check_angles(q, field=f"{field}.q"))
-    heading = _number(d["heading"], f"{field}.heading") if "heading" in d else None
+    heading = _number(d["heading"], f"{field}.heading", within=ANGLE) if "heading" in d else None
+    if not isinstance(d["shape"], str):
+        raise InputError(f"must be a shape's name, got {_shown(d['shape'])}", field=f"{field}.shape")
     try:
         return Pose(x, y, robot.shape(str(d["shape"]), heading))
     except InputError as exc:

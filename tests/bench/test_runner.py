@@ -98,10 +98,10 @@ def test_scenario_options_an_engine_does_not_take_are_left_out(tiny_scenario: Pa
     from drina.planner import ENGINES, accepted_options
 
     assert accepted_options(ENGINES["paper"]) == {"weight"}
-    from drina.scenario import ENGINE_OPTIONS
+    from drina.scenario import SCENARIO_PLANNER_FIELDS, planner_fields
 
-    # the fast factory forwards **options: its accepted options are FastEngine's, every scenario field among them
-    assert ENGINE_OPTIONS - {"engine"} <= accepted_options(ENGINES["fast"])
+    # the fast factory forwards **options: its accepted options are FastEngine's, and a scenario may set each of them
+    assert planner_fields("fast") == (SCENARIO_PLANNER_FIELDS | accepted_options(ENGINES["fast"]), "fast")
     path = tiny_scenario.parent / "tiny-travel.yaml"
     res = execute(Task(str(path), "paper", 0, 1, 20.0, validate=True, warmup=False))
     assert res["status"] == "solved" and res["verified"] is True

@@ -2,15 +2,18 @@
 
 from __future__ import annotations
 
+import math
+import warnings
 from pathlib import Path
 
 import numpy as np
-import yaml
 from numpy.typing import NDArray
 from PIL import Image, UnidentifiedImageError
 from shapely.geometry import Polygon, box
 
+from drina import memory_budget as budget
 from drina.errors import InputError
+from drina.safe_yaml import load_yaml
 
 
 def occupied_rectangles(occupied: NDArray[np.bool_]) -> list[tuple[int, int, int, int]]:
@@ -46,23 +49,118 @@ def mask_to_polygons(occupied: NDArray[np.bool_], pixel: float, origin: tuple[fl
     return out
 
 
-def _read_gray(path: Path, field: str) -> NDArray[np.float64]:
+#: Image modes read by their true grey value (see :func:`read_gray`).
+_SIXTEEN_BIT = ("I;16", "I;16L", "I;16B", "I;16N", "I")
+
+
+def _pixel_cap() -> int | None:
+    cap = Image.MAX_IMAGE_PIXELS
+    return int(cap) if cap else None
+
+
+def read_gray(path: Path, field: str, *, max_memory_gb: float = budget.DEFAULT_MAX_MEMORY_GB) -> NDArray[np.float64]:
+    """An image's grey values on a 0..255 scale, by their true values.
+
+    8-bit grey as is; 16-bit grey (PNG, PGM) scaled from 0..65535; palette
+    images through their palette; RGB by luminance; an alpha channel
+    composited over white (a transparent pixel is background, i.e. free).
+    Images of more pixels than Pillow's ``Image.MAX_IMAGE_PIXELS`` (or whose
+    arrays would pass ``max_memory_gb``) are refused before they are decoded.
+    """
     if not path.is_file():
         raise InputError(f"image file not found: {path}", field=field)
     try:
-        with Image.open(path) as im:
-            return np.asarray(im.convert("L"), dtype=float)
-    except (UnidentifiedImageError, OSError) as exc:
+        with warnings.catch_warnings():
+            warnings.simplefilter("error", Image.DecompressionBombWarning)
+            with Image.open(path) as im:
+                w, h = im.size
+                cap = _pixel_cap()
+                if cap is not None and w * h > cap:
+                    raise InputError(f"the image {path} has {w} x {h} = {w * h:.3g} pixels, more than the "
+                                     f"{cap:.3g} (Pillow's MAX_IMAGE_PIXELS) drina reads", field=field)
+                budget.check(w * h * 48.0, what=f"the image {path} ({w} x {h} pixels)", field=field,
+                             limit_gb=max_memory_gb)
+                return _gray_values(im, path, field)
+    except (Image.DecompressionBombError, Image.DecompressionBombWarning) as exc:
+        raise InputError(f"the image {path} is too large: {exc}", field=field) from None
+    except (UnidentifiedImageError, OSError, SyntaxError, ValueError) as exc:
         raise InputError(f"cannot read image {path}: {exc}", field=field) from None
 
 
-def image_obstacles(path: Path, pixel: float, origin: tuple[float, float], *, field: str = "map.image") -> list[Polygon]:
+def _gray_values(im: Image.Image, path: Path, field: str) -> NDArray[np.float64]:
+    mode = im.mode
+    if mode in _SIXTEEN_BIT:
+        return np.clip(np.asarray(im, dtype=np.float64), 0, 65535) * (255.0 / 65535.0)
+    if mode == "F":
+        raise InputError(f"the image {path} holds floating-point pixels: use an 8- or 16-bit image", field=field)
+    if mode == "P" and "transparency" in im.info or mode in ("LA", "La", "PA", "RGBA", "RGBa"):
+        rgba = np.asarray(im.convert("RGBA"), dtype=np.float64)
+        grey = rgba[..., 0] * 0.299 + rgba[..., 1] * 0.587 + rgba[..., 2] * 0.114
+        alpha = rgba[..., 3] / 255.0
+        return grey * alpha + 255.0 * (1.0 - alpha)
+    return np.asarray(im.convert("L"), dtype=np.float64)
+
+
+def image_obstacles(path: Path, pixel: float, origin: tuple[float, float], *, field: str = "map.image",
+                    max_memory_gb: float = budget.DEFAULT_MAX_MEMORY_GB) -> list[Polygon]:
     """Obstacles of a PNG (or any Pillow image): pixels darker than mid-grey (< 128)."""
-    gray = _read_gray(path, f"{field}.file")
+    gray = read_gray(path, f"{field}.file", max_memory_gb=max_memory_gb)
     return mask_to_polygons(gray < 128, pixel, origin)
 
 
-def ros_map_obstacles(path: Path, *, field: str = "map.ros_map") -> tuple[list[Polygon], tuple[float, float], tuple[float, float]]:
+#: map_server's modes; drina treats unknown cells as obstacles in both it reads.
+ROS_MODES = ("trinary", "scale")
+
+
+def _ros_number(meta: dict, key: str, path: Path, field: str, default: float | None = None,
+                within: tuple[float, float] = (0.0, 1.0)) -> float:
+    v = meta.get(key, default)
+    if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
+        raise InputError(f"{key} must be a finite number, got {v!r}"[:120], field=field, file=str(path))
+    lo, hi = within
+    if not lo <= v <= hi:
+        raise InputError(f"{key} must be in [{lo:g}, {hi:g}], got {v!r}"[:120], field=field, file=str(path))
+    return float(v)
+
+
+def read_ros_meta(path: Path, field: str = "map.ros_map") -> dict:
+    """A ROS map_server YAML, checked: resolution, a finite 3-number origin, negate, mode and thresholds."""
+    if not path.is_file():
+        raise InputError(f"ROS map file not found: {path}", field=field)
+    meta = load_yaml(path, field=field)
+    file = str(path)
+    if not isinstance(meta, dict):
+        raise InputError("is not a ROS map_server YAML mapping", field=field, file=file)
+    for key in ("image", "resolution", "origin"):
+        if key not in meta:
+            raise InputError(f"lacks the ROS map field '{key}'", field=field, file=file)
+    if not isinstance(meta["image"], str) or not meta["image"]:
+        raise InputError("image must be the image file's path", field=field, file=file)
+    res = _ros_number(meta, "resolution", path, field, within=(1e-6, 1e3))
+    if res <= 0:
+        raise InputError("resolution must be positive", field=field, file=file)
+    origin = meta["origin"]
+    if (not isinstance(origin, list) or len(origin) != 3
+            or any(isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v) for v in origin)):
+        raise InputError(f"origin must be [x, y, yaw], three finite numbers, got {origin!r}"[:160], field=field, file=file)
+    if any(abs(v) > 1e5 for v in origin):
+        raise InputError("origin must lie within 100 km (|x|, |y|, |yaw| <= 1e5)", field=field, file=file)
+    negate = meta.get("negate", 0)
+    if negate not in (0, 1) or isinstance(negate, float):
+        raise InputError(f"negate must be 0 or 1, got {negate!r}"[:120], field=field, file=file)
+    mode = meta.get("mode", "trinary")
+    if mode not in ROS_MODES:
+        raise InputError(f"mode must be one of {', '.join(ROS_MODES)}, got {mode!r}"[:120], field=field, file=file)
+    occ = _ros_number(meta, "occupied_thresh", path, field, 0.65)
+    free = _ros_number(meta, "free_thresh", path, field, 0.196)
+    if not free < occ:
+        raise InputError(f"free_thresh ({free:g}) must be below occupied_thresh ({occ:g})", field=field, file=file)
+    return {"image": meta["image"], "resolution": res, "origin": [float(v) for v in origin], "negate": int(negate),
+            "mode": mode, "occupied_thresh": occ, "free_thresh": free}
+
+
+def ros_map_obstacles(path: Path, *, field: str = "map.ros_map", max_memory_gb: float = budget.DEFAULT_MAX_MEMORY_GB,
+                      ) -> tuple[list[Polygon], tuple[float, float], tuple[float, float]]:
     """Obstacles of a ROS map_server map, converted from metres to centimetres.
 
     Returns the polygons, the map's size ``(width, height)`` in cm and the ROS
@@ -74,33 +172,14 @@ def ros_map_obstacles(path: Path, *, field: str = "map.ros_map") -> tuple[list[P
     unknown cells are treated as free only if below ``free_thresh``, otherwise
     as obstacles (a planner should not drive into the unknown).
     """
-    if not path.is_file():
-        raise InputError(f"ROS map file not found: {path}", field=field)
-    try:
-        meta = yaml.safe_load(path.read_text())
-    except yaml.YAMLError as exc:
-        raise InputError(f"malformed ROS map YAML {path}: {str(exc).splitlines()[0]}", field=field) from None
-    if not isinstance(meta, dict):
-        raise InputError(f"{path} is not a ROS map_server YAML mapping", field=field)
-    for key in ("image", "resolution", "origin"):
-        if key not in meta:
-            raise InputError(f"{path} lacks the ROS map field '{key}'", field=field)
-    try:
-        res_cm = float(meta["resolution"]) * 100.0
-        origin = [float(v) for v in list(meta["origin"])]
-        ox, oy = origin[0] * 100.0, origin[1] * 100.0
-        yaw = origin[2] if len(origin) > 2 else 0.0
-        negate = int(meta.get("negate", 0))
-        occ_t = float(meta.get("occupied_thresh", 0.65))
-        free_t = float(meta.get("free_thresh", 0.196))
-    except (TypeError, ValueError):
-        raise InputError(f"{path} has a non-numeric resolution, origin or threshold", field=field) from None
-    if abs(yaw) > 1e-9:
-        raise InputError(f"{path}: a rotated origin (yaw {yaw:g}) is not supported", field=field)
-    if not np.isfinite(res_cm) or res_cm <= 0:
-        raise InputError(f"{path}: resolution must be positive", field=field)
-    gray = _read_gray(path.parent / str(meta["image"]), f"{field}.image")
-    p = gray / 255.0 if negate else (255.0 - gray) / 255.0
+    meta = read_ros_meta(path, field)
+    res_cm = meta["resolution"] * 100.0
+    ox, oy = meta["origin"][0] * 100.0, meta["origin"][1] * 100.0
+    if abs(meta["origin"][2]) > 1e-9:
+        raise InputError(f"a rotated origin (yaw {meta['origin'][2]:g}) is not supported", field=field, file=str(path))
+    gray = read_gray(path.parent / meta["image"], f"{field}.image", max_memory_gb=max_memory_gb)
+    p = gray / 255.0 if meta["negate"] else (255.0 - gray) / 255.0
+    occ_t, free_t = meta["occupied_thresh"], meta["free_thresh"]
     occupied = (p > occ_t) | (p >= free_t) & (p <= occ_t)
     rows, cols = gray.shape
     polys = mask_to_polygons(occupied, res_cm, (0.0, 0.0))

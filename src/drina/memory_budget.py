@@ -1,0 +1,80 @@
+"""Memory budgets: estimate a large allocation before making it, and refuse one that would pass the cap.
+
+Every estimate here is a deliberate over-estimate of the arrays the work
+allocates (grid cells x bytes per cell, image pixels, plan states x modules,
+figure pixels).  An input whose estimate passes ``max_memory_gb`` (default
+:data:`DEFAULT_MAX_MEMORY_GB`, for plan as for plot, animate and view) is
+refused with one line naming the field and the estimate, before anything big
+is allocated.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+from drina.errors import InputError
+
+DEFAULT_MAX_MEMORY_GB = 1.5
+#: The range max_memory_gb may take (GB).
+MAX_MEMORY_RANGE = (0.01, 1024.0)
+
+#: Successor-set sizes by name (rows of drina.search.lattice's sets), for the moves table's estimate.
+_SUCCESSORS = {
+    "paper": lambda n: 5 * 3**n - 1,
+    "diagonal": lambda n: 9 * 3**n - 1,
+    "single": lambda n: 10 * n + 4,
+    "local": lambda n: 30 * n - 16,
+}
+
+
+def max_memory_gb(value: Any, *, field: str = "planner.max_memory_gb", file: str = "") -> float:
+    """A checked ``max_memory_gb`` (None: the default)."""
+    if value is None:
+        return DEFAULT_MAX_MEMORY_GB
+    lo, hi = MAX_MEMORY_RANGE
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not (lo <= value <= hi):
+        raise InputError(f"must be a number from {lo:g} to {hi:g} (GB), got {value!r}", field=field, file=file)
+    return float(value)
+
+
+def human(nbytes: float) -> str:
+    """``1.2 GB``, ``340 MB``, ``3.4e+12 GB`` ..."""
+    if nbytes >= 1e9:
+        gb = nbytes / 1e9
+        return f"{gb:.1f} GB" if gb < 1e6 else f"{gb:.2g} GB"
+    return f"{max(nbytes / 1e6, 0.1):.0f} MB" if nbytes >= 1e6 else f"{nbytes / 1e3:.0f} kB"
+
+
+def check(estimate: float, *, what: str, field: str, file: str = "", limit_gb: float = DEFAULT_MAX_MEMORY_GB) -> None:
+    """Raise InputError when ``estimate`` bytes pass ``limit_gb``."""
+    if not math.isfinite(estimate) or estimate > limit_gb * 1e9:
+        raise InputError(f"{what} would need about {human(estimate)} of memory, more than max_memory_gb = {limit_gb:g} "
+                         f"allows", field=field, file=file)
+
+
+def grid_bytes(nx: float, ny: float, modules: int) -> float:
+    """Bytes the engines allocate per grid of ``nx`` x ``ny`` positions for ``modules`` modules.
+
+    Clearance, masks, labels and the module-1 field (22 bytes a cell), one
+    distance field per module (8 n) and the path tube's four integer tables (32 n).
+    """
+    return float(nx) * float(ny) * (22.0 + 40.0 * modules)
+
+
+def check_problem(problem: Any, *, successors: str | None = None, limit_gb: float = DEFAULT_MAX_MEMORY_GB) -> None:
+    """Refuse a problem whose grid, heading tables or successor table would pass the memory cap."""
+    world, robot, file = problem.world, problem.robot, problem.source
+    res = world.resolution
+    nx, ny = world.width / res + 2, world.height / res + 2
+    check(grid_bytes(nx, ny, robot.modules), field="map.resolution", file=file, limit_gb=limit_gb,
+          what=f"a grid of {nx:.3g} x {ny:.3g} positions at resolution {res:g}")
+    steps = 360.0 / problem.angle_step
+    check(steps * robot.modules * 16.0, field="planner.angle_step", file=file, limit_gb=limit_gb,
+          what=f"{steps:.3g} heading steps")
+    rows = _SUCCESSORS.get(successors or "", None)
+    if rows is not None:
+        n = robot.modules
+        count = rows(n)
+        check(float(count) * (2 + n) * 8.0 * 3, field="robot.modules", file=file, limit_gb=limit_gb,
+              what=f"the {successors!r} successor set for {n} modules ({float(count):.3g} moves)")
