@@ -96,40 +96,21 @@ class Plan:
         return json.dumps(self.to_dict(), separators=(",", ":"))
 
     def save(self, path: str | Path) -> Path:
-        path = Path(path)
-        path.write_text(self.to_json() + "\n")
-        return path
+        """Write the plan file atomically (a temporary file renamed over ``path``: a failure leaves it untouched)."""
+        from drina.io_safety import write_text_atomic
+
+        return write_text_atomic(path, self.to_json() + "\n")
 
     @classmethod
-    def from_dict(cls, data: dict[str, Any], *, file: str = "") -> Plan:
+    def from_dict(cls, data: dict[str, Any], *, file: str = "", max_memory_gb: float | None = None) -> Plan:
+        """A Plan from a plan file's JSON object, every field checked (see :mod:`drina.plan_file`)."""
+        from drina.memory_budget import max_memory_gb as checked_gb
+        from drina.plan_file import plan_fields
+
         try:
-            if data.get("format") != PLAN_FORMAT:
-                raise InputError(f"expected format {PLAN_FORMAT!r}, got {data.get('format')!r}", field="format", file=file)
-            r = data["robot"]
-            robot = Robot(int(r["modules"]), float(r["side"]), tuple(r.get("hinges") or ()))
-            states = data.get("states", [])
-            xs = np.array([s["x"] for s in states], dtype=float)
-            ys = np.array([s["y"] for s in states], dtype=float)
-            qs = np.array([s["q"] for s in states], dtype=float).reshape(len(states), robot.modules)
-            segments = [(int(s["goal"]), int(s["first_state"]), int(s["last_state"])) for s in data.get("segments", [])]
-        except KeyError as exc:
-            raise InputError(f"missing field {exc.args[0]!r}", file=file) from None
-        except (TypeError, ValueError) as exc:
-            raise InputError(f"malformed plan: {exc}", file=file) from None
+            return cls(**plan_fields(data, max_memory_gb=checked_gb(max_memory_gb)))
         except InputError as exc:
             raise exc.located(file=file) from None
-        return cls(
-            scenario=str(data.get("scenario", "")),
-            status=str(data.get("status", "")),
-            robot=robot,
-            xs=xs,
-            ys=ys,
-            qs=qs,
-            segments=segments,
-            message=str(data.get("message", "")),
-            stats=dict(data.get("stats", {})),
-            source=str(data.get("source") or ""),
-        )
 
     # -- pictures (drina.viz, imported on first use) ----------------------------
     def plot(self, path: str | Path, problem: Any = None, **options: Any) -> Path:
@@ -151,17 +132,12 @@ class Plan:
         return write_viewer(self, path, problem=problem, **options)
 
     @classmethod
-    def load(cls, path: str | Path) -> Plan:
-        path = Path(path)
-        try:
-            data = json.loads(path.read_text())
-        except OSError as exc:
-            raise InputError(f"cannot read plan: {exc.strerror}", file=str(path)) from None
-        except json.JSONDecodeError as exc:
-            raise InputError(f"not valid JSON ({exc.msg}, line {exc.lineno})", file=str(path)) from None
-        if not isinstance(data, dict):
-            raise InputError("a plan file holds a JSON object", file=str(path))
-        return cls.from_dict(data, file=str(path))
+    def load(cls, path: str | Path, *, max_memory_gb: float | None = None) -> Plan:
+        """Read a plan file (safely: see :mod:`drina.plan_file`)."""
+        from drina.memory_budget import max_memory_gb as checked_gb
+        from drina.plan_file import read_plan_file
+
+        return cls(**read_plan_file(path, max_memory_gb=checked_gb(max_memory_gb)))
 
 
 def _num(v: float) -> float | int:

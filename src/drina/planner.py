@@ -9,6 +9,7 @@ from typing import Any, Protocol
 
 import numpy as np
 
+from drina import memory_budget
 from drina.errors import InputError
 from drina.plan import Plan
 from drina.problem import Problem
@@ -88,8 +89,35 @@ def check_options(name: str, options: dict[str, Any] | Any, accepted: set[str] |
                          field="engine")
 
 
+#: The angle steps (degrees) a mission may use.
+ANGLE_STEP_RANGE = (0.01, 360.0)
+
+
+def check_settings(problem: Problem) -> None:
+    """Refuse a grid step or an angle step outside its sane range (named in the error)."""
+    world, file = problem.world, problem.source
+    top = min(world.width, world.height)
+    if not 0 < world.resolution <= top:
+        raise InputError(f"must be in (0, {top:g}] (at most the map's smaller side), got {world.resolution:g}",
+                         field="map.resolution", file=file)
+    lo, hi = ANGLE_STEP_RANGE
+    if not lo <= problem.angle_step <= hi:
+        raise InputError(f"must be in [{lo:g}, {hi:g}] degrees, got {problem.angle_step:g}",
+                         field="planner.angle_step", file=file)
+
+
+def _check_on_grid(lattice: Lattice, pose: Any, key: tuple[int, ...], field: str, file: str) -> None:
+    """A pose whose key puts it elsewhere (a grid so coarse that the tolerance snaps it) is refused."""
+    x, y, _ = lattice.states(np.asarray([key], dtype=np.int64))
+    for axis, got, want in (("x", float(x[0]), pose.x), ("y", float(y[0]), pose.y)):
+        if abs(got - want) > 1e-6:
+            raise InputError(f"{axis} = {want:g} is off the grid of resolution {lattice.resolution:g} anchored at "
+                             f"the start (the nearest grid position is {got:g})", field=field, file=file)
+
+
 def check_problem(problem: Problem) -> tuple[CollisionChecker, Lattice, list[tuple[int, ...]]]:
     """Validate start and goals against the map and the lattice; raise InputError if bad."""
+    check_settings(problem)
     checker = CollisionChecker(problem.robot, problem.world)
     poses = [("start", problem.start)] + [(f"goals[{i}]", g) for i, g in enumerate(problem.goals)]
     for fieldname, pose in poses:
@@ -101,6 +129,8 @@ def check_problem(problem: Problem) -> tuple[CollisionChecker, Lattice, list[tup
         keys = [lattice.key_of(g, field=f"goals[{i}]") for i, g in enumerate(problem.goals)]
     except InputError as exc:
         raise exc.located(file=problem.source) from None
+    for i, (g, k) in enumerate(zip(problem.goals, keys, strict=True)):
+        _check_on_grid(lattice, g, k, f"goals[{i}]", problem.source)
     return checker, lattice, keys
 
 
@@ -120,12 +150,16 @@ def plan(
     the whole mission.
     """
     from_scenario = dict(problem.options)
-    name = engine or from_scenario.pop("engine", None) or DEFAULT_ENGINE
-    from_scenario.pop("engine", None)
+    scenario_engine = from_scenario.pop("engine", None)
+    name = engine or scenario_engine or DEFAULT_ENGINE
     if name not in ENGINES:
-        raise InputError(f"unknown engine {name!r} (known: {', '.join(sorted(ENGINES))})", field="engine")
+        where = {"field": "planner.engine", "file": problem.source} if not engine else {"field": "engine"}
+        raise InputError(f"unknown engine {name!r} (known: {', '.join(sorted(ENGINES))})", **where)
     factory = ENGINES[name]
     accepted = accepted_options(factory)
+    limit_gb = memory_budget.max_memory_gb(options.get("max_memory_gb", from_scenario.get("max_memory_gb")), file=problem.source)
+    check_settings(problem)
+    memory_budget.check_problem(problem, limit_gb=limit_gb)
     # A scenario's options may be meant for another engine: those this one does not take are left out (and noted);
     # options given here, for this engine, must be ones it takes.
     ignored = sorted(k for k in from_scenario if accepted is not None and k not in accepted and k not in options)
@@ -140,6 +174,10 @@ def plan(
         if key in from_scenario and key not in options and problem.source:
             exc.located(file=problem.source)
         raise
+    successors = eng.successor_set(problem.robot.modules) if hasattr(eng, "successor_set") else None
+    if isinstance(eng, PaperEngine):
+        successors = "paper"
+    memory_budget.check_problem(problem, successors=successors, limit_gb=limit_gb)
     t0 = time.perf_counter()
     checker, lattice, goal_keys = check_problem(problem)
     budget = Budget.of(problem.limits.time_limit, problem.limits.max_expansions, on_progress)
