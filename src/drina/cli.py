@@ -3,7 +3,9 @@
 from __future__ import annotations
 
 import argparse
+import os
 import sys
+import warnings
 from collections.abc import Callable, Sequence
 from pathlib import Path
 
@@ -11,6 +13,10 @@ from drina.errors import InputError
 from drina.problem import Limits
 
 EXIT_SOLVED, EXIT_NOT_SOLVED, EXIT_BAD_INPUT = 0, 1, 2
+#: An unexpected error inside drina (a bug): one "internal error" line, the traceback with --debug.
+EXIT_INTERNAL = 3
+#: Standard output closed early (``drina scenarios | head``), as a process killed by SIGPIPE.
+EXIT_BROKEN_PIPE = 141
 
 #: Sub-commands: name -> (help, add_arguments, run).  Other modules register theirs here.
 COMMANDS: dict[str, tuple[str, Callable[[argparse.ArgumentParser], None], Callable[[argparse.Namespace], int]]] = {}
@@ -103,6 +109,10 @@ def problem_from_args(args: argparse.Namespace):  # noqa: ANN201 - returns drina
     from drina.scenario import load_scenario
 
     problem = load_scenario(args.scenario)
+    for flag, value, bound in (("--resolution", args.resolution, min(problem.world.width, problem.world.height)),
+                               ("--angle-step", args.angle_step, 360.0)):
+        if value is not None and value > bound:
+            raise InputError(f"must be in (0, {bound:g}], got {value:g}", field=flag)
     changes: dict = {}
     if args.time_limit is not None or args.max_expansions is not None:
         changes["limits"] = Limits(
@@ -132,16 +142,21 @@ def engine_options_from_args(args: argparse.Namespace) -> dict:
 
 def _plan_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("scenario", help="scenario YAML file, or the name of a shipped scenario")
-    p.add_argument("-o", "--output", type=Path, help="plan JSON file to write (default: SCENARIO-NAME.plan.json)")
+    p.add_argument("-o", "--output", type=Path,
+                   help="plan JSON file to write (default: SCENARIO.plan.json in the current folder, SCENARIO being "
+                        "the scenario file's own name)")
     add_planning_options(p)
     p.add_argument("-q", "--quiet", action="store_true", help="print nothing but errors")
 
 
 def run_plan(args: argparse.Namespace) -> int:
+    from drina.io_safety import check_output, default_output
     from drina.planner import plan
+    from drina.scenario import scenario_path
 
     problem = problem_from_args(args)
-    out = args.output or Path(f"{problem.name}.plan.json")
+    # checked before the search, so that a plan is never lost to an output that cannot be written
+    out = check_output(args.output or default_output(scenario_path(args.scenario), ".plan.json"), inputs=problem.inputs)
     # given here for this engine: an option it does not take is an error (a scenario's are only noted)
     options = engine_options_from_args(args)
     if args.quiet:
@@ -206,6 +221,8 @@ def build_parser() -> argparse.ArgumentParser:
     from drina import __version__
 
     parser.add_argument("--version", action="version", version=f"drina {__version__}")
+    parser.add_argument("--debug", action="store_true",
+                        help="show the traceback of an error (accepted anywhere on the command line)")
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
     for name, (help_text, arguments, run) in COMMANDS.items():
         p = sub.add_parser(name, help=help_text)
@@ -214,17 +231,78 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
-def main(argv: Sequence[str] | None = None) -> int:
-    parser = build_parser()
-    args = parser.parse_args(argv)
+def _pop_debug(argv: list[str]) -> bool:
+    """Remove every ``--debug`` before a ``--`` from ``argv``; whether there was one."""
+    end = argv.index("--") if "--" in argv else len(argv)
+    found = "--debug" in argv[:end]
+    argv[:end] = [a for a in argv[:end] if a != "--debug"]
+    return found
+
+
+def _stdout_gone() -> int:
+    """Standard output was closed by its reader: say nothing more, and let the interpreter's last flush pass."""
     try:
-        return int(args.run(args))
-    except InputError as exc:
-        print(f"drina: error: {exc}", file=sys.stderr)
-        return EXIT_BAD_INPUT
-    except KeyboardInterrupt:
-        print("drina: interrupted", file=sys.stderr)
-        return 130
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+    except (OSError, ValueError, AttributeError):  # stdout is not a file (captured in tests)
+        pass
+    return EXIT_BROKEN_PIPE
+
+
+def _internal(exc: BaseException, debug: bool) -> int:
+    if debug:
+        import traceback
+
+        traceback.print_exception(exc, file=sys.stderr)
+    what = "out of memory" if isinstance(exc, MemoryError) else f"{type(exc).__name__}: {exc}".splitlines()[0][:300]
+    hint = "" if debug else " (run again with --debug for the traceback)"
+    print(f"drina: internal error: {what}{hint}", file=sys.stderr)
+    return EXIT_INTERNAL
+
+
+def run_command(args: argparse.Namespace, *, debug: bool = False) -> int:
+    """Run a parsed command through drina's one error path.
+
+    An :class:`InputError` prints one line and returns 2; any other exception is
+    an internal error (one line, the traceback with ``debug``) and returns 3;
+    a closed standard output returns quietly.  Warnings raised while the
+    command runs are shown after it only if it did not fail on its input, so
+    that a refused input prints exactly one line.
+    """
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("default")
+        try:
+            code = int(args.run(args))
+            sys.stdout.flush()
+        except InputError as exc:
+            if debug:
+                import traceback
+
+                traceback.print_exception(exc, file=sys.stderr)
+            print(f"drina: error: {exc}", file=sys.stderr)
+            return EXIT_BAD_INPUT
+        except KeyboardInterrupt:
+            print("drina: interrupted", file=sys.stderr)
+            return 130
+        except BrokenPipeError:
+            return _stdout_gone()
+        except Exception as exc:  # noqa: BLE001 - the one place where a bug (or a MemoryError) becomes one line
+            return _internal(exc, debug)
+    for w in caught:
+        warnings.showwarning(w.message, w.category, w.filename, w.lineno)
+    return code
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """The ``drina`` command: parse ``argv`` (default: the process's) and run the command; the exit code."""
+    argv = list(sys.argv[1:] if argv is None else argv)
+    debug = _pop_debug(argv)
+    try:
+        parser = build_parser()
+    except Exception as exc:  # noqa: BLE001 - a broken plug-in module
+        return _internal(exc, debug)
+    args = parser.parse_args(argv)
+    return run_command(args, debug=debug)
 
 
 if __name__ == "__main__":

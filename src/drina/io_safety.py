@@ -127,3 +127,21 @@ def default_output(input_name: str | Path, suffix: str, *, folder: str | Path = 
             stem = stem[: -len(ext)]
             break
     return Path(folder) / f"{safe_stem(stem)}{suffix}"
+
+
+def make_output_folder(path: str | Path, *, field: str = "--out") -> Path:
+    """Create (if need be) a folder for a command's outputs, refused (InputError) if it cannot be made or written."""
+    path = Path(path)
+    try:
+        path.mkdir(parents=True, exist_ok=True)
+    except FileExistsError:
+        raise InputError("is a file, not a folder", field=field, file=str(path)) from None
+    except OSError as exc:
+        raise InputError(f"cannot make the folder ({exc.strerror})", field=field, file=str(path)) from None
+    try:
+        fd, probe = tempfile.mkstemp(prefix=".drina.", suffix=".probe", dir=path)
+        os.close(fd)
+        os.unlink(probe)
+    except OSError as exc:
+        raise InputError(f"the folder is not writable ({exc.strerror})", field=field, file=str(path)) from None
+    return path

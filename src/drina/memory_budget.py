@@ -42,7 +42,7 @@ def human(nbytes: float) -> str:
     """``1.2 GB``, ``340 MB``, ``3.4e+12 GB`` ..."""
     if nbytes >= 1e9:
         gb = nbytes / 1e9
-        return f"{gb:.1f} GB" if gb < 1e6 else f"{gb:.2g} GB"
+        return f"{gb:.1f} GB" if gb < 100 else f"{gb:,.0f} GB" if gb < 1e6 else f"{gb:.2g} GB"
     return f"{max(nbytes / 1e6, 0.1):.0f} MB" if nbytes >= 1e6 else f"{nbytes / 1e3:.0f} kB"
 
 

@@ -38,6 +38,8 @@ class Problem:
     name: str = ""
     source: str = ""
     options: dict = field(default_factory=dict)
+    #: Every file the problem was read from (scenario, image, ROS map): outputs may not overwrite them.
+    inputs: tuple[str, ...] = ()
 
     def with_settings(self, **changes: object) -> Problem:
         """A copy with some fields replaced (limits, angle_step, world, ...)."""

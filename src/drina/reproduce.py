@@ -278,8 +278,9 @@ def reproduce(
     bad = [m for m in methods if m not in METHODS]
     if bad:
         raise InputError(f"unknown method(s) {', '.join(bad)} (known: {', '.join(METHODS)})", field="--methods")
-    out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
+    from drina.io_safety import make_output_folder
+
+    out = make_output_folder(out)
     jobs = jobs or os.cpu_count() or 1
     t0 = time.perf_counter()
     results = run_all(cases, out, methods=methods, jobs=jobs, time_limit=time_limit, figures=figures, log=log)

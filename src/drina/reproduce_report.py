@@ -327,6 +327,6 @@ def render(results: Sequence[Result], *, elapsed: float, jobs: int, quick: bool 
 
 def write_report(results: Sequence[Result], path: Path, **options: Any) -> Path:
     """Write the Markdown report to ``path``."""
-    path = Path(path)
-    path.write_text(render(results, **options))
-    return path
+    from drina.io_safety import write_text_atomic
+
+    return write_text_atomic(path, render(results, **options))

@@ -16,7 +16,7 @@ from drina.problem import Limits, Pose, Problem
 from drina.robot import Robot
 from drina.safe_yaml import load_yaml
 from drina.world.map import Map
-from drina.world.raster import image_obstacles, ros_map_obstacles
+from drina.world.raster import image_obstacles, read_ros_meta, ros_map_obstacles
 
 SCENARIO_FORMAT = "drina-scenario/1"
 
@@ -94,7 +94,8 @@ def parse_scenario(data: Any, *, base: Path = Path("."), source: str = "") -> Pr
     from drina.memory_budget import max_memory_gb
 
     limit_gb = max_memory_gb(planner.get("max_memory_gb"))
-    world = _map(root["map"], base, limit_gb)
+    inputs = [source] if source else []
+    world = _map(root["map"], base, limit_gb, inputs)
     allowed, engine = planner_fields(planner.get("engine"))
     if allowed is not None:
         _fields(planner, "planner", required=set(), optional=allowed, what=f"for engine {engine!r}")
@@ -116,7 +117,7 @@ def parse_scenario(data: Any, *, base: Path = Path("."), source: str = "") -> Pr
     name = _name(root.get("name", Path(source).stem if source else "scenario"))
     if "description" in root and not isinstance(root["description"], (str, type(None))):
         raise InputError(f"must be text, got {type(root['description']).__name__}", field="description")
-    return Problem(robot, world, start, goals, limits, angle_step, name, source, options)
+    return Problem(robot, world, start, goals, limits, angle_step, name, source, options, tuple(inputs))
 
 
 def _name(v: Any) -> str:
@@ -217,7 +218,8 @@ def _robot(v: Any) -> Robot:
     return Robot(modules, side, tuple(hinges), tuple(tuple(r) for r in limits), shapes)
 
 
-def _map(v: Any, base: Path, limit_gb: float) -> Map:
+def _map(v: Any, base: Path, limit_gb: float, inputs: list[str]) -> Map:
+    """The map; the files it reads are appended to ``inputs``."""
     d = _mapping(v, "map")
     _fields(d, "map", required=set(), optional={"size", "resolution", "inflation", "obstacles", "image", "ros_map"})
     resolution = _number(d.get("resolution", 1.0), "map.resolution", positive=True, within=SIZE)
@@ -229,6 +231,7 @@ def _map(v: Any, base: Path, limit_gb: float) -> Map:
         if not isinstance(ref, str):
             raise InputError("must be the path of a ROS map_server YAML file", field="map.ros_map")
         polys, size, _origin = ros_map_obstacles(base / ref, max_memory_gb=limit_gb)
+        inputs += [str(base / ref), str((base / ref).parent / read_ros_meta(base / ref)["image"])]
         obstacles.extend(polys)
     if "size" in d:
         s = d["size"]
@@ -265,6 +268,7 @@ def _map(v: Any, base: Path, limit_gb: float) -> Map:
         ox = _number(origin[0], "map.image.origin[0]")
         oy = _number(origin[1], "map.image.origin[1]")
         obstacles.extend(image_obstacles(base / img["file"], resolution, (ox, oy), max_memory_gb=limit_gb))
+        inputs.append(str(base / img["file"]))
     return Map(size[0], size[1], tuple(obstacles), resolution, inflation)
 
 

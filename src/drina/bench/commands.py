@@ -20,6 +20,7 @@ from drina.bench.runner import BenchPlan, cpu_times, known_engines, run_bench, s
 from drina.bench.specs import DEFAULT_DRINA, DEFAULT_OMPL, PlannerSpec, parse_spec, parse_specs
 from drina.cli import EXIT_BAD_INPUT, positive_float, positive_int, register_command
 from drina.errors import InputError
+from drina.io_safety import make_output_folder, write_text_atomic
 
 QUICK_PLANNERS = ("fast", "paper", "ompl:RRTConnect")
 QUICK_TIME_LIMIT = 10.0
@@ -179,8 +180,7 @@ def run(args: argparse.Namespace) -> int:
                       validate=not args.no_validate, warmup=not args.no_warmup, notes=notes, labels=labels)
     if ompl_reps is not None and ompl_reps != reps and any(s.is_ompl for s in specs):
         notes.append(f"OMPL planners ran {ompl_reps} repetition(s), drina's engines {reps}")
-    out: Path = args.out
-    out.mkdir(parents=True, exist_ok=True)
+    out: Path = make_output_folder(args.out)
     meta = machine_info()
     meta.update(
         command=command_line(args, scenarios, specs, reps, ompl_reps, time_limit),
@@ -209,10 +209,10 @@ def run(args: argparse.Namespace) -> int:
     csv_path = write_csv(rows, out / "results.csv")
     md = markdown_report(rows, meta, bench.notes)
     md_path = out / "results.md"
-    md_path.write_text(md)
+    write_text_atomic(md_path, md)
     logs = write_ompl_logs(rows, specs, meta, out / "ompl", properties=props)
-    (out / "meta.json").write_text(json.dumps({**meta, "notes": bench.notes,
-                                               "summary": _jsonable(summarize(rows))}, indent=2) + "\n")
+    write_text_atomic(out / "meta.json", json.dumps({**meta, "notes": bench.notes,
+                                                     "summary": _jsonable(summarize(rows))}, indent=2) + "\n")
     if not args.quiet:
         print(md)
         print(f"wrote {csv_path}, {md_path}, {len(logs)} OMPL log(s) in {out / 'ompl'}", file=sys.stderr)

@@ -23,10 +23,11 @@ import numpy as np
 from numpy.typing import NDArray
 
 from drina.errors import InputError
+from drina.io_safety import atomic_path
 from drina.plan import Plan
 from drina.problem import Problem
 from drina.viz import draw
-from drina.viz.scene import Scene, as_plan, ensure_parent, make_scene, suffix_of
+from drina.viz.scene import Scene, as_plan, check_pixels, ensure_not_input, ensure_parent, make_scene, suffix_of
 
 ANIMATION_FORMATS = ("gif", "mp4")
 DEFAULTS = {"gif": (300, 25.0), "mp4": (1800, 30.0)}
@@ -43,6 +44,24 @@ def frame_states(scene: Scene, max_frames: int) -> NDArray[np.int64]:
     return np.unique(np.concatenate((even, np.asarray(scene.waypoint_states(), dtype=np.int64))))
 
 
+# a fixed layout (inches): room for the axis labels, a two-line title and the readout
+_LEFT, _RIGHT, _TOP, _BOTTOM = 0.62, 0.18, 0.52, 0.78
+
+
+def frame_layout(scene: Scene, width_px: int, dpi: float = 100.0) -> tuple[int, int, float, float]:
+    """A frame's size in pixels (both even) and its axes' width and height in inches."""
+    xmin, xmax, ymin, ymax = scene.bounds()
+    aspect = (ymax - ymin) / max(xmax - xmin, 1e-9)
+    w_in = width_px / dpi
+    ax_w = w_in - _LEFT - _RIGHT
+    ax_h = min(max(ax_w * aspect, 1.5), 3.0 * ax_w)
+    if ax_h < ax_w * aspect:  # very tall maps: narrower axes
+        ax_w = ax_h / aspect
+    h_in = ax_h + _TOP + _BOTTOM
+    # even pixel sizes (needed by the yuv420p video encoders)
+    return int(round(w_in * dpi / 2) * 2), int(round(h_in * dpi / 2) * 2), ax_w, ax_h
+
+
 class _Renderer:
     """Draws the static background once, then each frame by blitting only the moving artists."""
 
@@ -51,19 +70,8 @@ class _Renderer:
         from matplotlib.figure import Figure
 
         self.scene = scene
-        # a fixed layout (inches): room for the axis labels, a two-line title and the readout
-        left, right, top, bottom = 0.62, 0.18, 0.52, 0.78
-        xmin, xmax, ymin, ymax = scene.bounds()
-        aspect = (ymax - ymin) / max(xmax - xmin, 1e-9)
-        w_in = width_px / dpi
-        ax_w = w_in - left - right
-        ax_h = min(max(ax_w * aspect, 1.5), 3.0 * ax_w)
-        if ax_h < ax_w * aspect:  # very tall maps: narrower axes
-            ax_w = ax_h / aspect
-        h_in = ax_h + top + bottom
-        # even pixel sizes (needed by the yuv420p video encoders)
-        w_px = int(round(w_in * dpi / 2) * 2)
-        h_px = int(round(h_in * dpi / 2) * 2)
+        w_px, h_px, ax_w, ax_h = frame_layout(scene, width_px, dpi)
+        left, bottom = _LEFT, _BOTTOM
         w_in, h_in = w_px / dpi, h_px / dpi
         self.fig = Figure(figsize=(w_in, h_in), dpi=dpi)
         self.canvas = FigureCanvasAgg(self.fig)
@@ -196,6 +204,7 @@ def animate_plan(
     width: int = 800,
     hold: float = 1.0,
     on_frame: Callable[[int, int], None] | None = None,
+    max_memory_gb: float | None = None,
 ) -> Path:
     """Write an animation of ``plan`` to ``path`` (``.gif``, or ``.mp4`` with the video extra).
 
@@ -203,14 +212,18 @@ def animate_plan(
     format (see the module's doc); ``width`` in pixels; ``hold`` seconds on the
     last frame; ``on_frame(done, total)`` is called after each frame.
     """
-    plan_obj, plan_file = as_plan(plan)
-    out = ensure_parent(path)
+    plan_obj, plan_file = as_plan(plan, max_memory_gb=max_memory_gb)
+    out = ensure_parent(path, inputs=[plan_file])
     fmt = suffix_of(out, ANIMATION_FORMATS, "animation")
     if fmt == "mp4" and not video_writer_available():
         _write_mp4(iter(()), out, 1.0, 0.0)  # raises the one-line error
     default_frames, max_fps = DEFAULTS[fmt]
     scene = make_scene(plan_obj, problem, plan_file=plan_file)
+    ensure_not_input(out, scene)
     states = frame_states(scene, default_frames if max_frames is None else max_frames)
+    w_px, h_px, _, _ = frame_layout(scene, width)
+    check_pixels(w_px, h_px, frames=len(states) if fmt == "gif" else 0, file=out, field="--width",
+                 max_memory_gb=max_memory_gb)
     fps = float(fps if fps is not None else min(max_fps, max(4.0, len(states) / 8.0)))
     if not fps > 0:
         raise InputError(f"fps must be positive, got {fps}")
@@ -221,5 +234,6 @@ def animate_plan(
             if on_frame is not None:
                 on_frame(k + 1, len(states))
 
-    (_write_gif if fmt == "gif" else _write_mp4)(frames(), out, fps, hold)
+    with atomic_path(out) as tmp:
+        (_write_gif if fmt == "gif" else _write_mp4)(frames(), tmp, fps, hold)
     return out

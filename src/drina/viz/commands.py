@@ -24,6 +24,8 @@ def _common(p: argparse.ArgumentParser, default_suffix: str, formats: str) -> No
     p.add_argument("--scenario", help="scenario file or shipped scenario name whose map to draw "
                                       "(default: the one the plan file names)")
     p.add_argument("-q", "--quiet", action="store_true", help="print nothing but errors")
+    p.add_argument("--max-memory-gb", type=positive_float, default=None,
+                   help="refuse a plan file or a picture whose estimated memory passes this (default 1.5)")
 
 
 def _output(args: argparse.Namespace, suffix: str) -> Path:
@@ -62,7 +64,8 @@ def run_plot(args: argparse.Namespace) -> int:
     out = _output(args, ".png")
     return _run(
         args,
-        lambda: plot_plan(args.plan, out, problem=args.scenario, spacing=args.spacing, width=args.width, dpi=args.dpi),
+        lambda: plot_plan(args.plan, out, problem=args.scenario, spacing=args.spacing, width=args.width, dpi=args.dpi,
+                          max_memory_gb=args.max_memory_gb),
         lambda o: f"wrote {o}",
     )
 
@@ -88,7 +91,7 @@ def run_animate(args: argparse.Namespace) -> int:
     return _run(
         args,
         lambda: animate_plan(args.plan, out, problem=args.scenario, fps=args.fps, max_frames=args.max_frames,
-                             width=args.width, on_frame=count),
+                             width=args.width, on_frame=count, max_memory_gb=args.max_memory_gb),
         lambda o: f"wrote {o} ({frames[0]} frames)",
     )
 
@@ -101,7 +104,8 @@ def run_view(args: argparse.Namespace) -> int:
     from drina.viz.viewer import write_viewer
 
     out = _output(args, ".html")
-    return _run(args, lambda: write_viewer(args.plan, out, problem=args.scenario),
+    return _run(args, lambda: write_viewer(args.plan, out, problem=args.scenario,
+                                                 max_memory_gb=args.max_memory_gb),
                 lambda o: f"wrote {o} (open it in a web browser; it works offline)")
 
 

@@ -16,10 +16,11 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from drina.io_safety import atomic_path
 from drina.plan import Plan
 from drina.problem import Problem
 from drina.viz import draw
-from drina.viz.scene import Scene, as_plan, ensure_parent, make_scene, suffix_of
+from drina.viz.scene import Scene, as_plan, check_pixels, ensure_not_input, ensure_parent, make_scene, suffix_of
 
 FIGURE_FORMATS = ("png", "svg", "pdf")
 
@@ -104,6 +105,7 @@ def plot_plan(
     spacing: float | None = None,
     width: float = 8.0,
     dpi: float = 150,
+    max_memory_gb: float | None = None,
 ) -> Path:
     """Draw ``plan`` (a Plan or a plan file) into ``path``; the format follows the suffix (png, svg, pdf).
 
@@ -111,13 +113,17 @@ def plot_plan(
     by default it is found from the plan (see :mod:`drina.viz.scene`).
     ``spacing``: average module travel (cm) between two footprints drawn.
     """
-    plan_obj, plan_file = as_plan(plan)
-    out = ensure_parent(path)
+    plan_obj, plan_file = as_plan(plan, max_memory_gb=max_memory_gb)
+    out = ensure_parent(path, inputs=[plan_file])
     fmt = suffix_of(out, FIGURE_FORMATS, "figure")
     scene = make_scene(plan_obj, problem, plan_file=plan_file)
+    ensure_not_input(out, scene)
+    w_in, h_in = draw.figure_size(scene, width)
+    check_pixels(w_in * dpi, h_in * dpi, file=out, field="--width x --dpi", max_memory_gb=max_memory_gb)
     fig = make_figure(scene, spacing=spacing, width=width, dpi=dpi)
     meta = {"png": {"Software": "drina"}, "svg": {"Creator": "drina"}, "pdf": {"Creator": "drina"}}[fmt]
-    fig.savefig(out, format=fmt, dpi=dpi, metadata=meta)
+    with atomic_path(out) as tmp:
+        fig.savefig(tmp, format=fmt, dpi=dpi, metadata=meta)
     return out
 
 

@@ -18,6 +18,7 @@ the robot, without a map, and a :class:`VizWarning` says why.
 from __future__ import annotations
 
 import warnings
+from collections.abc import Iterable
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -245,18 +246,34 @@ def _caller_level() -> int:
     return level
 
 
-def as_plan(plan: Plan | str | Path) -> tuple[Plan, Path | None]:
+def as_plan(plan: Plan | str | Path, *, max_memory_gb: float | None = None) -> tuple[Plan, Path | None]:
     """A Plan object, loading it if given a file path (and that path)."""
     if isinstance(plan, Plan):
         return plan, None
-    return Plan.load(plan), Path(plan)
+    return Plan.load(plan, max_memory_gb=max_memory_gb), Path(plan)
 
 
-def ensure_parent(path: str | Path) -> Path:
-    path = Path(path)
-    if path.parent and not path.parent.exists():
-        raise InputError("the output's folder does not exist", file=str(path))
-    return path
+def ensure_parent(path: str | Path, *, inputs: Iterable[str | Path | None] = ()) -> Path:
+    """The output path, refused if it cannot be written or is one of ``inputs`` (see :mod:`drina.io_safety`)."""
+    from drina.io_safety import check_output
+
+    return check_output(path, inputs=[i for i in inputs if i], field="")
+
+
+def ensure_not_input(out: Path, scene: Scene) -> None:
+    """Refuse an output that is one of the files the scene's map was read from."""
+    if scene.problem is not None:
+        ensure_parent(out, inputs=scene.problem.inputs or (scene.problem.source,))
+
+
+def check_pixels(w_px: float, h_px: float, *, frames: float = 0, file: str | Path = "", field: str = "--width",
+                 max_memory_gb: float | None = None) -> None:
+    """Refuse a picture whose pixels (an RGBA canvas and its copies, plus ``frames`` stored 1-byte frames) pass the cap."""
+    from drina.memory_budget import check
+    from drina.memory_budget import max_memory_gb as checked
+
+    check(float(w_px) * float(h_px) * (16.0 + frames), what=f"a picture of {w_px:.0f} x {h_px:.0f} pixels"
+          + (f" and {frames:.0f} frames" if frames else ""), field=field, file=str(file), limit_gb=checked(max_memory_gb))
 
 
 def suffix_of(path: Path, allowed: tuple[str, ...], what: str) -> str:

@@ -39,6 +39,7 @@ from drina.viz.scene import (
     OBSTACLE_COLOUR,
     Scene,
     as_plan,
+    ensure_not_input,
     ensure_parent,
     inflated_region,
     make_scene,
@@ -129,11 +130,15 @@ def render_page(scene: Scene) -> str:
             .replace("__DATA__", data))
 
 
-def write_viewer(plan: Plan | str | Path, path: str | Path, *, problem: str | Path | Problem | None = None) -> Path:
+def write_viewer(plan: Plan | str | Path, path: str | Path, *, problem: str | Path | Problem | None = None,
+                 max_memory_gb: float | None = None) -> Path:
     """Write the viewer of ``plan`` (a Plan or a plan file) to ``path`` (``.html``); the map is found as for plots."""
-    plan_obj, plan_file = as_plan(plan)
-    out = ensure_parent(path)
+    from drina.io_safety import write_text_atomic
+
+    plan_obj, plan_file = as_plan(plan, max_memory_gb=max_memory_gb)
+    out = ensure_parent(path, inputs=[plan_file])
     suffix_of(out, ("html", "htm"), "viewer")
     scene = make_scene(plan_obj, problem, plan_file=plan_file)
-    out.write_text(render_page(scene), encoding="utf-8")
+    ensure_not_input(out, scene)
+    write_text_atomic(out, render_page(scene))
     return out
