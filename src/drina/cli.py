@@ -306,4 +306,7 @@ def main(argv: Sequence[str] | None = None) -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    # run the importable module's main, so that commands registered by plug-ins (which import drina.cli) are found
+    from drina.cli import main as _main
+
+    sys.exit(_main())

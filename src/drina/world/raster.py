@@ -39,8 +39,40 @@ def occupied_rectangles(occupied: NDArray[np.bool_]) -> list[tuple[int, int, int
     return rects
 
 
-def mask_to_polygons(occupied: NDArray[np.bool_], pixel: float, origin: tuple[float, float]) -> list[Polygon]:
-    """Obstacle rectangles in map coordinates; pixel row 0 is the top of the image."""
+#: The most obstacle rectangles a raster map may make (each costs about 50 us and 2 kB to build and index):
+#: a checkerboard image built to be slow is refused instead of taking minutes.
+MAX_RECTANGLES = 300_000
+
+
+def rectangle_count(occupied: NDArray[np.bool_]) -> int:
+    """How many rectangles :func:`occupied_rectangles` makes, counted without making them.
+
+    A run of obstacle pixels starts a rectangle unless the row above holds the very same run.
+    """
+    occ = np.asarray(occupied, dtype=bool)
+    if occ.size == 0:
+        return 0
+    edges = np.diff(np.pad(occ, ((0, 0), (1, 1))).astype(np.int8), axis=1)
+    rows, a = np.nonzero(edges == 1)
+    _, b = np.nonzero(edges == -1)
+    above = rows > 0
+    r, a, b = rows[above] - 1, a[above], b[above]
+    cum = np.zeros((occ.shape[0], occ.shape[1] + 1), dtype=np.int64)
+    np.cumsum(occ, axis=1, out=cum[:, 1:])
+    same = (edges[r, a] == 1) & (edges[r, b] == -1) & (cum[r, b] - cum[r, a] == b - a)
+    return int(len(rows) - np.count_nonzero(same))
+
+
+def mask_to_polygons(occupied: NDArray[np.bool_], pixel: float, origin: tuple[float, float], *,
+                     field: str = "") -> list[Polygon]:
+    """Obstacle rectangles in map coordinates; pixel row 0 is the top of the image.
+
+    An image that makes more than :data:`MAX_RECTANGLES` rectangles is refused (InputError naming ``field``).
+    """
+    count = rectangle_count(occupied)
+    if count > MAX_RECTANGLES:
+        raise InputError(f"the image makes {count} obstacle rectangles, more than the {MAX_RECTANGLES} drina takes "
+                         "(a map built to be slow, such as a checkerboard)", field=field)
     rows = occupied.shape[0]
     ox, oy = origin
     out = []
@@ -105,7 +137,7 @@ def image_obstacles(path: Path, pixel: float, origin: tuple[float, float], *, fi
                     max_memory_gb: float = budget.DEFAULT_MAX_MEMORY_GB) -> list[Polygon]:
     """Obstacles of a PNG (or any Pillow image): pixels darker than mid-grey (< 128)."""
     gray = read_gray(path, f"{field}.file", max_memory_gb=max_memory_gb)
-    return mask_to_polygons(gray < 128, pixel, origin)
+    return mask_to_polygons(gray < 128, pixel, origin, field=f"{field}.file")
 
 
 #: map_server's modes; drina treats unknown cells as obstacles in both it reads.
@@ -115,7 +147,7 @@ ROS_MODES = ("trinary", "scale")
 def _ros_number(meta: dict, key: str, path: Path, field: str, default: float | None = None,
                 within: tuple[float, float] = (0.0, 1.0)) -> float:
     v = meta.get(key, default)
-    if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
+    if isinstance(v, bool) or not isinstance(v, (int, float)) or isinstance(v, float) and not math.isfinite(v):
         raise InputError(f"{key} must be a finite number, got {v!r}"[:120], field=field, file=str(path))
     lo, hi = within
     if not lo <= v <= hi:
@@ -141,12 +173,13 @@ def read_ros_meta(path: Path, field: str = "map.ros_map") -> dict:
         raise InputError("resolution must be positive", field=field, file=file)
     origin = meta["origin"]
     if (not isinstance(origin, list) or len(origin) != 3
-            or any(isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v) for v in origin)):
+            or any(isinstance(v, bool) or not isinstance(v, (int, float)) or isinstance(v, float) and not math.isfinite(v)
+                   for v in origin)):
         raise InputError(f"origin must be [x, y, yaw], three finite numbers, got {origin!r}"[:160], field=field, file=file)
     if any(abs(v) > 1e5 for v in origin):
         raise InputError("origin must lie within 100 km (|x|, |y|, |yaw| <= 1e5)", field=field, file=file)
     negate = meta.get("negate", 0)
-    if negate not in (0, 1) or isinstance(negate, float):
+    if negate not in (0, 1) or isinstance(negate, (bool, float)):
         raise InputError(f"negate must be 0 or 1, got {negate!r}"[:120], field=field, file=file)
     mode = meta.get("mode", "trinary")
     if mode not in ROS_MODES:
@@ -182,5 +215,5 @@ def ros_map_obstacles(path: Path, *, field: str = "map.ros_map", max_memory_gb: 
     occ_t, free_t = meta["occupied_thresh"], meta["free_thresh"]
     occupied = (p > occ_t) | (p >= free_t) & (p <= occ_t)
     rows, cols = gray.shape
-    polys = mask_to_polygons(occupied, res_cm, (0.0, 0.0))
+    polys = mask_to_polygons(occupied, res_cm, (0.0, 0.0), field=f"{field}.image")
     return polys, (cols * res_cm, rows * res_cm), (ox, oy)
