@@ -3,11 +3,13 @@
 import json
 import subprocess
 import sys
+from pathlib import Path
 
 import pytest
 
 import drina
 from drina.cli import main
+from drina.scenario import scenario_path
 from drina.validate import validate_plan
 
 
@@ -91,7 +93,7 @@ def test_bad_engine_options_exit_2(tmp_path, args, says):
                                           ("engine: paper, weight: -2", "planner.weight"),
                                           ("engine: paper, weight: abc", "planner.weight")])
 def test_bad_engine_options_in_a_scenario_name_the_file_and_field(tmp_path, option, field):
-    text = (drina.scenario.scenario_path("paper-fig6-n2")).read_text()
+    text = (scenario_path("paper-fig6-n2")).read_text()
     assert "planner: {angle_step: 5, cost: travel, weight: 3}" in text
     bad = tmp_path / "bad.yaml"
     bad.write_text(text.replace("planner: {angle_step: 5, cost: travel, weight: 3}", f"planner: {{angle_step: 5, {option}}}"))
@@ -101,3 +103,90 @@ def test_bad_engine_options_in_a_scenario_name_the_file_and_field(tmp_path, opti
     assert len(line.splitlines()) == 1 and "Traceback" not in line
     assert "bad.yaml" in line and field in line
     assert not (tmp_path / "p.json").exists()
+
+
+# -- one error path for every command (issue 22) -------------------------------------------------------------------
+def _command(monkeypatch, run):
+    from drina import cli
+
+    monkeypatch.setitem(cli.COMMANDS, "boom", ("a command that fails", lambda p: None, run))
+
+
+def test_an_internal_error_is_one_line_and_debug_shows_the_traceback(monkeypatch, capsys):
+    def run(args):
+        raise RuntimeError("kaput\nsecond line")
+
+    _command(monkeypatch, run)
+    assert main(["boom"]) == 3
+    err = capsys.readouterr().err
+    assert err.splitlines() == ["drina: internal error: RuntimeError: kaput (run again with --debug for the traceback)"]
+    assert main(["boom", "--debug"]) == 3
+    err = capsys.readouterr().err
+    assert "Traceback (most recent call last)" in err and err.strip().endswith("drina: internal error: RuntimeError: kaput")
+
+
+def test_a_refused_input_prints_one_line_even_after_warnings(monkeypatch, capsys):
+    import warnings
+
+    import numpy as np
+
+    from drina.errors import InputError
+
+    def run(args):
+        np.float64(1.0) / np.float64(0.0)  # a numpy RuntimeWarning
+        warnings.warn("something odd", UserWarning, stacklevel=1)
+        raise InputError("is wrong", field="x", file="f.yaml")
+
+    _command(monkeypatch, run)
+    assert main(["boom"]) == 2
+    assert capsys.readouterr().err.splitlines() == ["drina: error: f.yaml: x: is wrong"]
+
+
+def test_warnings_of_a_run_that_goes_on_are_shown(monkeypatch, capsys):
+    import warnings
+
+    def run(args):
+        warnings.warn("something odd", UserWarning, stacklevel=1)
+        return 0
+
+    _command(monkeypatch, run)
+    assert main(["boom"]) == 0
+    assert "something odd" in capsys.readouterr().err
+
+
+def test_a_closed_pipe_is_quiet(tmp_path):
+    r = subprocess.run(f"{sys.executable} -m drina.cli scenarios | head -1", shell=True, capture_output=True, text=True)
+    assert r.stdout.count("\n") == 1 and r.stderr == ""
+
+
+def test_plan_checks_its_output_before_the_search(tmp_path, capsys):
+    import yaml
+
+    scenario = tmp_path / "s.yaml"
+    text = (scenario_path("open-space")).read_text()
+    scenario.write_text(text)
+    for out, problem in ((scenario, "one of the command's inputs"), (tmp_path, "is a folder"),
+                         (tmp_path / "no" / "p.json", "does not exist"), (Path("/dev/full"), "not a regular file")):
+        assert main(["plan", str(scenario), "-o", str(out), "--max-expansions", "1"]) == 2
+        err = capsys.readouterr().err
+        assert len(err.splitlines()) == 1 and problem in err and str(out) in err
+    assert scenario.read_text() == text
+    d = yaml.safe_load(text)
+    d["name"] = "../../x"
+    scenario.write_text(yaml.safe_dump(d))
+    assert main(["plan", str(scenario), "--resolution", "1e308"]) == 2
+    assert "--resolution: must be in (0, 80]" in capsys.readouterr().err
+
+
+def test_the_default_plan_name_comes_from_the_scenario_file(tmp_path, monkeypatch):
+    import yaml
+
+    d = yaml.safe_load(scenario_path("open-space").read_text())
+    d["name"] = "../../x"
+    work = tmp_path / "a" / "b"
+    work.mkdir(parents=True)
+    (work / "room.yaml").write_text(yaml.safe_dump(d))
+    monkeypatch.chdir(work)
+    assert main(["plan", "room.yaml", "--quiet", "--max-expansions", "1"]) == 1
+    assert sorted(p.name for p in work.iterdir()) == ["room.plan.json", "room.yaml"]
+    assert not list(tmp_path.glob("*.json"))

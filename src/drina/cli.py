@@ -289,7 +289,7 @@ def run_command(args: argparse.Namespace, *, debug: bool = False) -> int:
         except Exception as exc:  # noqa: BLE001 - the one place where a bug (or a MemoryError) becomes one line
             return _internal(exc, debug)
     for w in caught:
-        warnings.showwarning(w.message, w.category, w.filename, w.lineno)
+        sys.stderr.write(warnings.formatwarning(w.message, w.category, w.filename, w.lineno))
     return code
 
 

@@ -53,6 +53,10 @@ def check(estimate: float, *, what: str, field: str, file: str = "", limit_gb: f
                          f"allows", field=field, file=file)
 
 
+def _count(v: float) -> str:
+    return f"{v:.0f}" if v < 1e9 else f"{v:.3g}"
+
+
 def grid_bytes(nx: float, ny: float, modules: int) -> float:
     """Bytes the engines allocate per grid of ``nx`` x ``ny`` positions for ``modules`` modules.
 
@@ -66,9 +70,9 @@ def check_problem(problem: Any, *, successors: str | None = None, limit_gb: floa
     """Refuse a problem whose grid, heading tables or successor table would pass the memory cap."""
     world, robot, file = problem.world, problem.robot, problem.source
     res = world.resolution
-    nx, ny = world.width / res + 2, world.height / res + 2
+    nx, ny = math.floor(world.width / res + 1e-9) + 1, math.floor(world.height / res + 1e-9) + 1
     check(grid_bytes(nx, ny, robot.modules), field="map.resolution", file=file, limit_gb=limit_gb,
-          what=f"a grid of {nx:.3g} x {ny:.3g} positions at resolution {res:g}")
+          what=f"a grid of {_count(nx)} x {_count(ny)} positions at resolution {res:g}")
     steps = 360.0 / problem.angle_step
     check(steps * robot.modules * 16.0, field="planner.angle_step", file=file, limit_gb=limit_gb,
           what=f"{steps:.3g} heading steps")

@@ -103,7 +103,7 @@ def read_gray(path: Path, field: str, *, max_memory_gb: float = budget.DEFAULT_M
         raise InputError(f"image file not found: {path}", field=field)
     try:
         with warnings.catch_warnings():
-            warnings.simplefilter("error", Image.DecompressionBombWarning)
+            warnings.simplefilter("ignore", Image.DecompressionBombWarning)  # the cap is checked here, in one line
             with Image.open(path) as im:
                 w, h = im.size
                 cap = _pixel_cap()
@@ -113,8 +113,9 @@ def read_gray(path: Path, field: str, *, max_memory_gb: float = budget.DEFAULT_M
                 budget.check(w * h * 48.0, what=f"the image {path} ({w} x {h} pixels)", field=field,
                              limit_gb=max_memory_gb)
                 return _gray_values(im, path, field)
-    except (Image.DecompressionBombError, Image.DecompressionBombWarning) as exc:
-        raise InputError(f"the image {path} is too large: {exc}", field=field) from None
+    except Image.DecompressionBombError:  # Pillow's own refusal, above twice the cap
+        raise InputError(f"the image {path} has more pixels than the {_pixel_cap() or 0:.3g} (Pillow's "
+                         "MAX_IMAGE_PIXELS) drina reads", field=field) from None
     except (UnidentifiedImageError, OSError, SyntaxError, ValueError) as exc:
         raise InputError(f"cannot read image {path}: {exc}", field=field) from None
 
