@@ -190,3 +190,23 @@ def test_the_default_plan_name_comes_from_the_scenario_file(tmp_path, monkeypatc
     assert main(["plan", "room.yaml", "--quiet", "--max-expansions", "1"]) == 1
     assert sorted(p.name for p in work.iterdir()) == ["room.plan.json", "room.yaml"]
     assert not list(tmp_path.glob("*.json"))
+
+
+@pytest.mark.parametrize("flag,value,problem", [
+    ("--angle-step", "0.001", r"must be in [0.01, 360]"), ("--time-limit", "1e308", "must be in (0, 1e+07]"),
+    ("--max-expansions", "9" * 30, "30 digits"), ("--max-memory-gb", "0.001", "from 0.01 to 1024"),
+])
+def test_planning_flags_out_of_range_name_the_flag(tmp_path, capsys, flag, value, problem):
+    assert main(["plan", "open-space", "-o", str(tmp_path / "p.json"), flag, value]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith(f"drina: error: {flag}: ") and problem in err and len(err.splitlines()) == 1
+    assert not (tmp_path / "p.json").exists()
+
+
+def test_max_memory_gb_is_the_budget_s_for_every_engine(tmp_path, capsys):
+    out = tmp_path / "p.json"
+    assert main(["plan", "open-space", "-o", str(out), "--engine", "paper", "--max-memory-gb", "2", "-q",
+                 "--max-expansions", "1"]) == 1
+    assert "ignored_options" not in json.loads(out.read_text())["stats"]
+    assert main(["plan", "open-space", "-o", str(out), "--resolution", "0.05", "--max-memory-gb", "0.05"]) == 2
+    assert "map.resolution: a grid of 2401 x 1601 positions" in capsys.readouterr().err

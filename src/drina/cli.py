@@ -95,6 +95,8 @@ def add_planning_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--resolution", type=positive_float, help="grid cell size (map units)")
     p.add_argument("--angle-step", type=positive_float, help="hinge step in degrees (must divide 360)")
     p.add_argument("--weight", type=positive_float, help="heuristic weight w (f = g + w h)")
+    p.add_argument("--max-memory-gb", type=positive_float,
+                   help="refuse a problem whose estimated memory passes this (default: the scenario's, else 1.5)")
     p.add_argument("--anytime", action="store_true",
                    help="keep improving the plan until the time limit (the fast engine's anytime mode)")
     p.add_argument("--set", dest="engine_options", metavar="KEY=VALUE", action="append", type=engine_option,
@@ -109,10 +111,17 @@ def problem_from_args(args: argparse.Namespace):  # noqa: ANN201 - returns drina
     from drina.scenario import load_scenario
 
     problem = load_scenario(args.scenario)
-    for flag, value, bound in (("--resolution", args.resolution, min(problem.world.width, problem.world.height)),
-                               ("--angle-step", args.angle_step, 360.0)):
-        if value is not None and value > bound:
-            raise InputError(f"must be in (0, {bound:g}], got {value:g}", field=flag)
+    from drina.planner import ANGLE_STEP_RANGE
+    from drina.scenario import MAX_EXPANSIONS, TIME_LIMIT
+
+    top = min(problem.world.width, problem.world.height)
+    for flag, value, low, high, closed in (("--resolution", args.resolution, 0.0, top, False),
+                                           ("--angle-step", args.angle_step, *ANGLE_STEP_RANGE, True),
+                                           ("--time-limit", args.time_limit, *TIME_LIMIT, False),
+                                           ("--max-expansions", args.max_expansions, *MAX_EXPANSIONS, True)):
+        if value is not None and not (low <= value <= high and (closed or value > low)):
+            shown = f"{value:g}" if isinstance(value, float) or abs(value) < 10**15 else f"{len(str(value))} digits"
+            raise InputError(f"must be in {'[' if closed else '('}{low:g}, {high:g}], got {shown}", field=flag)
     changes: dict = {}
     if args.time_limit is not None or args.max_expansions is not None:
         changes["limits"] = Limits(
@@ -124,6 +133,10 @@ def problem_from_args(args: argparse.Namespace):  # noqa: ANN201 - returns drina
     if args.angle_step is not None:
         changes["angle_step"] = args.angle_step
     options = dict(problem.options)
+    if args.max_memory_gb is not None:
+        from drina.memory_budget import max_memory_gb
+
+        options["max_memory_gb"] = max_memory_gb(args.max_memory_gb, field="--max-memory-gb")
     if args.engine:
         options["engine"] = args.engine
     if args.weight is not None:

@@ -134,21 +134,15 @@ def check_problem(problem: Problem) -> tuple[CollisionChecker, Lattice, list[tup
     return checker, lattice, keys
 
 
-def plan(
-    problem: Problem,
-    engine: str | None = None,
-    *,
-    on_progress: ProgressCallback | None = None,
-    progress_every: float = 0.5,
-    **options: Any,
-) -> Plan:
-    """Plan the mission of ``problem``; always returns a Plan (solved or not).
+def _memory_cap(problem: Problem, options: dict[str, Any]) -> float:
+    """``max_memory_gb`` as given to :func:`plan` (no file to name), else the scenario's, else the default."""
+    if "max_memory_gb" in options:
+        return memory_budget.max_memory_gb(options["max_memory_gb"], field="max_memory_gb")
+    return memory_budget.max_memory_gb(problem.options.get("max_memory_gb"), file=problem.source)
 
-    ``engine`` names an entry of :data:`ENGINES` (default: the scenario's
-    ``planner.engine``, else :data:`DEFAULT_ENGINE`); ``options`` go to the
-    engine (for example ``weight``).  The time and expansion limits apply to
-    the whole mission.
-    """
+
+def _make_engine(problem: Problem, engine: str | None, options: dict[str, Any]) -> tuple[str, Engine, list[str]]:
+    """The engine's name, the engine, and the scenario options it does not take; the problem's size checked first."""
     from_scenario = dict(problem.options)
     scenario_engine = from_scenario.pop("engine", None)
     name = engine or scenario_engine or DEFAULT_ENGINE
@@ -157,7 +151,9 @@ def plan(
         raise InputError(f"unknown engine {name!r} (known: {', '.join(sorted(ENGINES))})", **where)
     factory = ENGINES[name]
     accepted = accepted_options(factory)
-    limit_gb = memory_budget.max_memory_gb(options.get("max_memory_gb", from_scenario.get("max_memory_gb")), file=problem.source)
+    limit_gb = _memory_cap(problem, options)
+    if accepted is not None and "max_memory_gb" not in accepted:
+        from_scenario.pop("max_memory_gb", None)  # a scenario-level field (the budget's) for an engine without one
     check_settings(problem)
     memory_budget.check_problem(problem, limit_gb=limit_gb)
     # A scenario's options may be meant for another engine: those this one does not take are left out (and noted);
@@ -178,6 +174,25 @@ def plan(
     if isinstance(eng, PaperEngine):
         successors = "paper"
     memory_budget.check_problem(problem, successors=successors, limit_gb=limit_gb)
+    return name, eng, ignored
+
+
+def plan(
+    problem: Problem,
+    engine: str | None = None,
+    *,
+    on_progress: ProgressCallback | None = None,
+    progress_every: float = 0.5,
+    **options: Any,
+) -> Plan:
+    """Plan the mission of ``problem``; always returns a Plan (solved or not).
+
+    ``engine`` names an entry of :data:`ENGINES` (default: the scenario's
+    ``planner.engine``, else :data:`DEFAULT_ENGINE`); ``options`` go to the
+    engine (for example ``weight``).  The time and expansion limits apply to
+    the whole mission.
+    """
+    name, eng, ignored = _make_engine(problem, engine, options)
     t0 = time.perf_counter()
     checker, lattice, goal_keys = check_problem(problem)
     budget = Budget.of(problem.limits.time_limit, problem.limits.max_expansions, on_progress)
