@@ -247,7 +247,9 @@ def run_all(
 
 def write_csv(results: Sequence[Result], path: Path) -> Path:
     """results.csv: one row per case and method."""
-    with open(path, "w", newline="") as fh:
+    from drina.io_safety import atomic_path
+
+    with atomic_path(path) as tmp, open(tmp, "w", newline="") as fh:
         w = csv.DictWriter(fh, fieldnames=list(CSV_COLUMNS))
         w.writeheader()
         for r in results:

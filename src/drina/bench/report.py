@@ -28,6 +28,7 @@ from drina.bench.ompl_peer import (
 )
 from drina.bench.runner import RUN_FIELDS
 from drina.bench.specs import PlannerSpec
+from drina.io_safety import atomic_path, write_text_atomic
 
 #: The target ratio of per-expansion time, paper engine over fast engine (issue 3).
 PER_EXPANSION_TARGET = 300.0
@@ -71,7 +72,7 @@ _DRINA_STATUS = {
 def write_csv(rows: Sequence[dict[str, Any]], path: Path) -> Path:
     """One line per run, the columns of :data:`drina.bench.runner.RUN_FIELDS`."""
     path = Path(path)
-    with path.open("w", newline="") as f:
+    with atomic_path(path) as tmp, tmp.open("w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=list(RUN_FIELDS), extrasaction="ignore")
         w.writeheader()
         for r in rows:
@@ -446,6 +447,6 @@ def write_ompl_logs(
     paths = []
     for sc in dict.fromkeys(r["scenario"] for r in rows):
         p = out_dir / f"{_clean(sc)}.log"
-        p.write_text(ompl_log_text(sc, rows, specs, meta, properties=(properties or {}).get(sc)))
+        write_text_atomic(p, ompl_log_text(sc, rows, specs, meta, properties=(properties or {}).get(sc)))
         paths.append(p)
     return paths
