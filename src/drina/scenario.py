@@ -96,9 +96,7 @@ def parse_scenario(data: Any, *, base: Path = Path("."), source: str = "") -> Pr
     limit_gb = max_memory_gb(planner.get("max_memory_gb"))
     inputs = [source] if source else []
     world = _map(root["map"], base, limit_gb, inputs)
-    allowed, engine = planner_fields(planner.get("engine"))
-    if allowed is not None:
-        _fields(planner, "planner", required=set(), optional=allowed, what=f"for engine {engine!r}")
+    _planner_fields(planner)
     limits = Limits(
         time_limit=_number(planner.get("time_limit", Limits.time_limit), "planner.time_limit", positive=True,
                            within=TIME_LIMIT),
@@ -118,6 +116,19 @@ def parse_scenario(data: Any, *, base: Path = Path("."), source: str = "") -> Pr
     if "description" in root and not isinstance(root["description"], (str, type(None))):
         raise InputError(f"must be text, got {type(root['description']).__name__}", field="description")
     return Problem(robot, world, start, goals, limits, angle_step, name, source, options, tuple(inputs))
+
+
+def _planner_fields(planner: dict) -> None:
+    """Refuse an unknown engine, and a ``planner:`` field that is neither the scenario's nor an option of the engine."""
+    from drina.planner import ENGINES
+
+    engine = planner.get("engine")
+    if engine is not None and (not isinstance(engine, str) or engine not in ENGINES):
+        raise InputError(f"unknown engine {_shown(engine)} (known: {', '.join(sorted(ENGINES))})", field="planner.engine")
+    if set(planner) - SCENARIO_PLANNER_FIELDS:  # only then is the engine's signature read (the fast one imports numba)
+        allowed, name = planner_fields(engine)
+        if allowed is not None:
+            _fields(planner, "planner", required=set(), optional=allowed, what=f"for engine {name!r}")
 
 
 def _name(v: Any) -> str:
