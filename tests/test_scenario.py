@@ -174,3 +174,18 @@ def test_ros_map_is_converted_from_metres(tmp_path):
     assert (problem.world.width, problem.world.height) == (120.0, 80.0)
     bounds = sorted(p.bounds for p in problem.world.obstacles)
     assert bounds == [(0.0, 76.0, 4.0, 80.0), (54.0, 0.0, 66.0, 16.0)]
+
+
+def test_planner_fields_are_the_engine_s_own(tmp_path):
+    """Whatever options the engine has (split, direction, ... today), a scenario may set exactly those."""
+    from drina.planner import ENGINES, accepted_options
+
+    for option in sorted(accepted_options(ENGINES["fast"]) - {"max_memory_gb"}):  # that one is checked here too
+        assert load_scenario(write(tmp_path, mutate([("planner", {option: True})]))).options == {option: True}
+    with pytest.raises(InputError, match=r"allowed for engine 'paper': angle_step, engine, max_expansions, "
+                                         r"max_memory_gb, time_limit, weight\)") as err:
+        load_scenario(write(tmp_path, mutate([("planner", {"engine": "paper", "split": True})])))
+    assert err.value.field == "planner.split"
+    with pytest.raises(InputError, match="unknown engine 'warp-drive'") as err:
+        load_scenario(write(tmp_path, mutate([("planner", {"engine": "warp-drive"})])))
+    assert str(err.value).startswith(str(tmp_path / "s.yaml") + ": planner.engine: ")
