@@ -321,6 +321,7 @@ BOMBS = {"alias": _alias_bomb, "map-1e6-at-0.01": _map_bomb, "png-30000x30000": 
          "plan-modules-1e9": _plan_modules_bomb, "plan-100k-states": _plan_states_bomb, "plot-dpi": _figure_bomb}
 
 
+@pytest.mark.skipif(sys.platform != "linux", reason="RLIMIT_AS caps the address space on Linux only")
 @pytest.mark.parametrize("case", sorted(BOMBS))
 def test_a_memory_bomb_is_refused_within_bounded_memory(tmp_path, case):
     argv = [str(a) for a in BOMBS[case](tmp_path)]
