@@ -333,3 +333,34 @@ def test_a_memory_bomb_is_refused_within_bounded_memory(tmp_path, case):
     lines = r.stderr.strip().splitlines()
     assert len(lines) == 1 and file in lines[0], r.stderr
     assert not Path(out).exists()
+
+
+def _image_bytes(kind: str) -> bytes:
+    import io
+
+    from PIL import Image
+
+    a = np.full((12, 16), 250, dtype=np.uint8)
+    a[3:7, 4:9] = 0
+    buf = io.BytesIO()
+    img = Image.fromarray(a) if kind != "png16" else Image.fromarray(a.astype(np.uint16) * 257)
+    img.save(buf, format="PPM" if kind == "pgm" else "PNG")
+    return buf.getvalue()
+
+
+@FUZZ
+@given(kind=st.sampled_from(["png", "png16", "pgm"]), data=st.data())
+def test_a_corrupted_image_is_read_or_refused_in_one_line(tmp_path_factory, capsys, kind, data):
+    tmp = tmp_path_factory.mktemp("i")
+    raw = bytearray(_image_bytes(kind))
+    for _ in range(data.draw(st.integers(1, 4), label="flips")):
+        raw[data.draw(st.integers(0, len(raw) - 1), label="at")] = data.draw(st.integers(0, 255), label="byte")
+    cut = data.draw(st.integers(8, len(raw)), label="length")
+    (tmp / "room.img").write_bytes(bytes(raw[:cut]))
+    f = write_yaml(tmp / "s.yaml", replaced(replaced(SCENARIO, ("map", "image"), {"file": "room.img"}),
+                                            ("map", "obstacles"), []))
+    code = main(["plan", str(f), "-o", str(tmp / "p.json"), "-q", "--max-expansions", "1", "--engine", "paper"])
+    err = capsys.readouterr().err
+    assert code in (1, 2), err  # a readable image plans (stopped after one expansion), or it is refused
+    if code == 2:
+        assert len(err.strip().splitlines()) == 1 and str(f) in err and not (tmp / "p.json").exists(), err
