@@ -45,6 +45,8 @@ class Problem:
     world_family: str = ""
     #: The drives' limits and wheels (``robot.limits``, ``robot.wheels``): used by trajectories, not by the search.
     drive: Drive = field(default_factory=Drive)
+    #: Every file the problem was read from (scenario, image, ROS map): outputs may not overwrite them.
+    inputs: tuple[str, ...] = ()
 
     def with_settings(self, **changes: object) -> Problem:
         """A copy with some fields replaced (limits, angle_step, world, ...)."""

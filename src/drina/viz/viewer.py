@@ -39,6 +39,7 @@ from drina.viz.scene import (
     OBSTACLE_COLOUR,
     Scene,
     as_plan,
+    ensure_not_input,
     ensure_parent,
     inflated_region,
     make_scene,
@@ -136,19 +137,22 @@ def render_page(scene: Scene, times: np.ndarray | None = None) -> str:
 
 
 def write_viewer(plan: Plan | str | Path, path: str | Path, *, problem: str | Path | Problem | None = None,
-                 trajectory: bool = False, rate: float = TRAJECTORY_RATE) -> Path:
+                 trajectory: bool = False, rate: float = TRAJECTORY_RATE, max_memory_gb: float | None = None) -> Path:
     """Write the viewer of ``plan`` (a Plan or a plan file) to ``path`` (``.html``); the map is found as for plots.
 
     With ``trajectory`` the page shows the smoothed, timed trajectory of
     ``drina export`` sampled ``rate`` times a second, and plays it against
     the clock (in real time, or a multiple of it), with its time in seconds.
     """
-    plan_obj, plan_file = as_plan(plan)
-    out = ensure_parent(path)
+    from drina.io_safety import write_text_atomic
+
+    plan_obj, plan_file = as_plan(plan, max_memory_gb=max_memory_gb)
+    out = ensure_parent(path, inputs=[plan_file])
     suffix_of(out, ("html", "htm"), "viewer")
     scene = make_scene(plan_obj, problem, plan_file=plan_file)
+    ensure_not_input(out, scene)
     times = None
     if trajectory:
         scene, times, _ = trajectory_scene(scene, rate)
-    out.write_text(render_page(scene, times), encoding="utf-8")
+    write_text_atomic(out, render_page(scene, times))
     return out
