@@ -27,8 +27,7 @@ from drina.io_safety import atomic_path
 from drina.plan import Plan
 from drina.problem import Problem
 from drina.viz import draw
-from drina.viz.scene import (Scene, as_plan, check_pixels, ensure_not_input, ensure_parent, make_scene, suffix_of,
-                             trajectory_scene)
+from drina.viz.scene import Scene, as_plan, check_pixels, ensure_not_input, ensure_parent, make_scene, suffix_of, trajectory_scene
 
 ANIMATION_FORMATS = ("gif", "mp4")
 DEFAULTS = {"gif": (300, 25.0), "mp4": (1800, 30.0)}
