@@ -17,9 +17,12 @@ import argparse
 import csv
 import multiprocessing
 import os
+import pickle
+import subprocess
 import sys
+import tempfile
 import time
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
@@ -40,7 +43,7 @@ QUICK_CASES = ("paper-case3", "paper-case6", "paper-fig6-n2")
 #: Columns of results.csv, in order (the first six are the documented minimum).
 CSV_COLUMNS = (
     "case", "method", "solved", "module_travel", "time_s", "expansions", "status", "paper_g", "states",
-    "valid", "validation", "ref_path", "engine", "wall_s", "message", "plan", "figure",
+    "valid", "validation", "ref_path", "engine", "wall_s", "message", "plan", "figure", "worker",
 )
 
 
@@ -77,6 +80,8 @@ class Result:
     plan: str = ""
     figure: str = ""
     ref_path: float | None = None
+    #: the Dask worker that planned it ("" for a local run)
+    worker: str = ""
     stats: dict[str, Any] = field(default_factory=dict, repr=False)
 
     def csv_row(self) -> dict[str, Any]:
@@ -197,8 +202,13 @@ def run_all(
     figures: bool = True,
     log: TextIO | None = None,
     on_result: Callable[[Result], None] | None = None,
+    client: Any = None,
 ) -> list[Result]:
-    """Run every case with every method, ``jobs`` processes at a time; results in case and method order."""
+    """Run every case with every method, ``jobs`` processes at a time; results in case and method order.
+
+    With ``client`` (a ``distributed.Client``), the jobs go to its Dask cluster instead, each in a process of
+    its own on a worker (:func:`run_job_isolated`), and ``jobs`` is not used.
+    """
     out = Path(out)
     (out / "plans").mkdir(parents=True, exist_ok=True)
     if figures:
@@ -216,16 +226,21 @@ def run_all(
                 what += f", module_travel {r.module_travel:.1f}" + ("" if r.valid else ", INVALID")
             elif r.message:
                 what += f" ({r.message})"
+            where = f" on {r.worker}" if r.worker else ""
             log.write(f"[{len(done)}/{total} {time.perf_counter() - t0:6.1f} s] {r.case} {r.method}: {what}, "
-                      f"{r.expansions} expansions, {r.time_s:.2f} s\n")
+                      f"{r.expansions} expansions, {r.time_s:.2f} s{where}\n")
             log.flush()
         if on_result is not None:
             on_result(r)
 
     if log is not None:
-        log.write(f"drina reproduce: {len(cases)} cases x {len(methods)} methods, {min(jobs, len(todo))} in parallel\n")
+        where = f"{min(jobs, len(todo))} in parallel" if client is None else f"on the Dask scheduler {client.scheduler.address}"
+        log.write(f"drina reproduce: {len(cases)} cases x {len(methods)} methods, {where}\n")
         log.flush()
-    if jobs <= 1 or len(todo) <= 1:
+    if client is not None:
+        for r in run_on_cluster(client, todo, out, time_limit, figures):
+            report(r)
+    elif jobs <= 1 or len(todo) <= 1:
         for case, ms in todo:
             for r in run_case(case, ms, str(out), time_limit, figures):
                 report(r)
@@ -243,6 +258,63 @@ def run_all(
                         report(r)
     order = {(c, m): i for i, (c, m) in enumerate((c, m) for c in cases for m in methods)}
     return sorted(done, key=lambda r: order[(r.case, r.method)])
+
+
+def run_on_cluster(client: Any, todo: Sequence[tuple[str, tuple[str, ...]]], out: Path, time_limit: float | None,
+                   figures: bool) -> Iterator[Result]:
+    """The jobs on the Dask cluster of ``client``: their results as they finish, their files written into ``out``."""
+    from drina.bench.cluster import stream
+
+    calls = [(case, ms, time_limit, figures) for case, ms in todo]
+    for fin in stream(client, run_job_isolated, calls):
+        case, ms = todo[fin.index]
+        if fin.ok:
+            results, files = fin.value
+            for rel, data in files.items():
+                (out / rel).parent.mkdir(parents=True, exist_ok=True)
+                (out / rel).write_bytes(data)
+        else:
+            results = [Result(case, m, False, None, 0.0, 0, "crash" if fin.crashed else "error", message=fin.error)
+                       for m in ms]
+        for r in results:
+            r.worker = fin.worker
+            note = fin.retry_note()
+            r.message = "; ".join(m for m in (r.message, note) if m)
+            yield r
+
+
+def run_job_isolated(case: str, methods: Sequence[str], time_limit: float | None,
+                     figures: bool) -> tuple[list[Result], dict[str, bytes]]:
+    """One job (:func:`run_case`) in a fresh process, into a temporary folder: its results and files (on a worker).
+
+    The files are the plans and figures, keyed by their paths relative to the report folder.
+    """
+    with tempfile.TemporaryDirectory(prefix="drina-reproduce-") as tmp:
+        folder = Path(tmp)
+        job, answer = folder / "job.pickle", folder / "results.pickle"
+        job.write_bytes(pickle.dumps((case, tuple(methods), time_limit, figures)))
+        code = "import sys; from drina.reproduce import job_main; sys.exit(job_main(sys.argv[1:]))"
+        proc = subprocess.run([sys.executable, "-c", code, str(job), str(answer), str(folder / "out")],
+                              stdin=subprocess.DEVNULL, capture_output=True, text=True)
+        if proc.returncode != 0 or not answer.is_file():
+            tail = " | ".join(ln for ln in proc.stderr.splitlines()[-3:] if ln.strip())
+            raise RuntimeError(f"the job's process exited with code {proc.returncode}: {tail}"[:400])
+        results = pickle.loads(answer.read_bytes())
+        files = {str(f.relative_to(folder / "out")): f.read_bytes()
+                 for f in sorted((folder / "out").rglob("*")) if f.is_file()}
+    return results, files
+
+
+def job_main(argv: Sequence[str]) -> int:
+    """Entry point of :func:`run_job_isolated`'s process: ``JOB_PICKLE RESULTS_PICKLE OUT_DIR``."""
+    case, methods, time_limit, figures = pickle.loads(Path(argv[0]).read_bytes())
+    out = Path(argv[2])
+    (out / "plans").mkdir(parents=True, exist_ok=True)
+    if figures:
+        (out / "figures").mkdir(parents=True, exist_ok=True)
+    results = run_case(case, methods, str(out), time_limit, figures)
+    Path(argv[1]).write_bytes(pickle.dumps(results))
+    return 0
 
 
 def write_csv(results: Sequence[Result], path: Path) -> Path:
@@ -265,8 +337,9 @@ def reproduce(
     time_limit: float | None = None,
     figures: bool = True,
     log: TextIO | None = None,
+    client: Any = None,
 ) -> list[Result]:
-    """Run the reproduction and write ``out``/report.md, results.csv, plans/ and figures/."""
+    """Run the reproduction and write ``out``/report.md, results.csv, plans/ and figures/ (on ``client``'s cluster if given)."""
     from drina.reproduce_report import write_report
 
     known = paper_cases()
@@ -282,7 +355,8 @@ def reproduce(
     out.mkdir(parents=True, exist_ok=True)
     jobs = jobs or os.cpu_count() or 1
     t0 = time.perf_counter()
-    results = run_all(cases, out, methods=methods, jobs=jobs, time_limit=time_limit, figures=figures, log=log)
+    results = run_all(cases, out, methods=methods, jobs=jobs, time_limit=time_limit, figures=figures, log=log,
+                      client=client)
     elapsed = time.perf_counter() - t0
     write_csv(results, out / "results.csv")
     write_report(results, out / "report.md", elapsed=elapsed, jobs=jobs, quick=quick, time_limit=time_limit)
@@ -300,6 +374,9 @@ def _arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--jobs", type=int, help="parallel processes (default: the number of cores)")
     p.add_argument("--time-limit", type=float, help="seconds per plan (default: each scenario's planner.time_limit)")
     p.add_argument("--no-figures", action="store_true", help="skip the figures")
+    p.add_argument("--dask", metavar="ADDRESS",
+                   help="run the jobs on the Dask scheduler at ADDRESS, e.g. tcp://10.0.0.5:8786 (default: $DRINA_DASK; "
+                   "needs pip install 'drina[dask]'; --jobs is then not used; see docs/cluster.md)")
 
 
 def _run(args: argparse.Namespace) -> int:
@@ -309,8 +386,12 @@ def _run(args: argparse.Namespace) -> int:
         raise InputError(f"must be a positive number, got {args.time_limit}", field="--time-limit")
     cases = [c.strip() for c in args.cases.split(",") if c.strip()] if args.cases else None
     methods = [m.strip() for m in args.methods.split(",") if m.strip()] if args.methods else METHODS
-    results = reproduce(args.out, cases=cases, quick=args.quick, methods=methods, jobs=args.jobs,
-                        time_limit=args.time_limit, figures=not args.no_figures, log=sys.stderr)
+    from drina.bench.cluster import describe, open_cluster
+
+    with open_cluster(args.dask) as client:  # an unreachable scheduler is exit code 2, before any run
+        jobs = args.jobs if client is None else describe(client)["threads"]
+        results = reproduce(args.out, cases=cases, quick=args.quick, methods=methods, jobs=jobs,
+                            time_limit=args.time_limit, figures=not args.no_figures, log=sys.stderr, client=client)
     invalid = [r for r in results if r.valid is False]
     return 1 if invalid else 0
 

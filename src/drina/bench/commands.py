@@ -12,6 +12,7 @@ import socket
 import subprocess
 import sys
 import time
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -48,6 +49,14 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
                    help="time drina's engines cold (by default each run first plans a tiny problem to load compiled code)")
     p.add_argument("--note", action="append", default=[], metavar="TEXT", help="a line for the report's notes (repeatable)")
     p.add_argument("-q", "--quiet", action="store_true", help="no progress lines")
+    add_dask_argument(p)
+
+
+def add_dask_argument(p: argparse.ArgumentParser) -> None:
+    """``--dask ADDRESS`` (default ``$DRINA_DASK``): run on a Dask scheduler (docs/cluster.md)."""
+    p.add_argument("--dask", metavar="ADDRESS",
+                   help="run on the Dask scheduler at ADDRESS, e.g. tcp://10.0.0.5:8786 (default: $DRINA_DASK; "
+                   "needs pip install 'drina[dask]'; see docs/cluster.md)")
 
 
 def ompl_importable(python: str | None = None) -> bool:
@@ -72,8 +81,12 @@ def _check_options(spec: PlannerSpec) -> None:
         raise InputError(f"planner spec {spec.text!r}: {exc.problem}", field="planners") from None
 
 
-def choose_specs(requested: list[str] | None, quick: bool, notes: list[str]) -> list[PlannerSpec]:
-    """The planner specs to run: the requested ones (checked), or the defaults that are installed."""
+def choose_specs(requested: list[str] | None, quick: bool, notes: list[str],
+                 ompl_check: Callable[[], bool] | None = None) -> list[PlannerSpec]:
+    """The planner specs to run: the requested ones (checked), or the defaults that are installed.
+
+    ``ompl_check`` tells whether OMPL imports where the runs will run (default: :func:`ompl_importable` here).
+    """
     engines = set(known_engines())
     have_ompl = None
     if requested:
@@ -91,7 +104,7 @@ def choose_specs(requested: list[str] | None, quick: bool, notes: list[str]) -> 
             notes.append(f"drina engine(s) {', '.join(missing)} not installed: their default specs were skipped")
         specs = [s for s in specs if s.family != "drina" or s.name in engines]
     if any(s.is_ompl for s in specs):
-        have_ompl = ompl_importable()
+        have_ompl = ompl_check() if ompl_check is not None else ompl_importable()
         if not have_ompl:
             skipped = " ".join(s.text for s in specs if s.is_ompl)
             notes.append(f"OMPL planners skipped ({skipped}): the ompl package does not import; pip install 'drina[ompl]'")
@@ -142,9 +155,11 @@ def machine_info() -> dict[str, Any]:
 
 
 def command_line(args: argparse.Namespace, scenarios: list[str], specs: list[PlannerSpec], reps: int,
-                 ompl_reps: int | None, time_limit: float) -> str:
+                 ompl_reps: int | None, time_limit: float, client: Any = None) -> str:
     """The explicit command that reproduces this run (every default spelled out)."""
     parts = ["drina", "bench", *scenarios, "--reps", str(reps)]
+    if client is not None:
+        parts += ["--dask", client.scheduler.address]
     if ompl_reps is not None and ompl_reps != reps:
         parts += ["--ompl-reps", str(ompl_reps)]
     parts += ["--time-limit", f"{time_limit:g}", "--seed", str(args.seed), "--out", str(args.out)]
@@ -157,6 +172,15 @@ def command_line(args: argparse.Namespace, scenarios: list[str], specs: list[Pla
 
 
 def run(args: argparse.Namespace) -> int:
+    from drina.bench.cluster import open_cluster
+
+    with open_cluster(args.dask) as client:  # an unreachable scheduler is exit code 2, before any run
+        return run_with(args, client)
+
+
+def run_with(args: argparse.Namespace, client: Any) -> int:
+    """The benchmark, locally (``client`` None) or on the Dask cluster of ``client``."""
+    from drina.bench.cluster import describe, run_bench_dask
     from drina.scenario import load_scenario, shipped_scenarios
 
     notes: list[str] = list(args.note)
@@ -171,7 +195,8 @@ def run(args: argparse.Namespace) -> int:
             "modules": problem.robot.modules, "goals": len(problem.goals),
             "resolution": float(problem.world.resolution), "angle_step": float(problem.angle_step),
         }
-    specs = choose_specs(args.planners, args.quick, notes)
+    on_workers = None if client is None else (lambda: all(client.run(ompl_importable).values()))
+    specs = choose_specs(args.planners, args.quick, notes, ompl_check=on_workers)
     reps = args.reps or (1 if args.quick else 3)
     time_limit = args.time_limit or (QUICK_TIME_LIMIT if args.quick else DEFAULT_TIME_LIMIT)
     ompl_reps = args.ompl_reps
@@ -183,11 +208,15 @@ def run(args: argparse.Namespace) -> int:
     out.mkdir(parents=True, exist_ok=True)
     meta = machine_info()
     meta.update(
-        command=command_line(args, scenarios, specs, reps, ompl_reps, time_limit),
+        command=command_line(args, scenarios, specs, reps, ompl_reps, time_limit, client),
         started=datetime.datetime.now().replace(microsecond=0).isoformat(),
         time_limit=time_limit, seed=args.seed, reps=reps, ompl_reps=ompl_reps if ompl_reps is not None else reps,
         reps_text=f"{reps}" + (f" (OMPL {ompl_reps})" if ompl_reps is not None and ompl_reps != reps else ""),
     )
+    if client is not None:
+        meta["dask"] = cluster = describe(client)
+        notes.append(f"ran on the Dask scheduler {cluster['scheduler']} ({cluster['workers']} worker(s), "
+                     f"{cluster['threads']} thread(s) at the start): runs ran in parallel, see the worker column")
 
     def progress(i: int, total: int, row: dict[str, Any]) -> None:
         if args.quiet:
@@ -195,13 +224,14 @@ def run(args: argparse.Namespace) -> int:
         extra = f", {row['expansions']} expansions" if row.get("expansions") not in ("", None) else ""
         t = row.get("time_s")
         t_text = f"{float(t):.2f} s" if t not in ("", None) else "?"
-        print(f"[{i}/{total}] {row['scenario']} {row['planner']} rep {row['rep']}: {row['status']} in {t_text}{extra}",
+        where = f" on {row['worker']}" if row.get("worker") else ""
+        print(f"[{i}/{total}] {row['scenario']} {row['planner']} rep {row['rep']}: {row['status']} in {t_text}{extra}{where}",
               file=sys.stderr, flush=True)
 
     t0 = time.perf_counter()
     meta["load_start"] = _load()
     cpu0 = cpu_times()
-    rows = run_bench(bench, on_run=progress)
+    rows = run_bench(bench, on_run=progress) if client is None else run_bench_dask(bench, client, on_run=progress)
     meta["total_s"] = round(time.perf_counter() - t0, 3)
     meta["load_end"] = _load()
     meta["cpu_steal"] = steal_share(cpu0, cpu_times())

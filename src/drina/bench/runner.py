@@ -49,6 +49,7 @@ RUN_FIELDS = (
     "module_travel", "module_travel_raw", "lower_bound", "travel_ratio", "paper_g", "solution_length",
     "path_states", "graph_states", "state_checks", "motion_checks", "verified", "ompl_status", "message",
     "weight_reached",
+    "worker",
 )
 
 
