@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 import subprocess
 import sys
 import time
@@ -141,3 +142,42 @@ def test_rows_without_loop_time_fall_back_to_the_plan_minus_its_parts() -> None:
     row = row_of(Task("tiny", "fast", 0, 1, 5.0), parse_spec("fast"), Outcome(0, False, 2.0, 50_000, result=result),
                  20.0, "tiny")
     assert row["us_per_expansion_search"] == 5000.0 and row["us_per_expansion"] == 10000.0
+
+
+def _running(pid: int) -> bool:
+    """Whether process ``pid`` exists and is not a zombie."""
+    try:
+        with open(f"/proc/{pid}/status") as fh:
+            return not any(line.startswith("State:") and "Z" in line.split()[1] for line in fh)
+    except OSError:
+        return False
+
+
+_DYING_PARENT = """
+import os, threading, time
+from drina.bench.runner import Task, run_child
+task = Task("paper-fig5c", "paper", 0, 1, 60.0, validate=False, warmup=False)
+threading.Thread(target=run_child, args=(task,), daemon=True).start()
+time.sleep(1.0)
+me = str(os.getpid())
+kids = [p for p in os.listdir("/proc") if p.isdigit() and open(f"/proc/{p}/stat").read().rsplit(")", 1)[1].split()[1] == me]
+print(" ".join(kids), flush=True)
+os._exit(0)  # gone like a killed Dask worker: nobody waits for the child, nobody will kill it
+"""
+
+
+@linux_only
+def test_a_child_whose_parent_died_stops_planning(tmp_path: Path) -> None:
+    # the paper engine would plan paper-fig5c for its whole minute otherwise
+    env = {**os.environ, "TMPDIR": str(tmp_path)}
+    out = subprocess.run([sys.executable, "-c", _DYING_PARENT], capture_output=True, text=True, timeout=60, env=env)
+    pids = [int(p) for p in out.stdout.split()]
+    assert len(pids) == 1, out.stderr
+    try:
+        deadline = time.perf_counter() + 30
+        while _running(pids[0]) and time.perf_counter() < deadline:
+            time.sleep(0.2)
+        assert not _running(pids[0])
+    finally:
+        if _running(pids[0]):
+            os.kill(pids[0], 9)

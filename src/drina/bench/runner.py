@@ -28,6 +28,7 @@ import signal
 import subprocess
 import sys
 import tempfile
+import threading
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -39,6 +40,8 @@ from drina.bench.specs import PlannerSpec, parse_spec
 #: The hard kill comes at ``KILL_FACTOR * time_limit + STARTUP_MARGIN`` seconds (OMPL's benchmark allows 25 % more).
 KILL_FACTOR = 1.25
 STARTUP_MARGIN = 60.0
+#: The environment variable that gives a run's child the pid of the process that waits for it.
+PARENT_ENV = "DRINA_BENCH_PARENT"
 
 #: The columns of one run, in CSV order (see docs/bench.md for their meaning).
 RUN_FIELDS = (
@@ -175,6 +178,7 @@ def run_child(task: Task, *, kill_after: float | None = None, python: str | None
             proc = subprocess.Popen(
                 [python or sys.executable, "-m", "drina.bench.runner", str(task_file), str(result_file)],
                 stdout=out, stderr=err, stdin=subprocess.DEVNULL, start_new_session=True,
+                env={**os.environ, PARENT_ENV: str(os.getpid())},
             )
             code, killed, maxrss = wait_with_deadline(proc, t0 + limit)
             wall = time.perf_counter() - t0
@@ -416,10 +420,32 @@ def known_engines() -> list[str]:
     return sorted(planner_mod.ENGINES)
 
 
+def exit_with_parent(period: float = 1.0) -> None:
+    """End this process (exit code 3) soon after the process that started it is gone.
+
+    The parent (named by ``$DRINA_BENCH_PARENT``, which :func:`run_child` sets, in case
+    it died before this process got here) enforces the hard time limit; when it dies (a
+    Dask worker lost mid-run, a local ``drina bench`` interrupted), the child
+    would otherwise go on planning with nobody to kill it or read its result.
+    A daemon thread checks the parent once per ``period`` seconds, whenever
+    the interpreter lets it run (not inside a compiled call that holds the GIL).
+    """
+    parent = int(os.environ.get(PARENT_ENV) or os.getppid())
+
+    def watch() -> None:
+        while True:
+            time.sleep(period)
+            if os.getppid() != parent:
+                os._exit(3)
+
+    threading.Thread(target=watch, name="drina-exit-with-parent", daemon=True).start()
+
+
 def child_main(argv: list[str]) -> int:
     """Entry point of a run's child process: ``python -m drina.bench.runner TASK_JSON RESULT_JSON``."""
     task_file, result_file = Path(argv[0]), Path(argv[1])
     task = Task(**json.loads(task_file.read_text()))
+    exit_with_parent()
     try:
         result = execute(task, pre_file=Path(str(result_file) + ".pre"))
     except Exception as exc:  # report, do not crash: the parent records it as an error run
