@@ -120,6 +120,33 @@ def test_a_run_that_kills_every_worker_is_a_crash_and_the_sweep_ends(client: Cli
     client.wait_for_workers(2, timeout=120)  # the nanny restarts the killed workers
 
 
+class _Erred:
+    """A future that ended with ``exc``, as ``as_completed`` hands it over."""
+
+    status = "error"
+
+    def __init__(self, exc: BaseException) -> None:
+        self._exc = exc
+
+    def exception(self) -> BaseException:
+        return self._exc
+
+
+def test_the_schedulers_killed_worker_is_a_crash_and_other_errors_are_errors() -> None:
+    from distributed import KilledWorker
+
+    last = type("WorkerState", (), {"address": "tcp://10.0.0.7:40331"})()
+    fin = dask_side._finished(3, _Erred(KilledWorker("drina-x-3", last, 1)))
+    assert (fin.index, fin.ok, fin.crashed, fin.worker) == (3, False, True, "tcp://10.0.0.7:40331")
+    assert "2 attempts" in fin.error and fin.error.startswith("crash:")
+    row = dask_side.bench_row(Task("open-space", "fast", 0, 1, 10.0), parse_spec("fast"), fin, 100.0, "open-space")
+    assert (row["status"], row["solved"], row["worker"], row["time_s"]) == ("crash", False, "tcp://10.0.0.7:40331", "")
+    fin = dask_side._finished(0, _Erred(ModuleNotFoundError("No module named 'drina'")))
+    assert (fin.ok, fin.crashed) == (False, False) and "No module named" in fin.error
+    row = dask_side.bench_row(Task("open-space", "fast", 0, 1, 10.0), parse_spec("fast"), fin, 100.0, "open-space")
+    assert row["status"] == "error" and row["worker"] == ""
+
+
 def test_address_from_the_option_or_the_environment(monkeypatch: pytest.MonkeyPatch) -> None:
     monkeypatch.setenv(dask_side.DASK_ENV, "tcp://10.0.0.5:8786")
     assert dask_side.dask_address(None) == "tcp://10.0.0.5:8786"
