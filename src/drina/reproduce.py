@@ -289,13 +289,16 @@ def run_job_isolated(case: str, methods: Sequence[str], time_limit: float | None
 
     The files are the plans and figures, keyed by their paths relative to the report folder.
     """
+    from drina.bench.runner import PARENT_ENV
+
     with tempfile.TemporaryDirectory(prefix="drina-reproduce-") as tmp:
         folder = Path(tmp)
         job, answer = folder / "job.pickle", folder / "results.pickle"
         job.write_bytes(pickle.dumps((case, tuple(methods), time_limit, figures)))
         code = "import sys; from drina.reproduce import job_main; sys.exit(job_main(sys.argv[1:]))"
         proc = subprocess.run([sys.executable, "-c", code, str(job), str(answer), str(folder / "out")],
-                              stdin=subprocess.DEVNULL, capture_output=True, text=True)
+                              stdin=subprocess.DEVNULL, capture_output=True, text=True,
+                              env={**os.environ, PARENT_ENV: str(os.getpid())})
         if proc.returncode != 0 or not answer.is_file():
             tail = " | ".join(ln for ln in proc.stderr.splitlines()[-3:] if ln.strip())
             raise RuntimeError(f"the job's process exited with code {proc.returncode}: {tail}"[:400])
@@ -307,6 +310,9 @@ def run_job_isolated(case: str, methods: Sequence[str], time_limit: float | None
 
 def job_main(argv: Sequence[str]) -> int:
     """Entry point of :func:`run_job_isolated`'s process: ``JOB_PICKLE RESULTS_PICKLE OUT_DIR``."""
+    from drina.bench.runner import exit_with_parent
+
+    exit_with_parent()  # a worker that died takes its job's process with it
     case, methods, time_limit, figures = pickle.loads(Path(argv[0]).read_bytes())
     out = Path(argv[2])
     (out / "plans").mkdir(parents=True, exist_ok=True)
