@@ -261,12 +261,15 @@ def run_all(
 
 
 def run_on_cluster(client: Any, todo: Sequence[tuple[str, tuple[str, ...]]], out: Path, time_limit: float | None,
-                   figures: bool) -> Iterator[Result]:
-    """The jobs on the Dask cluster of ``client``: their results as they finish, their files written into ``out``."""
+                   figures: bool, job: Callable[..., Any] | None = None) -> Iterator[Result]:
+    """The jobs on the Dask cluster of ``client``: their results as they finish, their files written into ``out``.
+
+    ``job`` (default :func:`run_job_isolated`) runs one job on a worker.
+    """
     from drina.bench.cluster import stream
 
     calls = [(case, ms, time_limit, figures) for case, ms in todo]
-    for fin in stream(client, run_job_isolated, calls):
+    for fin in stream(client, job or run_job_isolated, calls):
         case, ms = todo[fin.index]
         if fin.ok:
             results, files = fin.value

@@ -20,7 +20,7 @@ from drina.bench.report import read_csv
 from drina.bench.runner import RUN_FIELDS, BenchPlan, Task, run_child
 from drina.bench.specs import parse_spec
 from drina.cli import EXIT_BAD_INPUT, main
-from drina.reproduce import CSV_COLUMNS, run_all
+from drina.reproduce import CSV_COLUMNS, run_all, run_on_cluster
 
 BENCH = ["bench", "open-space", "--planners", "fast", "--time-limit", "10", "-q"]
 #: Columns that are the same in every run of the fast engine on one scenario, wherever it runs.
@@ -118,6 +118,27 @@ def test_a_run_that_kills_every_worker_is_a_crash_and_the_sweep_ends(client: Cli
     assert "died during the run 2 times" in r["message"] and r["worker"].startswith("tcp://")
     assert _variables(client) == []
     client.wait_for_workers(2, timeout=120)  # the nanny restarts the killed workers
+
+
+def kill_worker_always_job(*args: Any) -> Any:
+    """A reproduce job that kills every worker that tries it."""
+    os.kill(os.getpid(), signal.SIGKILL)
+
+
+def test_a_reproduce_job_that_kills_every_worker_gives_crash_rows(client: Client, tmp_path: Path) -> None:
+    todo = [("paper-fig6-n2", ("baseline", "baseline-energy"))]
+    results = list(run_on_cluster(client, todo, tmp_path, None, False, job=kill_worker_always_job))
+    assert [(r.case, r.method, r.status, r.solved) for r in results] == [
+        ("paper-fig6-n2", "baseline", "crash", False), ("paper-fig6-n2", "baseline-energy", "crash", False)]
+    assert all("died during the run 2 times" in r.message and r.worker.startswith("tcp://") for r in results)
+    client.wait_for_workers(2, timeout=120)
+
+
+def test_a_scenario_file_goes_to_the_workers_as_its_absolute_path(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    (tmp_path / "case.yaml").write_text("x")
+    monkeypatch.chdir(tmp_path)
+    assert dask_side.portable(Task("case.yaml", "fast", 0, 1, 1.0)).scenario == str(tmp_path.resolve() / "case.yaml")
+    assert dask_side.portable(Task("open-space", "fast", 0, 1, 1.0)).scenario == "open-space"  # a shipped name
 
 
 class _Erred:
