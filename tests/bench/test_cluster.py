@@ -166,6 +166,10 @@ def test_the_schedulers_killed_worker_is_a_crash_and_other_errors_are_errors() -
     assert (fin.ok, fin.crashed) == (False, False) and "No module named" in fin.error
     row = dask_side.bench_row(Task("open-space", "fast", 0, 1, 10.0), parse_spec("fast"), fin, 100.0, "open-space")
     assert row["status"] == "error" and row["worker"] == ""
+    lost = _Erred(RuntimeError("never read"))
+    lost.status = "cancelled"  # the scheduler was lost
+    fin = dask_side._finished(1, lost)
+    assert (fin.ok, fin.crashed) == (False, False) and "cancelled" in fin.error and "scheduler" in fin.error
 
 
 def test_address_from_the_option_or_the_environment(monkeypatch: pytest.MonkeyPatch) -> None:

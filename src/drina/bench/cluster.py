@@ -11,7 +11,7 @@ Faults: when a worker dies while it runs a task, the scheduler gives the task
 to another worker.  drina allows that once: every attempt first records its
 worker in a Dask ``Variable`` named after the run, and a third attempt does
 not run but reports the run as crashed (so does the scheduler's
-``KilledWorker``, when its ``allowed-failures`` setting is lower).  Either
+``KilledWorker``, when its ``allowed-failures`` setting is 0 or 1).  Either
 way the sweep goes on and ends with one row per run.
 """
 
@@ -61,7 +61,7 @@ def connect(address: str) -> Any:
         raise InputError(f"cannot connect to the Dask scheduler at {address!r}: {_one_line(exc)}", field="--dask") from None
     try:
         client.run(worker_info)
-    except Exception as exc:  # a worker without drina (or a different one) would fail every run
+    except Exception as exc:  # a worker without drina would fail every run
         client.close()
         raise InputError(f"a worker of the Dask scheduler at {address!r} cannot run drina: {_one_line(exc)}",
                          field="--dask") from None
@@ -205,9 +205,10 @@ def _finished(i: int, fut: Any) -> Finished:
         return Finished(i, worker=last, ok=False, crashed=True,
                         error=f"crash: the Dask worker died during the run ({exc.allowed_failures + 1} attempts, "
                         f"the last on {last})")
-    what = _one_line(exc) if exc is not None else f"the task was {fut.status}"
-    kind = type(exc).__name__ if exc is not None else "Dask"
-    return Finished(i, ok=False, error=f"{kind} on the cluster: {what}")
+    if exc is None:  # cancelled: the scheduler was lost (or cancelled it)
+        return Finished(i, ok=False, error=f"the Dask task was {fut.status} (the scheduler was lost, or it cancelled "
+                        "the task): the run did not end")
+    return Finished(i, ok=False, error=f"{type(exc).__name__} on the cluster: {_one_line(exc)}")
 
 
 # ------------------------------------------------------------------ drina bench on the cluster
