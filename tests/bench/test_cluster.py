@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import csv
 import functools
 import json
 import logging
@@ -63,7 +64,7 @@ def test_reproduce_on_the_cluster_from_the_environment(client: Client, tmp_path:
     out = tmp_path / "dask"
     argv = ["reproduce", "--out", str(out), "--cases", "paper-fig6-n2", "--methods", "drina,baseline"]
     assert main(argv) == 0
-    rows = list(__import__("csv").DictReader(open(out / "results.csv")))
+    rows = list(csv.DictReader(open(out / "results.csv")))
     assert tuple(rows[0]) == CSV_COLUMNS
     assert [(r["case"], r["method"], r["status"], r["valid"]) for r in rows] == [
         ("paper-fig6-n2", "drina", "solved", "true"), ("paper-fig6-n2", "baseline", "solved", "true")]
