@@ -24,6 +24,8 @@ from drina.world.collision import CollisionChecker
 from drina.world.map import Map
 
 SCENARIOS = Path(__file__).parent / "scenarios"
+#: generated worlds (drina generate), kept as files so that a change of shapely cannot change them
+WORLDS = Path(__file__).parent / "worlds"
 
 
 # -- agreement with the paper engine -------------------------------------------------
@@ -419,13 +421,12 @@ def test_split_replans_both_halves_from_the_middle_and_counts_all_work() -> None
     assert "split" not in drina.plan(problem, split=True).stats["segments"][0]
 
 
-def test_split_respects_the_expansion_limit_in_every_direction() -> None:
+def test_split_respects_the_expansion_limit() -> None:
     problem = drina.load_scenario(SCENARIOS / "case1-like.yaml")
     first = drina.plan(problem, anytime=False)
-    for extra, direction in ((50, "forward"), (400, "forward"), (400, "reverse"), (400, "both")):
+    for extra in (50, 400, 2000):
         limit = first.stats["expansions"] + extra
-        plan = drina.plan(problem.with_settings(limits=Limits(30.0, limit)), anytime=True, split=True,
-                          direction=direction)
+        plan = drina.plan(problem.with_settings(limits=Limits(30.0, limit)), anytime=True, split=True)
         assert plan.stats["expansions"] <= limit
         if plan.solved:
             assert validate_plan(plan, problem, sample_mm=2.0) == []
@@ -437,61 +438,64 @@ def test_split_is_checked() -> None:
     assert err.value.field == "planner.split"
 
 
-# -- search direction ----------------------------------------------------------------------
+# -- the searches of a segment: from the start and from the goal, interleaved -------------------
 @settings(max_examples=8, deadline=None, suppress_health_check=[HealthCheck.filter_too_much, HealthCheck.too_slow])
 @given(small_problems())
-def test_the_reverse_search_finds_the_forward_optimum(problem: Problem) -> None:
-    """Moves are reversible and both cost models symmetric: from the goal, the same optimal cost, a valid plan."""
+def test_the_search_from_the_goal_finds_the_forward_optimum(problem: Problem) -> None:
+    """Moves are reversible and both cost models symmetric: from the goal, the same optimal cost, a valid path."""
+    from drina.planner import check_problem
+    from drina.search.base import Budget
+    from drina.search.fast import _resume, _reversed
+
     paper = drina.plan(problem, engine="paper", weight=1.0)
-    rev = drina.plan(problem, engine="fast", weight=1.0, heuristic="paper", cost="paper", successors="paper",
-                     direction="reverse")
-    assume(paper.status != "limit_reached" and rev.status != "limit_reached")
+    assume(paper.status != "limit_reached")
+    engine = FastEngine(weight=1.0, heuristic="paper", cost="paper", successors="paper")
+    _, lattice, goals = check_problem(problem)
+    start = lattice.key_of(problem.start, field="start")
+    rev = _reversed(_resume(engine._search(lattice, goals[0], start, Budget.of(30.0, 10**6), reverse=True)))
+    assume(rev.status != "limit_reached")
     assert rev.status == paper.status
     if not paper.solved:
         return
-    assert validate_plan(rev, problem) == []
-    assert (rev.xs[0], rev.ys[0]) == (problem.start.x, problem.start.y)
-    assert (rev.xs[-1], rev.ys[-1]) == (problem.goals[0].x, problem.goals[0].y)
-    seg = rev.stats["segments"][0]
-    assert seg["direction"] == "reverse" and seg["optimal"] is True
-    assert math.isclose(rev.cost["paper_g"], paper.cost["paper_g"], rel_tol=1e-9, abs_tol=1e-9)
+    assert tuple(rev.path[0]) == start and tuple(rev.path[-1]) == goals[0]
+    assert rev.stats["optimal"] is True
+    both = drina.plan(problem, weight=1.0, heuristic="paper", cost="paper", successors="paper")
+    assert validate_plan(both, problem) == []
+    assert math.isclose(both.cost["paper_g"], paper.cost["paper_g"], rel_tol=1e-9, abs_tol=1e-9)
+    assert both.stats["segments"][0]["optimal"] is True
 
 
-def test_both_directions_go_on_with_the_cheaper_first_path_and_count_all_work() -> None:
-    problem = drina.load_scenario(SCENARIOS / "five-module.yaml").with_settings(limits=Limits(6.0, 10**8))
-    plan = drina.plan(problem, anytime=True, direction="both")
+def test_a_goal_formed_in_a_dead_end_is_found_from_the_goal_and_all_work_counts() -> None:
+    """A nook world (generated): the goal's shape must be formed in a pocket at a tunnel's end."""
+    problem = drina.load_scenario(WORLDS / "nook-goal.yaml").with_settings(limits=Limits(20.0, 10**8))
+    plan = drina.plan(problem)
     assert plan.solved and validate_plan(plan, problem, sample_mm=2.0) == []
     seg = plan.stats["segments"][0]
-    probe = seg["directions"]
-    assert seg["direction"] in ("forward", "reverse")
-    costs = {d: probe[d]["cost"] if probe[d]["cost"] is not None else math.inf for d in ("forward", "reverse")}
-    other = "reverse" if seg["direction"] == "forward" else "forward"
-    assert costs[seg["direction"]] <= costs[other]
-    # the dropped direction's expansions count in the plan's
-    assert plan.stats["expansions"] >= probe[other]["expansions"] + seg["improvements"][-1]["expansions"]
-    assert plan.cost["module_travel"] <= costs[seg["direction"]] + 1e-6
-    # by default, forward only
-    plain = drina.plan(problem, anytime=True)
-    assert "direction" not in plain.stats["segments"][0] and "directions" not in plain.stats["segments"][0]
+    assert seg["search"] == "reverse" and seg["searches"]["reverse"]["won"]
+    assert (plan.xs[0], plan.ys[0]) == (problem.start.x, problem.start.y)
+    # the search from the start ran too, and its expansions count
+    assert seg["expansions"] == sum(s["expansions"] for s in seg["searches"].values())
+    assert plan.stats["expansions"] == seg["expansions"]
 
 
-def test_both_directions_respect_the_expansion_limit() -> None:
-    problem = drina.load_scenario(SCENARIOS / "case1-like.yaml")
-    first = drina.plan(problem, anytime=False)
+@pytest.mark.parametrize("anytime", [False, True])
+def test_the_searches_together_respect_the_expansion_limit(anytime: bool) -> None:
+    problem = drina.load_scenario(WORLDS / "nook-goal.yaml")
+    first = drina.plan(problem)
     assert first.solved
-    limit = first.stats["expansions"] + 50  # enough for the forward search's first path, not for much more
-    plan = drina.plan(problem.with_settings(limits=Limits(30.0, limit)), anytime=True, direction="both")
-    assert plan.solved and validate_plan(plan, problem, sample_mm=2.0) == []
-    assert plan.stats["expansions"] <= limit
-    plain = drina.plan(problem.with_settings(limits=Limits(30.0, limit)), direction="both")
-    assert plain.solved and plain.stats["expansions"] <= limit
-    assert plain.stats["segments"][0]["direction"] in ("forward", "reverse")
+    for limit in (first.stats["expansions"] // 2, first.stats["expansions"] + 50):
+        plan = drina.plan(problem.with_settings(limits=Limits(30.0, limit)), anytime=anytime)
+        assert plan.stats["expansions"] <= limit
+        if plan.solved:
+            assert validate_plan(plan, problem, sample_mm=2.0) == []
 
 
-def test_direction_is_checked() -> None:
+def test_direction_is_no_option_any_more() -> None:
+    """Both directions always run: the option that chose one is gone, and naming it is an error."""
+    problem = drina.load_scenario(SCENARIOS / "case1-like.yaml")
     with pytest.raises(InputError) as err:
-        FastEngine(direction="sideways")
-    assert err.value.field == "planner.direction"
+        drina.plan(problem, direction="reverse")
+    assert "direction" in str(err.value)
 
 
 # -- seeding the diagonal set with the paper's moves -------------------------------------------
@@ -518,16 +522,14 @@ def test_a_diagonal_anytime_search_starts_from_a_paper_path_and_counts_its_work(
         assert plain.solved and "seed" not in plain.stats["segments"][0]
 
 
-def test_a_seeded_search_respects_the_expansion_limit_in_every_direction() -> None:
+def test_a_seeded_search_respects_the_expansion_limit() -> None:
     problem = drina.load_scenario(SCENARIOS / "case1-like.yaml")
     first = drina.plan(problem, successors="paper")
     limit = first.stats["expansions"] + 40
-    for direction in ("forward", "reverse", "both"):
-        plan = drina.plan(problem.with_settings(limits=Limits(30.0, limit)), successors="diagonal", anytime=True,
-                          direction=direction)
-        assert plan.stats["expansions"] <= limit
-        if plan.solved:
-            assert validate_plan(plan, problem, sample_mm=2.0) == []
+    plan = drina.plan(problem.with_settings(limits=Limits(30.0, limit)), successors="diagonal", anytime=True)
+    assert plan.stats["expansions"] <= limit
+    if plan.solved:
+        assert validate_plan(plan, problem, sample_mm=2.0) == []
     # paper_seed without the anytime mode: the seed's path, shortcut on diagonal moves, is the plan
     plan = drina.plan(problem, successors="diagonal", paper_seed=True)
     assert plan.solved and validate_plan(plan, problem, sample_mm=2.0) == []

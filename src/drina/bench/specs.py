@@ -29,7 +29,7 @@ from drina.cli import option_value
 from drina.errors import InputError
 
 #: Short option names accepted for drina engines.
-DRINA_KEYS = {"w": "weight", "h": "heuristic", "c": "cost", "s": "successors", "a": "anytime", "d": "direction"}
+DRINA_KEYS = {"w": "weight", "h": "heuristic", "c": "cost", "s": "successors", "a": "anytime"}
 #: The OMPL planners drina bench knows, by canonical name, with accepted aliases.
 OMPL_PLANNERS = {
     "RRTConnect": ("rrtconnect",),

@@ -11,7 +11,11 @@ plan as :mod:`drina.search.paper`; what changes is how the work is done:
   open-addressing hash table, and each state's validity and ``h`` are
   computed once, when it is first generated;
 * a segment whose goal a single module cannot reach (the relaxation behind
-  the paper's inner A*) ends at once with ``no_path``.
+  the paper's inner A*) ends at once with ``no_path``;
+* every segment is searched from its start and from its goal at once, in
+  alternating turns of a fixed amount of work; the first path wins
+  (:meth:`FastEngine._interleaved`).  A search from the goal tests each step
+  the way the robot will drive it, and its path is turned round.
 
 Options (all keyword arguments of :class:`FastEngine`, and fields of a
 scenario's ``planner:`` section; ``docs/engines.md`` has the details):
@@ -41,11 +45,6 @@ scenario's ``planner:`` section; ``docs/engines.md`` has the details):
     In the anytime mode: half of the improvement time goes to searches
     inside a tube about the best path (:func:`path_tube`), each result
     shortcut and kept when cheaper.
-``direction`` (default ``forward``)
-    ``forward``: search from the start; ``reverse``: from the goal, the path
-    turned round (each step tested the way the robot drives it); ``both``:
-    both to their first path, then go on with the cheaper (see
-    :meth:`FastEngine._both`).
 ``split`` (default False)
     In the anytime mode: half of the improvement time goes to planning the
     best path's two halves again, each from the state in the middle of the
@@ -121,14 +120,12 @@ REFINE_MAX_ROUNDS = 12
 #: ... and its share of the anytime mode's improvement time (the rest goes to ARA*).
 REFINE_SHARE = 0.5
 
-#: With ``direction="both"``: the reverse search's first solution may take at most this share of the time
-#: the forward search's first solution leaves, ...
-REVERSE_PROBE_SHARE = 0.25
-#: ... and at most this many times as long as the forward search took for its own (but REVERSE_PROBE_MIN_S).
-REVERSE_PROBE_RATIO = 4.0
-REVERSE_PROBE_MIN_S = 0.5
 
-DIRECTIONS = ("forward", "reverse", "both")
+#: The searches' turns (see FastEngine._interleaved), in state and step tests (the loop's main cost, counted, so
+#: that a search's course never depends on the machine's speed): about 0.15 s on the development machine.
+SLICE = 20_000
+#: (a work limit that never stops the loop)
+NO_WORK_LIMIT = 1 << 62
 
 #: Split re-planning (``split: true``, anytime mode): its share of the improvement time, ...
 SPLIT_SHARE = 0.5
@@ -152,7 +149,7 @@ def next_weight(w: float) -> float:
 
 @dataclass
 class _Paused:
-    """A search paused at its first solution (see :meth:`FastEngine._both`)."""
+    """A search paused at its first solution (see :meth:`FastEngine._interleaved`)."""
 
     keys: NDArray[np.int64]  # the path, lattice coordinates
     expansions: int
@@ -206,7 +203,6 @@ class FastEngine:
         shortcut: bool = True,
         refine: bool = False,
         split: bool = False,
-        direction: str = "forward",
         paper_seed: bool | None = None,
     ) -> None:
         check_weight(weight)
@@ -218,9 +214,6 @@ class FastEngine:
                             ("lazy_steps", lazy_steps)):
             if not isinstance(value, bool):
                 raise InputError(f"must be true or false, got {value!r}", field=f"planner.{name}")
-        if direction not in DIRECTIONS:
-            raise InputError(f"unknown direction {direction!r} (known: {', '.join(DIRECTIONS)})",
-                             field="planner.direction")
         if paper_seed is not None and not isinstance(paper_seed, bool):
             raise InputError(f"must be true, false or unset, got {paper_seed!r}", field="planner.paper_seed")
         if paper_seed and successors != "diagonal":
@@ -248,7 +241,6 @@ class FastEngine:
         self.shortcut = shortcut
         self.refine = refine
         self.split = split
-        self.direction = direction
         self.paper_seed = paper_seed
         self._prepared: dict[int, tuple[Lattice, _Prepared]] = {}
         # before any budget starts: compiling (first run after installing) or loading the kernels
@@ -343,105 +335,86 @@ class FastEngine:
         budget: Budget,
         segment: int = 0,
     ) -> SegmentResult:
-        direction = self.direction
-        if direction == "forward":
-            return _resume(self._search(lattice, start, goal, budget, segment))
-        if direction == "reverse":
-            res = _resume(self._search(lattice, goal, start, budget, segment, reverse=True))
-            res.stats["direction"] = "reverse"
-            return _reversed(res)
-        return self._both(lattice, start, goal, budget, segment)
+        return self._interleaved(lattice, start, goal, budget, segment)
 
-    def _both(self, lattice: Lattice, start: tuple[int, ...], goal: tuple[int, ...], budget: Budget,
-              segment: int) -> SegmentResult:
-        """Search from the start and from the goal; go on with the direction whose first path is cheaper.
+    def _interleaved(self, lattice: Lattice, start: tuple[int, ...], goal: tuple[int, ...], budget: Budget,
+                     segment: int) -> SegmentResult:
+        """Search from the start and from the goal at once, in turns of SLICE state and step tests each.
 
-        The forward search runs to its first solution (in the anytime mode it
-        then pauses, its state kept); the reverse search, from the goal to the
-        start, gets at most REVERSE_PROBE_SHARE of the time left, and at most
-        REVERSE_PROBE_RATIO times the forward search's time (REVERSE_PROBE_MIN_S
-        at least), and what the forward search leaves of the memory cap, for
-        its own first solution.
-        Both first paths are shortcut (direct phase) and the cheaper one's
-        search goes on (ARA*, tube refinement) with the rest of the time; the
-        other is dropped.  Every expansion of both counts against the limits.
+        Each search keeps its own state and half the memory cap.  The first
+        path found wins, and in the anytime mode its search goes on improving
+        it with the rest of the time; a search that exhausts its space, or
+        finds a module that cannot reach its goal, proves that there is no
+        path.  A confined start and a confined goal are each hard for the
+        search that begins there and easy for the one that ends there (a
+        weighted search's heuristic pulls every module towards its goal with
+        no regard for how the start's shape must change), so the pair turns
+        each direction's slow cases into the other's quick ones, at about
+        twice the work of the better one.  Every expansion of both counts
+        against the limits.
         """
-        t0 = time.perf_counter()
-        fwd = self._search(lattice, start, goal, budget, segment, pause=self.anytime)
-        res_f: SegmentResult | None = None
-        try:
-            first_f: _Paused | None = next(fwd)
-        except StopIteration as stop:
-            first_f, res_f = None, stop.value
-            assert res_f is not None
-            if self.anytime or res_f.status != SOLVED or res_f.stats.get("optimal"):
-                # no path, a limit, or a path that nothing beats: nothing for the reverse search to do
-                res_f.stats["direction"] = "forward"
-                return res_f
-        now = time.perf_counter()
-        probe_deadline = now + min(REVERSE_PROBE_SHARE * budget.share_left(now),
-                                   max(REVERSE_PROBE_MIN_S, REVERSE_PROBE_RATIO * (now - t0)))
-        # a finished search has taken its expansions off the budget; a paused one has not
-        spent_f = first_f.expansions if first_f is not None else 0
-        rev = self._search(lattice, goal, start, budget, segment, reverse=True, pause=self.anytime,
-                           first_deadline=probe_deadline,
-                           spent_before=spent_f,
-                           mem_cap=self.max_memory - (first_f.nbytes if first_f is not None else 0))
-        res_r: SegmentResult | None = None
-        try:
-            first_r: _Paused | None = next(rev)
-        except StopIteration as stop:
-            first_r, res_r = None, stop.value
-        probe_s = time.perf_counter() - now
-        # the first paths, compared after the direct shortcut phase (a finished search has shortcut its own)
-        direct: dict[str, NDArray[np.int64]] = {}  # the paused searches' first paths, shortcut
-        if first_f is not None:
-            direct["forward"], cost_f = self._direct(lattice, first_f.keys, budget.deadline, False)
-        else:
-            cost_f = float(res_f.stats["cost_value"])  # type: ignore[union-attr]
-        if first_r is not None:
-            direct["reverse"], cost_r = self._direct(lattice, first_r.keys, budget.deadline, True)
-        elif res_r is not None and res_r.status == SOLVED:
-            cost_r = float(res_r.stats["cost_value"])
-        else:
-            cost_r = math.inf
-        probe: dict[str, Any] = {
-            "forward": {"cost": cost_f, "expansions": first_f.expansions if first_f else res_f.expansions},  # type: ignore[union-attr]
-            "reverse": {"cost": cost_r if math.isfinite(cost_r) else None,
-                        "expansions": first_r.expansions if first_r else res_r.expansions,  # type: ignore[union-attr]
-                        "time_s": round(probe_s, 6),
-                        "ended": "solved" if math.isfinite(cost_r) else res_r.message},  # type: ignore[union-attr]
-        }
-        if cost_r < cost_f - 1e-9:
-            fwd.close()
-            direction, dropped = "reverse", first_f if first_f is not None else res_f
-        else:
-            rev.close()
-            direction, dropped = "forward", first_r if first_r is not None else res_r
-        assert dropped is not None
-        if isinstance(dropped, _Paused):
-            budget.expansions -= dropped.expansions  # a paused search has not taken its expansions off yet
-        d_exp, d_gen = dropped.expansions, dropped.generated
-        d_loop = dropped.loop_s if isinstance(dropped, _Paused) else float(dropped.stats.get("loop_s", 0.0))
-        if direction == "reverse":
-            res = _resume(rev) if first_r is not None else res_r
-        else:
-            res = _resume(fwd, d_exp) if first_f is not None else res_f
-        assert res is not None
-        if direction in direct and res.status == SOLVED and \
-                self._path_cost(lattice, None, res.path) > probe[direction]["cost"] + 1e-9:
-            # the time ran out in the final shortcutting (a loaded machine): the probe's shortcut path is cheaper
-            res.path = direct[direction]
-            res.stats["cost_value"] = probe[direction]["cost"]
-            res.stats["plan_from"] = "first path, shortcut"
-        res.stats["direction"] = direction
-        res.stats["directions"] = probe
-        res.expansions += d_exp
-        res.generated += d_gen
-        if "loop_s" in res.stats:
-            res.stats["loop_s"] = round(float(res.stats["loop_s"]) + d_loop, 6)
-        res.stats["directions_s"] = round(time.perf_counter() - t0, 6)
-        return _reversed(res) if direction == "reverse" else res
+        cap = self.max_memory / 2
+        ends = ((start, goal), (goal, start))
+        runs: list = [None, None]  # each made when it first runs, so that it starts with the other's work counted
+        spent = [0, 0]  # each search's expansions as of its last pause
+        owed = [0, 0]  # the other's expansions since this one last ran
+        started = [False, False]
+        ended: list[SegmentResult | None] = [None, None]
+        turn = 0
+        while True:
+            i = turn if ended[turn] is None else 1 - turn
+            turn = 1 - i
+            try:
+                if not started[i]:
+                    runs[i] = self._search(lattice, *ends[i], budget, segment, reverse=i == 1, pause=self.anytime,
+                                           sliced=True, mem_cap=cap, spent_before=owed[i])
+                got = runs[i].send(owed[i]) if started[i] else next(runs[i])
+            except StopIteration as stop:
+                res = ended[i] = stop.value
+                self._owe(owed, i, res.expansions - spent[i])
+                spent[i] = res.expansions
+                if res.status != LIMIT_REACHED or not res.message.startswith("memory") or ended[1 - i] is not None:
+                    return self._winner(runs, i, res, spent, ended, budget)
+                continue  # out of its memory share: the other goes on alone
+            started[i] = True
+            owed[i] = 0
+            self._owe(owed, i, got.expansions - spent[i])
+            spent[i] = got.expansions
+            if got.keys is not None:  # the first path (anytime mode): improve it, the other search dropped
+                self._drop(runs, 1 - i, spent, ended, budget, lattice.dims)
+                return self._winner(runs, i, _resume(runs[i], owed[i]), spent, ended, budget)
+
+    @staticmethod
+    def _drop(runs: list, t: int, spent: list[int], ended: list[SegmentResult | None], budget: Budget,
+              dims: int) -> None:
+        """Close search ``t`` (if still running) and take its expansions off the budget (a paused search has not)."""
+        if ended[t] is None:
+            if runs[t] is not None:
+                runs[t].close()
+            budget.expansions -= spent[t]
+            ended[t] = SegmentResult("stopped", np.zeros((0, dims), dtype=np.int64), spent[t], 0)
+
+    @staticmethod
+    def _owe(owed: list[int], i: int, n: int) -> None:
+        """Search ``i`` made ``n`` more expansions: each other search takes them off its limit when it next runs."""
+        for t in range(len(owed)):
+            if t != i:
+                owed[t] += n
+
+    def _winner(self, runs: list, i: int, res: SegmentResult, spent: list[int], ended: list[SegmentResult | None],
+                budget: Budget) -> SegmentResult:
+        """The segment's result from search ``i``'s, with the other's work counted (and its search closed)."""
+        j = 1 - i
+        self._drop(runs, j, spent, ended, budget, res.path.shape[1] if res.path.ndim == 2 else 2)
+        other = ended[j]
+        assert other is not None
+        names = ("forward", "reverse")
+        res.stats["search"] = names[i]
+        res.stats["searches"] = {names[i]: {"expansions": res.expansions, "ended": res.status, "won": True},
+                                 names[j]: {"expansions": other.expansions, "ended": other.status}}
+        res.expansions += other.expansions
+        res.generated += other.generated
+        return _reversed(res) if i == 1 else res
 
     def _split_halves(self, lattice: Lattice, keys: NDArray[np.int64], stats: dict[str, Any], deadline: float,
                       budget: Budget, segment: int, reverse: bool) -> NDArray[np.int64]:
@@ -523,14 +496,6 @@ class FastEngine:
             return None
         return int(np.clip(np.argmin(np.abs(cum - cum[-1] / 2)), 1, len(keys) - 2))
 
-    def _direct(self, lattice: Lattice, keys: NDArray[np.int64], deadline: float, reverse: bool,
-                ) -> tuple[NDArray[np.int64], float]:
-        """A path after the direct shortcut phase, and its cost (what :meth:`_both` compares)."""
-        if self._shortcuts(lattice, keys):
-            keys = self._shortcut(lattice, self._prepare(lattice).geo, make_work(lattice.robot.modules), keys, {},
-                                  deadline, reverse, partial=False)
-        return keys, self._path_cost(lattice, None, keys)
-
     def _shortcuts(self, lattice: Lattice, keys: NDArray[np.int64]) -> bool:
         """Whether a path of ``keys`` gets shortcut (the option, a successor set with direct paths, a stretch)."""
         return self.shortcut and self.successor_set(lattice.robot.modules) in SHORTCUT_SETS and len(keys) > 2
@@ -547,6 +512,7 @@ class FastEngine:
         first_deadline: float | None = None,
         spent_before: int = 0,
         mem_cap: float | None = None,
+        sliced: bool = False,
     ) -> Generator[_Paused, int, SegmentResult]:
         """One direction's search (a generator: with ``pause``, it yields once, at its first solution).
 
@@ -593,6 +559,7 @@ class FastEngine:
         limit = budget.expansions - spent_before
         cap = self.max_memory if mem_cap is None else mem_cap
         chunk = 256
+        slice_end = SLICE
         improvements: list[dict[str, Any]] = []
         completed: list[float] = []  # weights whose iteration finished
         weight = self.weight
@@ -656,13 +623,24 @@ class FastEngine:
                 budget.on_progress(Progress(int(st.ctr[K.C_EXP]), int(st.ctr[K.C_GEN]), float(st.fv[K.V_BEST_H]),
                                             now - budget.started, segment))
             before = int(st.ctr[K.C_EXP])
-            if lazy and before >= LAZY_PROBATION and st.ctr[K.C_STEP_TESTS] > LAZY_MAX_STEPS_PER_EXPANSION * before:
-                lazy = False  # repairs cost more than the lazy checks save here: check steps when generated
-                stats["lazy_steps_dropped_at"] = before
+            slicing = sliced and best_path is None
+            if slicing and _work(st) >= slice_end:
+                # another search's turn (see _interleaved); resumed, its expansions come off the limit
+                limit -= yield _Paused(None, before, int(st.ctr[K.C_GEN]), _nbytes(st), time.perf_counter() - t_loop)
+                slice_end = _work(st) + SLICE
+                continue
+            stop_at = min(limit, before + chunk)
+            if lazy and not completed:
+                # the lazy steps' probation is judged at whole multiples of it, whatever the chunks' timing
+                if before >= LAZY_PROBATION and before % LAZY_PROBATION == 0 and \
+                        st.ctr[K.C_STEP_TESTS] > LAZY_MAX_STEPS_PER_EXPANSION * before:
+                    lazy = False  # repairs cost more than the lazy checks save here: check steps when generated
+                    stats["lazy_steps_dropped_at"] = before
+                stop_at = min(stop_at, (before // LAZY_PROBATION + 1) * LAZY_PROBATION)
             # lazy step checks until the first solution; the anytime mode's later iterations re-parent states
             # whose descendants may lie on the returned path, so they check every step when they offer it
-            code, grown, chunk = self._chunk(st, spec, geo, work, min(limit, before + chunk), chunk, self.anytime,
-                                             lazy and not completed, cap)
+            code, grown, chunk = self._chunk(st, spec, geo, work, stop_at, chunk, self.anytime,
+                                             lazy and not completed, cap, slice_end if slicing else NO_WORK_LIMIT)
             if code == K.NEED_ROOM:
                 if grown is None:
                     status, message = LIMIT_REACHED, f"memory limit ({cap / 1e9:g} GB) reached"
@@ -699,7 +677,7 @@ class FastEngine:
             if not improving:
                 improving = True
                 if pause:
-                    # hand over (see _both); resumed, the other direction's expansions come off the limit
+                    # hand over (see _interleaved); resumed, the other search's expansions come off the limit
                     limit -= yield _Paused(K.decode_many(spec, path), int(st.ctr[K.C_EXP]), int(st.ctr[K.C_GEN]),
                                            _nbytes(st), time.perf_counter() - t_loop)
                     now = time.perf_counter()
@@ -803,8 +781,9 @@ class FastEngine:
                                    first_deadline=first_deadline, spent_before=spent_before))
 
     def _chunk(self, st: K.SearchState, spec: K.Spec, geo: Geo, work: Any, limit: int, chunk: int, anytime: bool,
-               lazy: bool, cap: float) -> tuple[int, K.SearchState | None, int]:
-        """One call of the compiled loop, up to ``limit`` expansions in all; (its code, state, next chunk).
+               lazy: bool, cap: float, work_limit: int = NO_WORK_LIMIT) -> tuple[int, K.SearchState | None, int]:
+        """One call of the compiled loop, up to ``limit`` expansions and ``work_limit`` state and step tests in all;
+        (its code, state, next chunk).
 
         The next chunk is sized to take about 0.1 s.  When the loop asks for
         room the state comes back grown, or None if that would pass the
@@ -812,7 +791,7 @@ class FastEngine:
         """
         t0 = time.perf_counter()
         before = int(st.ctr[K.C_EXP])
-        code = K.run(st, spec, geo, work, limit, anytime, lazy)
+        code = K.run(st, spec, geo, work, limit, anytime, lazy, work_limit)
         took = time.perf_counter() - t0
         done = int(st.ctr[K.C_EXP]) - before
         if done and took > 0:
@@ -1121,6 +1100,11 @@ def _start_search(spec: K.Spec, geo: Geo, work: Any, start: NDArray[np.int64], c
     st = K.new_state(nodes0, 2 * nodes0, 4 * nodes0, weight, queues, centres.shape[0])
     K.add_start(st, spec, geo, work, int(K.encode(spec, start)), h0, h2)
     return st
+
+
+def _work(st: K.SearchState) -> int:
+    """A search's work so far: its state and step tests."""
+    return int(st.ctr[K.C_STATE_TESTS] + st.ctr[K.C_STEP_TESTS])
 
 
 def _nbytes(st: K.SearchState) -> int:

@@ -558,8 +558,9 @@ def _new_node(htab, slot, key, nkey, ng, npar, nmove, nflag, ctr, flags):  # noq
 
 
 @kernel
-def run(st, spec, geo, w, exp_limit, anytime, lazy_steps):  # noqa: ANN001, ANN201
-    """Expand until solved, exhausted, ``exp_limit`` total expansions, or out of room; returns the reason.
+def run(st, spec, geo, w, exp_limit, anytime, lazy_steps, work_limit):  # noqa: ANN001, ANN201
+    """Expand until solved, exhausted, ``exp_limit`` total expansions, ``work_limit`` state and step tests, or out
+    of room; returns the reason.
 
     States are tested when they leave the queue (most generated states never
     do); a state found invalid then is dropped.  With ``lazy_steps`` steps
@@ -640,7 +641,7 @@ def run(st, spec, geo, w, exp_limit, anytime, lazy_steps):  # noqa: ANN001, ANN2
     need_sum = hkind == H_MODULES or ctr[C_QUEUES] > 1
     tube = spec.tube_h.shape[0] > 1
     while True:
-        if ctr[C_EXP] >= exp_limit:
+        if ctr[C_EXP] >= exp_limit or ctr[C_STATE_TESTS] + ctr[C_STEP_TESTS] >= work_limit:
             return CHUNK_DONE
         two = ctr[C_QUEUES] > 1
         if short_of_room(ctr, N, Q, len(heap2_f), H, M) != ROOM_OK:
