@@ -94,9 +94,9 @@ def test_bad_engine_options_exit_2(tmp_path, args, says):
                                           ("engine: paper, weight: abc", "planner.weight")])
 def test_bad_engine_options_in_a_scenario_name_the_file_and_field(tmp_path, option, field):
     text = (scenario_path("paper-fig6-n2")).read_text()
-    assert "planner: {angle_step: 5, cost: travel, weight: 3}" in text
+    assert "planner:" not in text  # the shipped scenarios run the engine's defaults
     bad = tmp_path / "bad.yaml"
-    bad.write_text(text.replace("planner: {angle_step: 5, cost: travel, weight: 3}", f"planner: {{angle_step: 5, {option}}}"))
+    bad.write_text(text + f"planner: {{angle_step: 5, {option}}}\n")
     r = run("plan", str(bad), "-o", str(tmp_path / "p.json"))
     assert r.returncode == 2, r.stderr
     line = r.stderr.strip()

@@ -8,9 +8,9 @@ import drina
 from drina.plan import Plan
 
 
-def _planned(name: str) -> tuple[Plan, drina.Problem]:
+def _planned(name: str, **options: object) -> tuple[Plan, drina.Problem]:
     problem = drina.load_scenario(name)
-    plan = drina.plan(problem)
+    plan = drina.plan(problem, **options)
     assert plan.solved, plan.message
     return plan, problem
 
@@ -23,8 +23,8 @@ def narrow_gap() -> tuple[Plan, drina.Problem]:
 
 @pytest.fixture(scope="session")
 def case1() -> tuple[Plan, drina.Problem]:
-    """The paper's case 1 (1 cm, 5 degrees): staircases and hinge reversals to remove."""
-    return _planned("paper-case1")
+    """The paper's case 1 (1 cm, 5 degrees) at weight 3: staircases and needless hinge reversals to remove."""
+    return _planned("paper-case1", weight=3.0)
 
 
 @pytest.fixture(scope="session")

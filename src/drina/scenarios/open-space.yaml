@@ -13,4 +13,3 @@ map:
 start: {x: 30, y: 40, shape: O}
 goals:
   - {x: 70, y: 40, shape: O, heading: 180}
-planner: {time_limit: 60}

@@ -24,4 +24,3 @@ map:
 start: {x: 8, y: 127, shape: O, heading: 90}
 goals:
   - {x: 30, y: 35, shape: O, heading: 90}
-planner: {angle_step: 5, cost: travel, weight: 3}

@@ -24,4 +24,3 @@ map:
 start: {x: 29, y: 63, shape: L, heading: -180}
 goals:
   - {x: 119, y: 45, shape: L, heading: -180}
-planner: {angle_step: 5, cost: travel, weight: 3}

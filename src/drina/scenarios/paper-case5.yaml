@@ -19,4 +19,3 @@ map:
 start: {x: 8, y: 67, shape: O, heading: 90}
 goals:
   - {x: 8, y: 7, shape: I, heading: 90}
-planner: {angle_step: 5, cost: travel, weight: 3}

@@ -21,4 +21,3 @@ map:
 start: {x: 134, y: 30, shape: I, heading: -180}
 goals:
   - {x: 12, y: 7, shape: O, heading: 90}
-planner: {angle_step: 5, cost: travel, weight: 3}

@@ -26,4 +26,3 @@ map:
 start: {x: 8, y: 163, shape: O, heading: 90}
 goals:
   - {x: 142, y: 33, shape: O, heading: -90}
-planner: {angle_step: 5, cost: travel, weight: 3}

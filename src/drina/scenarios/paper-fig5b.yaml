@@ -30,4 +30,3 @@ goals:
   - {x: 8, y: 120, shape: I, heading: 90}
   - {x: 8, y: 173, shape: O, heading: 90}
   - {x: 85, y: 45, shape: O, heading: -90}
-planner: {angle_step: 5, cost: travel, weight: 3}

@@ -30,4 +30,3 @@ goals:
   - {x: 152, y: 33, shape: O, heading: -90}
   - {x: 33, y: 118, shape: O, heading: -180}
   - {x: 185, y: 185, shape: L, heading: -180}
-planner: {angle_step: 5, cost: travel, weight: 3}

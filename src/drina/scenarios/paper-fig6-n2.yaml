@@ -21,4 +21,3 @@ map:
 start: {x: 17, y: 7, shape: V, heading: -180}
 goals:
   - {x: 103, y: 25, shape: V, heading: -180}
-planner: {angle_step: 5, cost: travel, weight: 3}

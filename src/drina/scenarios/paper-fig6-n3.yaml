@@ -20,4 +20,3 @@ map:
 start: {x: 7, y: 7, shape: L, heading: -180}
 goals:
   - {x: 95, y: 25, shape: L, heading: -180}
-planner: {angle_step: 5, cost: travel, weight: 3}

@@ -20,4 +20,3 @@ map:
 start: {x: 20, y: 30, shape: P, heading: 0}
 goals:
   - {x: 150, y: 30, shape: U, heading: 0}
-planner: {angle_step: 5, cost: travel, weight: 3}
