@@ -314,7 +314,7 @@ def infeasible(rng: np.random.Generator) -> World | None:
         y = float(rng.uniform(20, h - 20))
         obstacles = [box(x, 0, x + 10, y - slit / 2), box(x, y + slit / 2, x + 10, h)]
         goal = (w - 30.0, start[1], goal_q)
-        what = f"a wall whose only opening is a {slit:g} cm slit"
+        what = f"behind a wall whose only opening is a {slit:g} cm slit"
     else:
         x0, y0 = w - 80.0, round(h / 2) - 40.0
         room = box(x0, y0, x0 + 70, y0 + 80)
@@ -324,9 +324,9 @@ def infeasible(rng: np.random.Generator) -> World | None:
             y = float(rng.uniform(y0 + 20, y0 + 60))
             obstacles = [obstacles[0].difference(box(x0 - 1, y - slit / 2, x0 + 7, y + slit / 2))]
         goal = (x0 + 35.0, y0 + 40.0, goal_q)
-        what = "a sealed room" if kind == "sealed" else f"a pocket whose mouth is a {slit:g} cm slit"
+        what = "in a sealed room" if kind == "sealed" else f"in a pocket whose mouth is a {slit:g} cm slit"
     pieces = [p for o in obstacles for p in hole_free(o)]
-    return World("infeasible", robot, w, h, pieces, start, [goal], f"no path: the goal lies behind {what}",
+    return World("infeasible", robot, w, h, pieces, start, [goal], f"no path: the goal lies {what}",
                  expect="no_path")
 
 
