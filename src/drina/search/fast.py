@@ -122,8 +122,8 @@ REFINE_SHARE = 0.5
 
 
 #: The searches' turns (see FastEngine._interleaved), in state and step tests (the loop's main cost, counted, so
-#: that a search's course never depends on the machine's speed): about 0.15 s on the development machine.
-SLICE = 20_000
+#: that a search's course never depends on the machine's speed): about half a second on the development machine.
+SLICE = 60_000
 #: (a work limit that never stops the loop)
 NO_WORK_LIMIT = 1 << 62
 
