@@ -1,6 +1,8 @@
 """A timed trajectory of a plan: smoothed, timed under the drives' limits, sampled at a fixed rate.
 
-:func:`make_trajectory` chains the three stages: :func:`~drina.trajectory.smoothing.smooth_path`,
+:func:`make_trajectory` chains the three stages: :func:`~drina.trajectory.smoothing.smooth_path` (with the stops
+:func:`~drina.trajectory.curve.checked_stops` adds where the C1 curve through
+the path's points would fail the exact checker),
 :func:`~drina.trajectory.timing.time_path` and
 :func:`~drina.trajectory.wheels.module_motion`.  Samples are ``1 / rate``
 seconds apart from ``t = 0``, and the last sample is the end of the motion
@@ -19,10 +21,12 @@ from numpy.typing import NDArray
 from drina.costs import module_travel
 from drina.plan import Plan
 from drina.problem import Problem
+from drina.trajectory.curve import checked_stops
 from drina.trajectory.limits import Drive
 from drina.trajectory.smoothing import SmoothPath, configs_of, hinge_reversals, smooth_path
 from drina.trajectory.timing import Timing, time_path
 from drina.trajectory.wheels import ModuleMotion, module_motion
+from drina.world.collision import CollisionChecker
 
 #: Samples per second by default.
 DEFAULT_RATE = 20.0
@@ -69,6 +73,7 @@ def make_trajectory(plan: Plan, problem: Problem, *, rate: float = DEFAULT_RATE)
         raise ValueError(f"rate must be positive, got {rate!r}")
     robot, drive = plan.robot, problem.drive
     path = smooth_path(plan, problem)
+    path.stops = checked_stops(CollisionChecker(robot, problem.world), path.configs, path.stops)
     timing = time_path(robot, path.configs, path.stops, drive.limits)
     t = sample_times(timing.duration, rate)
     configs, rates = timing.sample(t)

@@ -1,47 +1,37 @@
 """Time parametrisation of a path under the drives' limits: a time-optimal profile along the path (TOPP).
 
-The path is the dense piecewise-linear path in configuration space that
-:mod:`drina.trajectory.smoothing` hands out; ``s`` is its arc length (angles
-count as the arc a module side sweeps).  Along it the motion is fixed and
-only its speed ``sdot`` is free.  With ``x = sdot^2`` and ``u = sddot``
-(constant on each linear piece of the path):
+The motion follows the C1 curve of :mod:`drina.trajectory.curve` through
+the smoothed path's points, with parameter ``sigma``; only its speed is
+free.  With ``x = sigmadot^2`` and ``u = sigmaddot`` (constant on each grid
+interval, so ``x`` is linear in ``sigma`` there), a module centre ``p``
+moves at ``p' sigmadot`` and accelerates at ``p' u + p'' x`` (``'`` is
+``d/dsigma``): the tangential term and the normal (centripetal) one, as one
+vector.  The limits, for every module centre and every hinge ``q_j``
+(q2 .. qn; q1 turns the whole robot, the other modules' limits bound it):
 
-- **speed**: a module centre ``p(s)`` moves at ``|p'| sdot <= speed``
-  (Euclidean norm, every module), a hinge ``q_j`` (q2 .. qn) turns at
-  ``|q_j'| sdot <= hinge_rate``.  q1 turns the whole robot: the other
-  modules' speed limit bounds it.  ``|p'|`` is taken at each piece's start,
-  middle and end, and the caps are :data:`SPEED_MARGIN` of the limits, so
-  the limits hold all along each piece;
-- **acceleration along the path**: on each piece ``|p'| |u| <= accel`` (with
-  ``|p'|`` the largest of the three, as for the speed) and
-  ``|q_j'| |u| <= hinge_accel``;
-- **acceleration across a bend**: at a grid point the direction of motion
-  changes from one piece to the next; the velocity's change there, spread
-  over the time of the half-pieces around it, ``|p'_after - p'_before| x / h``
-  (``h`` the mean length of the two pieces), stays within ``accel`` (and
-  likewise for the hinges).  A smaller grid makes this the curvature term
-  ``|p''| x`` of the continuous problem.
+- **speed**: ``|p'| sigmadot <= speed`` (Euclidean) and
+  ``|q_j'| sigmadot <= hinge_rate``, at each interval's start, middle and
+  end, with :data:`SPEED_MARGIN`;
+- **acceleration**: ``|p' u + p'' x| <= accel`` (the Euclidean norm of the
+  whole vector) and ``|q_j' u + q_j'' x| <= hinge_accel``, at both ends of
+  each interval, with :data:`ACCEL_MARGIN`.
 
-:func:`time_path` computes the fastest ``x(s)`` under these bounds by the
-classic forward and backward passes of numerical TOPP (Bobrow, Dubowsky and
-Gibson 1985; Pham 2014): the speed and bend caps bound ``x`` at every grid
-point (and rest, ``x = 0``, at every stop); forward, accelerate as hard as
-allowed from the start; backward, brake as hard as allowed into the end and
-into every stop; the profile is the lower of the two.  The bounds along the
-path and across bends are kept separately: where both are reached at once
-their sum can exceed ``accel`` (by at most a factor of 2).
+For a given ``x`` each bound is a second-order cone in ``u``: an interval of
+``u`` in closed form (:func:`drina.trajectory.topp.passes`).  The fastest
+profile comes from the two passes of TOPP by reachability analysis (Pham
+and Pham 2018): backward, the largest ``x`` at each grid point from which
+the end (and every stop on the way, ``x = 0``) can still be reached within
+the bounds; forward, accelerate as hard as the bounds and that set allow.
 
 Why not the ``toppra`` library: its constraints are linear in ``(u, x)``
-(boxes on joint velocities and accelerations), so the Euclidean bound on a
-module centre's speed and acceleration, which is what a Smorphi's limits
-are, would have to be replaced by a conservative polygon around it, and it
-would add a compiled dependency; with the bounds above the two passes are a
-few lines of numpy.
+(boxes on joint velocities and accelerations), so the Euclidean bounds on a
+module centre's velocity and acceleration, which are what a Smorphi's limits
+are, would have to be replaced by conservative polygons, and it would add a
+compiled dependency; the two passes are a short compiled loop.
 """
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -49,23 +39,29 @@ from numpy.typing import NDArray
 
 from drina.kinematics import module_centres
 from drina.robot import Robot
+from drina.trajectory.curve import GRID, Regions, regions
 from drina.trajectory.limits import MotionLimits
+from drina.trajectory.topp import passes
 
-#: The speed and rate caps are this fraction of the limits (the speed between the points it is taken at).
+#: The speed and rate caps are this fraction of the limits (they hold between the points they are taken at).
 SPEED_MARGIN = 0.998
+#: The acceleration bounds are this fraction of the limits (they hold between the grid points).
+ACCEL_MARGIN = 0.998
+_EPS = 1e-3  # step in sigma of the finite differences along the curve
 _TINY = 1e-12
 
 
 @dataclass
 class Timing:
-    """The profile on the path's grid: arc length ``s``, ``x = sdot^2``, arrival times ``t`` (all ``(K,)``)."""
+    """The profile on the curve's grid: ``sigma``, ``x = sigmadot^2``, arrival times ``t`` (all ``(J + 1,)``)."""
 
     configs: NDArray[np.float64]
     s: NDArray[np.float64]
     x: NDArray[np.float64]
     t: NDArray[np.float64]
-    #: For each configuration of the path that was timed, its index on the grid (which may have more points).
+    #: For each point of the path that was timed, its index on the grid.
     index: NDArray[np.intp]
+    pieces: Regions
 
     @property
     def duration(self) -> float:
@@ -74,23 +70,18 @@ class Timing:
     def sample(self, times: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
         """Configurations and their rates (per second) at the given times: two arrays ``(N, D)``."""
         times = np.clip(np.asarray(times, dtype=float), 0.0, self.duration)
-        c, s, x, t = self.configs, self.s, self.x, self.t
-        k = np.clip(np.searchsorted(t, times, side="right") - 1, 0, len(t) - 2)
-        ds = s[k + 1] - s[k]
-        u = (x[k + 1] - x[k]) / (2.0 * ds)
-        v0 = np.sqrt(x[k])
-        tau = times - t[k]
-        along = np.clip(v0 * tau + u * tau**2 / 2.0, 0.0, ds)
+        if len(self.t) < 2:  # a path of one configuration: the robot stays there
+            return np.repeat(self.configs, len(times), axis=0), np.zeros((len(times), self.configs.shape[1]))
+        s, x, t = self.s, self.x, self.t
+        j = np.clip(np.searchsorted(t, times, side="right") - 1, 0, len(t) - 2)
+        ds = s[j + 1] - s[j]
+        u = (x[j + 1] - x[j]) / (2.0 * ds)
+        v0 = np.sqrt(x[j])
+        tau = times - t[j]
+        sigma = s[j] + np.clip(v0 * tau + u * tau**2 / 2.0, 0.0, ds)
         sdot = np.clip(v0 + u * tau, 0.0, None)
-        tangent = (c[k + 1] - c[k]) / ds[:, None]
-        return c[k] + tangent * along[:, None], tangent * sdot[:, None]
-
-
-def arc_length(configs: NDArray[np.float64], side: float) -> NDArray[np.float64]:
-    """Arc length along the path, angles weighted by ``side * pi / 180`` (cm per degree)."""
-    w = np.ones(configs.shape[1])
-    w[2:] = side * math.pi / 180.0
-    return np.concatenate(([0.0], np.cumsum(np.linalg.norm(np.diff(configs, axis=0) * w, axis=1))))
+        c, c1, _ = self.pieces.at(j, sigma)
+        return c, c1 * sdot[:, None]
 
 
 def centre_rates(robot: Robot, configs: NDArray[np.float64], tangents: NDArray[np.float64]) -> NDArray[np.float64]:
@@ -102,67 +93,59 @@ def centre_rates(robot: Robot, configs: NDArray[np.float64], tangents: NDArray[n
     return (pb - pa) / (2.0 * eps)
 
 
-def _refined(configs: NDArray[np.float64], stops: NDArray[np.bool_]) -> tuple[NDArray, NDArray, NDArray]:
-    """Insert the midpoint of every piece whose both ends are stops (so that the robot can speed up in between).
+def centre_derivatives(robot: Robot, c: NDArray, c1: NDArray, c2: NDArray) -> tuple[NDArray, NDArray]:
+    """``p'`` and ``p''`` of every module centre along a curve with ``c, c', c''`` at some points: ``(N, n, 2)`` each."""
+    def at(h: float) -> NDArray:
+        q = c + h * c1 + h * h / 2 * c2  # exact on the quadratic pieces
+        return module_centres(robot, q[:, 0], q[:, 1], q[:, 2:])
 
-    Returns the configurations, their stops, and where each given configuration went.
-    """
-    both = np.flatnonzero(stops[:-1] & stops[1:])
-    k = np.arange(len(configs))
-    index = k + np.searchsorted(both, k, side="left")
-    if not len(both):
-        return configs, stops, index
-    mids = (configs[both] + configs[both + 1]) / 2.0
-    c = np.insert(configs, both + 1, mids, axis=0)
-    st = np.insert(stops, both + 1, False)
-    return c, st, index
+    lo, mid, hi = at(-_EPS), at(0.0), at(_EPS)
+    return (hi - lo) / (2 * _EPS), (hi - 2 * mid + lo) / _EPS**2
+
+
+def _ends(robot: Robot, reg: Regions, j: NDArray, sigma: NDArray) -> tuple[NDArray, NDArray]:
+    """The constraint vectors at ``sigma`` on intervals ``j``: ``a`` (velocity per sigmadot) and ``b`` (per x)."""
+    c, c1, c2 = reg.at(j, sigma)
+    p1, p2 = centre_derivatives(robot, c, c1, c2)
+    q1, q2 = c1[:, 3:, None], c2[:, 3:, None]
+    zeros = np.zeros_like(q1)
+    a = np.concatenate((p1, np.concatenate((q1, zeros), axis=-1)), axis=1)
+    b = np.concatenate((p2, np.concatenate((q2, zeros), axis=-1)), axis=1)
+    return a, b  # (J, n + hinges, 2)
 
 
 def time_path(robot: Robot, configs: NDArray[np.float64], stops: NDArray[np.bool_], limits: MotionLimits) -> Timing:
-    """The fastest timing of the path under ``limits`` that rests at every stop (the ends are stops)."""
+    """The fastest timing of the path's curve under ``limits`` that rests at every stop (the ends are stops)."""
+    configs = np.asarray(configs, dtype=float)
     stops = np.asarray(stops, dtype=bool).copy()
     stops[0] = stops[-1] = True
-    configs, stops, index = _refined(np.asarray(configs, dtype=float), stops)
-    s = arc_length(configs, robot.side)
-    ds = np.diff(s)
-    tan = np.diff(configs, axis=0) / ds[:, None]  # (K-1, D): dC/ds on each piece
-    # module centre rates at each piece's start, middle and end
-    pieces = [centre_rates(robot, configs[:-1] + f * np.diff(configs, axis=0), tan) for f in (0.0, 0.5, 1.0)]
-    speed_factor = np.max([np.linalg.norm(p, axis=-1).max(axis=-1) for p in pieces], axis=0)  # (K-1,)
-    hinge_factor = np.abs(tan[:, 3:]).max(axis=1) if tan.shape[1] > 3 else np.zeros(len(ds))
-    piece_cap = np.minimum(_cap(limits.speed, speed_factor), _cap(limits.hinge_rate, hinge_factor))
-    cap = np.minimum(np.concatenate((piece_cap, [np.inf])), np.concatenate(([np.inf], piece_cap)))
-    # across a grid point the path bends: the velocity turns by |p'_after - p'_before| sdot
-    mid = pieces[1]
-    h = (ds[:-1] + ds[1:]) / 2.0
-    bend = np.zeros(len(configs))
-    bend[1:-1] = np.linalg.norm(mid[1:] - mid[:-1], axis=-1).max(axis=-1) / h
-    turn = np.zeros(len(configs))
-    if tan.shape[1] > 3:
-        turn[1:-1] = np.abs(tan[1:, 3:] - tan[:-1, 3:]).max(axis=-1) / h
-    cap = np.minimum(cap, np.minimum(_cap_linear(limits.accel, bend), _cap_linear(limits.hinge_accel, turn)))
-    cap[stops] = 0.0
-    # along a piece the speed changes: |p'| |u| <= accel and |q_j'| |u| <= hinge_accel
-    u_max = np.minimum(_cap_linear(limits.accel, speed_factor),
-                       _cap_linear(limits.hinge_accel, hinge_factor))
-    x = cap.copy()
-    x[0] = 0.0
-    for k in range(len(ds)):  # forward: accelerate as hard as allowed
-        x[k + 1] = min(x[k + 1], x[k] + 2.0 * ds[k] * u_max[k])
-    for k in range(len(ds) - 1, -1, -1):  # backward: brake as hard as allowed
-        x[k] = min(x[k], x[k + 1] + 2.0 * ds[k] * u_max[k])
+    if len(configs) < 2:
+        one = np.zeros(1)
+        return Timing(configs[:1].copy(), one, one.copy(), one.copy(), np.zeros(1, dtype=np.intp),
+                      regions(configs[[0, 0]], np.array([True, True])))
+    reg = regions(configs, stops)
+    count = len(reg.vertex)
+    j = np.arange(count)
+    delta = 1.0 / GRID
+    sigma = j / GRID
+    a_lo, b_lo = _ends(robot, reg, j, sigma)
+    a_hi, b_hi = _ends(robot, reg, j, sigma + delta)
+    a_mid, _ = _ends(robot, reg, j, sigma + delta / 2)
+    n = robot.modules
+    top = np.array([limits.speed] * n + [limits.hinge_rate] * (a_lo.shape[1] - n)) * SPEED_MARGIN
+    rate = np.max([np.linalg.norm(a, axis=-1) / top for a in (a_lo, a_mid, a_hi)], axis=(0, 2))  # (J,)
+    with np.errstate(divide="ignore"):
+        piece_cap = np.where(rate > _TINY, 1.0 / np.maximum(rate, _TINY) ** 2, np.inf)
+    cap = np.minimum(np.append(piece_cap, np.inf), np.insert(piece_cap, 0, np.inf))
+    index = np.arange(len(configs)) * GRID
+    cap[index[stops]] = 0.0
+    acc = np.array([limits.accel] * n + [limits.hinge_accel] * (a_lo.shape[1] - n)) * ACCEL_MARGIN
+    # the bound at an interval's end, in terms of its start: x_end = x + 2 delta u
+    cone_a = np.concatenate((a_lo, a_hi + 2 * delta * b_hi), axis=1)
+    cone_b = np.concatenate((b_lo, b_hi), axis=1)
+    x = passes(cone_a, cone_b, np.concatenate((acc, acc)), cap, delta)
     root = np.sqrt(x)
-    dt = 2.0 * ds / np.maximum(root[:-1] + root[1:], _TINY)
-    return Timing(configs, s, x, np.concatenate(([0.0], np.cumsum(dt))), index)
-
-
-def _cap(limit: float, factor: NDArray[np.float64]) -> NDArray[np.float64]:
-    """x = sdot^2 at which ``factor * sdot`` reaches the limit (with the margin)."""
-    with np.errstate(divide="ignore"):
-        return np.where(factor > _TINY, (SPEED_MARGIN * limit / np.maximum(factor, _TINY)) ** 2, np.inf)
-
-
-def _cap_linear(limit: float, factor: NDArray[np.float64]) -> NDArray[np.float64]:
-    """The largest value v with ``factor * v <= limit`` (infinite where the factor is 0)."""
-    with np.errstate(divide="ignore"):
-        return np.where(factor > _TINY, limit / np.maximum(factor, _TINY), np.inf)
+    dt = 2.0 * delta / np.maximum(root[:-1] + root[1:], _TINY)
+    s = np.arange(count + 1) / GRID
+    grid = np.vstack((reg.at(j, sigma)[0], configs[-1:]))
+    return Timing(grid, s, x, np.concatenate(([0.0], np.cumsum(dt))), index, reg)
