@@ -99,6 +99,15 @@ def test_costs_so_far_end_at_the_plan_costs(planned: Plan) -> None:
     assert scene.paper_g_so_far[-1] == pytest.approx(planned.cost["paper_g"])
     assert np.all(np.diff(scene.travel_so_far) >= 0)
     assert "solved" in scene.title() and "module travel" in scene.title()
+    assert f"{len(planned)} states" in scene.title()
+
+
+def test_a_trajectory_scene_counts_samples_and_seconds(planned: Plan, open_space_problem) -> None:  # noqa: ANN001
+    from drina.viz.scene import trajectory_scene
+
+    scene, times, fps = trajectory_scene(make_scene(planned, open_space_problem), 10.0)
+    title = scene.title()
+    assert f"{len(times)} samples, {times[-1]:.1f} s" in title and "states" not in title
 
 
 def test_waypoints_and_segments() -> None:

@@ -200,7 +200,7 @@ class Scene:
         return (float(xmin - margin), float(xmax + margin), float(ymin - margin), float(ymax + margin))
 
     def title(self) -> str:
-        """``name: status`` and, on a second line, cost, size and planning time."""
+        """``name: status`` and, on a second line, cost, size (states, or a trajectory's samples and seconds) and planning time."""
         plan = self.plan
         head = f"{plan.scenario or 'plan'}: {plan.status.replace('_', ' ') or 'unknown'}"
         parts = []
@@ -208,7 +208,10 @@ class Scene:
             c = plan.cost
             parts.append(f"module travel {c['module_travel']:.1f} cm")
             parts.append(f"paper g {c['paper_g']:.1f}")
-            parts.append(f"{len(plan)} states")
+            if plan.stats.get("planner") == "drina-trajectory":  # a trajectory's samples (drina.trajectory.playback)
+                parts.append(f"{len(plan)} samples, {float(plan.stats.get('duration_s', 0.0)):.1f} s")
+            else:
+                parts.append(f"{len(plan)} states")
         elif plan.message:
             parts.append(plan.message)
         s = plan.stats
