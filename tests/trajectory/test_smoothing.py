@@ -83,3 +83,24 @@ def test_smoothed_random_plans_pass_both_checkers(problem) -> None:  # noqa: ANN
     assert checker.steps_valid(c[:-1, 0], c[:-1, 1], c[:-1, 2:], c[1:, 0], c[1:, 1], c[1:, 2:]).all()
     assert validate_plan(path.to_plan(plan), problem, sample_mm=1.0) == []
     np.testing.assert_array_equal(c[[0, -1]], configs_of(plan)[[0, -1]])
+
+
+def test_a_kept_corner_after_a_rounded_one_is_checked(tmp_path) -> None:  # noqa: ANN001
+    """Generated rooms world 8 of seed 1: a corner could not be rounded right after one that was.
+
+    The straight way from the rounded arc's end to the kept corner was not
+    checked (the shortcut had checked that segment cut from its own start), and
+    it collided: the whole leg failed its last check and fell back to the plan's
+    steps with a stop at every state (199 stops, more travel than the plan).
+    """
+    from drina.generator import make_world
+    from drina.generator.write import write_world
+
+    problem = drina.load_scenario(write_world(make_world("rooms", 1, 8), "rooms-1-008", tmp_path))
+    plan = drina.plan(problem)
+    assert plan.solved, plan.message
+    path = smooth_path(plan, problem)
+    c = path.configs
+    assert module_travel(plan.robot, c[:, 0], c[:, 1], c[:, 2:]) < plan.cost["module_travel"]
+    assert path.stops.sum() < 20
+    assert validate_plan(path.to_plan(plan), problem) == []

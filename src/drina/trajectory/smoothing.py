@@ -203,13 +203,21 @@ class _Smoother:
         return np.vstack(pts), np.array(stops)
 
     def _round(self, here: NDArray, before: NDArray, v: NDArray, after: NDArray) -> tuple[NDArray, NDArray] | None:
-        """A checked way from ``here`` round corner ``v`` (between ``before`` and ``after``), and where it ends."""
+        """A checked way from ``here`` round corner ``v`` (between ``before`` and ``after``), and where it ends.
+
+        The straight way on from the arc's end to ``after`` is checked too: if
+        the next corner cannot be rounded, that is the way the robot goes (the
+        shortcut checked the segment cut into sub-steps from ``v``, and a cut
+        from elsewhere on it is other states and other sweeps).
+        """
         for reach in 0.5 ** np.arange(1, ROUNDING_TRIES + 1):
             a = v + reach * (before - v)  # past the previous corner's arc, which ends by mid-segment
             b = v + reach * (after - v)
             lead = self._straight(here, a)
             bend = self.arc(a, v, b)
-            if (len(lead) == 0 or self.chain_ok(here, lead)) and self.chain_ok(a, bend):
+            tail = self._straight(b, after)
+            if ((len(lead) == 0 or self.chain_ok(here, lead)) and self.chain_ok(a, bend)
+                    and (len(tail) == 0 or self.chain_ok(b, tail))):
                 return (np.vstack((lead, bend)) if len(lead) else bend), b
         return None
 
