@@ -29,9 +29,13 @@ made a stop (the curve then goes through it).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import NDArray
+
+if TYPE_CHECKING:
+    from drina.world.collision import CollisionChecker
 
 #: Timing grid intervals per sub-step of the path.
 GRID = 4
@@ -84,7 +88,7 @@ def grid_configs(points: NDArray[np.float64], stops: NDArray[np.bool_]) -> NDArr
     return np.vstack((c, np.asarray(points, dtype=float)[-1:]))
 
 
-def curve_failures(checker, points: NDArray[np.float64], stops: NDArray[np.bool_]) -> NDArray[np.intp]:  # noqa: ANN001
+def curve_failures(checker: CollisionChecker, points: NDArray[np.float64], stops: NDArray[np.bool_]) -> NDArray[np.intp]:
     """The points (not stops) around which the curve, at its grid and between, fails the exact checker."""
     g = grid_configs(points, stops)
     ok_states = checker.states_valid(g[:, 0], g[:, 1], g[:, 2:])
@@ -94,7 +98,7 @@ def curve_failures(checker, points: NDArray[np.float64], stops: NDArray[np.bool_
     return np.unique(vertex[~np.asarray(stops, dtype=bool)[vertex]])
 
 
-def checked_stops(checker, points: NDArray[np.float64], stops: NDArray[np.bool_]) -> NDArray[np.bool_]:  # noqa: ANN001
+def checked_stops(checker: CollisionChecker, points: NDArray[np.float64], stops: NDArray[np.bool_]) -> NDArray[np.bool_]:
     """``stops`` with every point added where the curve fails the checker (until it passes everywhere)."""
     stops = np.asarray(stops, dtype=bool).copy()
     if len(points) < 2:
