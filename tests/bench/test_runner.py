@@ -181,3 +181,19 @@ def test_a_child_whose_parent_died_stops_planning(tmp_path: Path) -> None:
     finally:
         if _running(pids[0]):
             os.kill(pids[0], 9)
+
+
+def test_a_generated_world_reports_its_family_expectation_and_witness(tmp_path: Path) -> None:
+    from drina.bench.runner import run_child
+    from drina.generator import generate
+
+    (path,) = generate("tube", 1, 2, tmp_path)
+    task = Task(str(path), "fast", 0, 1, 20.0)
+    row = row_of(task, parse_spec("fast"), run_child(task), 100.0)
+    assert (row["world_family"], row["expect"], row["status"], row["correct"]) == ("tube", "solved", "solved", True)
+    assert row["witness_travel"] > 0 and row["witness_ratio"] == pytest.approx(row["module_travel"] / row["witness_travel"],
+                                                                             rel=1e-5)
+    # a killed run of a world that expects a plan is not correct
+    killed = row_of(task, parse_spec("fast"), Outcome(-9, True, 30.0, 1, pre={"maxrss_kb": 1, "world_family": "tube",
+                                                                            "expect": "solved"}), 100.0)
+    assert (killed["world_family"], killed["correct"]) == ("tube", False)
