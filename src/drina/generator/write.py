@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import os
 import tempfile
 from pathlib import Path
 from typing import Any
@@ -11,6 +10,8 @@ import yaml
 
 from drina.errors import InputError
 from drina.generator.families import ANGLE_STEP, INFLATION, RESOLUTION, World
+from drina.io_safety import make_output_folder
+from drina.io_safety import write_text_atomic as write_atomic
 
 WITNESS_SUFFIX = ".witness.plan.json"
 #: validate_plan's sampling of each witness step (mm): the witness keeps at least 1 cm beyond the inflation, and
@@ -20,7 +21,7 @@ WITNESS_SAMPLE_MM = 5.0
 
 
 def check_out_dir(out: Path) -> Path:
-    """The output folder, made if missing; InputError if it holds files that are not a generator's own."""
+    """The output folder, made if missing (and writable); InputError if it holds files that are not a generator's."""
     if out.exists() and not out.is_dir():
         raise InputError("exists and is not a folder", field="--out", file=str(out))
     if out.is_dir():
@@ -29,24 +30,7 @@ def check_out_dir(out: Path) -> Path:
             if not own:
                 raise InputError(f"holds {p.name!r}, which is not a generated scenario: give an empty or new folder",
                                  field="--out", file=str(out))
-    try:
-        out.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        raise InputError(f"cannot make the folder: {exc.strerror}", field="--out", file=str(out)) from None
-    return out
-
-
-def write_atomic(path: Path, text: str) -> Path:
-    """Write ``text`` to ``path`` through a temporary file in the same folder: never a truncated file."""
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "w") as f:
-            f.write(text)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-    return path
+    return make_output_folder(out, field="--out")
 
 
 def _r(v: float) -> float | int:
