@@ -552,3 +552,11 @@ def test_a_seed_that_runs_out_ends_the_segment_with_its_limit() -> None:
     seg = plan.stats["segments"][0]
     assert seg["seed"]["status"] == "limit_reached" and seg["successors"] == "diagonal"
     assert plan.stats["expansions"] <= 20
+
+
+@pytest.mark.parametrize("weight", [1e308, 10**400, float("nan"), 0.0, -1.0])
+def test_a_weight_out_of_range_is_refused_with_its_range(weight: float) -> None:
+    with pytest.raises(InputError) as err:
+        FastEngine(weight=weight)
+    assert err.value.field == "planner.weight" and "1e+06" in str(err.value)
+    assert len(str(err.value)) < 200

@@ -69,15 +69,20 @@ class SegmentResult:
     stats: dict = field(default_factory=dict)
 
 
-def check_number(value: object, field: str, *, zero: bool = True) -> float:
-    """An engine option that must be a finite number >= 0 (> 0 unless ``zero``), as a float; else InputError."""
+#: The largest engine option value taken (a weight of 1e308 makes every f infinite).
+MAX_OPTION = 1e6
+
+
+def check_number(value: object, field: str, *, zero: bool = True, most: float = MAX_OPTION) -> float:
+    """An engine option that must be a number in [0, most] ((0, most] unless ``zero``), as a float; else InputError."""
     if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value) or value < 0 \
-            or (value == 0 and not zero):
-        what = "a number >= 0" if zero else "a positive number"
-        raise InputError(f"must be {what}, got {value!r}", field=field)
+            or (value == 0 and not zero) or value > most:
+        what = f"a number in [0, {most:g}]" if zero else f"a positive number of at most {most:g}"
+        shown = f"an integer of {len(str(value))} digits" if isinstance(value, int) and len(str(value)) > 20 else repr(value)
+        raise InputError(f"must be {what}, got {shown}", field=field)
     return float(value)
 
 
 def check_weight(weight: object, *, zero: bool = False) -> float:
-    """An engine's heuristic weight (``planner.weight``): a finite number > 0, or >= 0 with ``zero`` (Dijkstra)."""
+    """An engine's heuristic weight (``planner.weight``): a number in (0, 1e6], or [0, 1e6] with ``zero`` (Dijkstra)."""
     return check_number(weight, "planner.weight", zero=zero)
