@@ -75,8 +75,8 @@ MAX_OPTION = 1e6
 
 def check_number(value: object, field: str, *, zero: bool = True, most: float = MAX_OPTION) -> float:
     """An engine option that must be a number in [0, most] ((0, most] unless ``zero``), as a float; else InputError."""
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value) or value < 0 \
-            or (value == 0 and not zero) or value > most:
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or value > most or value < 0 \
+            or not math.isfinite(value) or (value == 0 and not zero):
         what = f"a number in [0, {most:g}]" if zero else f"a positive number of at most {most:g}"
         shown = f"an integer of {len(str(value))} digits" if isinstance(value, int) and len(str(value)) > 20 else repr(value)
         raise InputError(f"must be {what}, got {shown}", field=field)
