@@ -126,3 +126,20 @@ def test_gif_of_the_trajectory_plays_in_real_time(planned: Plan, open_space_prob
         delay = im.info["duration"]
     assert delay == 200  # 5 frames a second: one frame is 0.2 s of the motion
     assert frames == int(np.floor(duration * 5 + 1e-9)) + 1 + (duration * 5 % 1 > 1e-9)
+
+
+def test_gif_keeps_the_frames_flat_colours_exact(planned: Plan, tmp_path: Path) -> None:
+    """Each module keeps its own colour: a median cut alone had merged modules 1 and 3 into one colour."""
+    out = planned.animate(tmp_path / "a.gif", max_frames=4)
+    scene = make_scene(planned, None)
+    first = next(iter(render_frames(scene, frame_states(scene, 4)[:1])))
+    with Image.open(out) as im:
+        gif = np.asarray(im.convert("RGB"))
+    assert gif.shape == first.shape
+    common = sorted(Image.fromarray(first).getcolors(1 << 24), reverse=True)[:animation.FREQUENT_COLOURS]
+    flat = [rgb for count, rgb in common if count >= 50]
+    assert len(flat) >= 6
+    for rgb in flat:
+        here = np.all(first == rgb, axis=-1)
+        assert np.all(gif[here] == rgb), rgb  # every pixel of that colour stays exactly that colour
+    assert np.mean(np.all(gif == first, axis=-1)) > 0.95

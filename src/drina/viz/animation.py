@@ -27,7 +27,20 @@ from drina.io_safety import atomic_path
 from drina.plan import Plan
 from drina.problem import Problem
 from drina.viz import draw
-from drina.viz.scene import Scene, as_plan, check_pixels, ensure_not_input, ensure_parent, make_scene, suffix_of, trajectory_scene
+from drina.viz.scene import (
+    FREE_COLOUR,
+    INFLATION_COLOUR,
+    MODULE_COLOURS,
+    OBSTACLE_COLOUR,
+    Scene,
+    as_plan,
+    check_pixels,
+    ensure_not_input,
+    ensure_parent,
+    make_scene,
+    suffix_of,
+    trajectory_scene,
+)
 
 ANIMATION_FORMATS = ("gif", "mp4")
 DEFAULTS = {"gif": (300, 25.0), "mp4": (1800, 30.0)}
@@ -145,20 +158,69 @@ def render_frames(scene: Scene, states: NDArray[np.int64], *, width_px: int = 80
         yield r.frame(int(s))
 
 
+#: Colours every GIF palette holds exactly: the modules', the map's, black and white, ...
+EXACT_COLOURS = (*MODULE_COLOURS, OBSTACLE_COLOUR, INFLATION_COLOUR, FREE_COLOUR, "#000000")
+#: ... and the first frame's most frequent colours (its flat areas: the modules as drawn, blended or not).
+FREQUENT_COLOURS = 48
+
+
+def _palette(img):  # noqa: ANN001, ANN202 - PIL images
+    """A 256-colour palette image for ``img``: exact entries for the colours that matter, median cut for the rest.
+
+    A median cut alone merges colours of similar hue: two modules drawn in
+    different colours came out as one (modules 1 and 3 as RGB (30, 132, 142)).
+    """
+    from PIL import Image
+
+    exact = [tuple(int(c[k:k + 2], 16) for k in (1, 3, 5)) for c in EXACT_COLOURS]
+    counts = sorted(img.getcolors(maxcolors=1 << 24) or [], reverse=True)
+    for _, rgb in counts[:FREQUENT_COLOURS]:
+        if tuple(rgb[:3]) not in exact:
+            exact.append(tuple(rgb[:3]))
+    cut = img.quantize(colors=256 - len(exact), method=Image.Quantize.MEDIANCUT, dither=Image.Dither.NONE)
+    colours = (cut.getpalette() or [])[: 3 * (256 - len(exact))]
+    colours += [0] * (3 * (256 - len(exact)) - len(colours))
+    pal = Image.new("P", (1, 1))
+    pal.putpalette(colours + [v for rgb in exact for v in rgb])
+    return pal
+
+
+def _quantized(img, rgb: NDArray[np.uint8], palette):  # noqa: ANN001, ANN202 - PIL images
+    """``img`` in ``palette``'s colours: Pillow's nearest colour, except that a colour the palette holds is its own.
+
+    (Pillow looks colours up at reduced precision, so it may put a palette colour on a neighbouring entry.)
+    """
+    from PIL import Image
+
+    out = img.quantize(palette=palette, dither=Image.Dither.NONE)
+    pal = np.asarray(palette.getpalette()[:768], dtype=np.int64).reshape(-1, 3)
+    keys = (pal[:, 0] << 16) | (pal[:, 1] << 8) | pal[:, 2]
+    order = np.argsort(keys, kind="stable")
+    sorted_keys = keys[order]
+    px = rgb.astype(np.int64)
+    packed = (px[..., 0] << 16) | (px[..., 1] << 8) | px[..., 2]
+    pos = np.clip(np.searchsorted(sorted_keys, packed), 0, len(sorted_keys) - 1)
+    hit = sorted_keys[pos] == packed
+    idx = np.asarray(out).copy()
+    idx[hit] = order[pos[hit]]
+    fixed = Image.fromarray(idx.astype(np.uint8), mode="P")
+    fixed.putpalette(palette.getpalette())
+    return fixed
+
+
 def _write_gif(frames: Iterator[NDArray[np.uint8]], out: Path, fps: float, hold: float) -> int:
     from PIL import Image
 
     # one palette for all frames (made from the first, which shows the map and the whole robot), so that
-    # Pillow can store each later frame as the small rectangle that changed
+    # Pillow can store each later frame as the small rectangle that changed; the module and map colours are
+    # in it exactly, so that no two modules share a colour
     images: list[Image.Image] = []
     palette: Image.Image | None = None
     for f in frames:
         img = Image.fromarray(f)
         if palette is None:
-            palette = img.quantize(colors=128, method=Image.Quantize.MEDIANCUT, dither=Image.Dither.NONE)
-            images.append(palette)
-        else:
-            images.append(img.quantize(palette=palette, dither=Image.Dither.NONE))
+            palette = _palette(img)
+        images.append(_quantized(img, f, palette))
     if not images:
         raise InputError("nothing to animate", file=str(out))
     ms = max(int(round(1000.0 / fps)), 20)  # GIF delays are in 10 ms units; browsers slow anything below 20 ms
