@@ -183,7 +183,7 @@ def test_planner_fields_are_the_engine_s_own(tmp_path):
     for option in sorted(accepted_options(ENGINES["fast"]) - {"max_memory_gb"}):  # that one is checked here too
         assert load_scenario(write(tmp_path, mutate([("planner", {option: True})]))).options == {option: True}
     with pytest.raises(InputError, match=r"allowed for engine 'paper': angle_step, engine, max_expansions, "
-                                         r"max_memory_gb, time_limit, weight\)") as err:
+                                         r"max_memory_gb, snap, time_limit, weight\)") as err:
         load_scenario(write(tmp_path, mutate([("planner", {"engine": "paper", "split": True})])))
     assert err.value.field == "planner.split"
     with pytest.raises(InputError, match="unknown engine 'warp-drive'") as err:

@@ -35,3 +35,7 @@ class InputError(DrinaError, ValueError):
         if field is not None and not self.field:
             self.field = field
         return self
+
+
+class MapWarning(UserWarning):
+    """A map that drina reads, but perhaps not as its author meant (a size that differs from its image's, ...)."""

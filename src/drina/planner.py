@@ -13,9 +13,10 @@ from drina import memory_budget
 from drina.errors import InputError
 from drina.plan import Plan
 from drina.problem import Problem
-from drina.search.base import SOLVED, Budget, ProgressCallback, SegmentResult
+from drina.search.base import NO_PATH, SOLVED, Budget, ProgressCallback, SegmentResult
 from drina.search.lattice import Lattice
 from drina.search.paper import PaperEngine
+from drina.snap import nearest_note, snapped
 from drina.world.collision import CollisionChecker, explain_state
 
 
@@ -116,22 +117,43 @@ def _check_on_grid(lattice: Lattice, pose: Any, key: tuple[int, ...], field: str
 
 
 def check_problem(problem: Problem) -> tuple[CollisionChecker, Lattice, list[tuple[int, ...]]]:
-    """Validate start and goals against the map and the lattice; raise InputError if bad."""
+    """Validate start and goals against the map and the lattice; raise InputError if bad.
+
+    An error names the nearest valid lattice state (see :mod:`drina.snap`) and,
+    on a raster map, asks whether the image is inverted.
+    """
     check_settings(problem)
     checker = CollisionChecker(problem.robot, problem.world)
+    try:
+        origin = Lattice(problem.robot, problem.world, problem.start, problem.angle_step)
+    except InputError as exc:
+        raise exc.located(file=problem.source) from None
     poses = [("start", problem.start)] + [(f"goals[{i}]", g) for i, g in enumerate(problem.goals)]
     for fieldname, pose in poses:
         why = explain_state(checker, pose.x, pose.y, pose.q)
         if why:
-            raise InputError(f"the pose {why}", field=fieldname, file=problem.source)
+            note = nearest_note(checker, origin, pose) if "outside the map" not in why else ""
+            hint = problem.world.inverted_hint(collides=fieldname == "start" and "collides" in why)
+            raise InputError(f"the pose {why}{note}{hint}", field=fieldname, file=problem.source)
     try:
-        lattice = Lattice(problem.robot, problem.world, problem.start, problem.angle_step)
+        lattice = origin
         keys = [lattice.key_of(g, field=f"goals[{i}]") for i, g in enumerate(problem.goals)]
     except InputError as exc:
+        i = int(exc.field.removeprefix("goals[").rstrip("]"))
+        exc.problem += nearest_note(checker, origin, problem.goals[i])
         raise exc.located(file=problem.source) from None
     for i, (g, k) in enumerate(zip(problem.goals, keys, strict=True)):
         _check_on_grid(lattice, g, k, f"goals[{i}]", problem.source)
     return checker, lattice, keys
+
+
+def _snap_option(problem: Problem, options: dict[str, Any]) -> bool:
+    """``snap`` as given to :func:`plan` (taken out of the engine's options), else the scenario's ``planner.snap``."""
+    value = options.pop("snap") if "snap" in options else problem.options.get("snap", False)
+    if not isinstance(value, bool):
+        where = {"field": "snap"} if "snap" not in problem.options else {"field": "planner.snap", "file": problem.source}
+        raise InputError(f"must be true or false, got {value!r}"[:80], **where)
+    return value
 
 
 def _memory_cap(problem: Problem, options: dict[str, Any]) -> float:
@@ -154,6 +176,7 @@ def _make_engine(problem: Problem, engine: str | None, options: dict[str, Any]) 
     limit_gb = _memory_cap(problem, options)
     if accepted is not None and "max_memory_gb" not in accepted:
         from_scenario.pop("max_memory_gb", None)  # a scenario-level field (the budget's) for an engine without one
+    from_scenario.pop("snap", None)  # the planner's, not an engine's
     check_settings(problem)
     memory_budget.check_problem(problem, limit_gb=limit_gb)
     # A scenario's options may be meant for another engine: those this one does not take are left out (and noted);
@@ -190,10 +213,18 @@ def plan(
     ``engine`` names an entry of :data:`ENGINES` (default: the scenario's
     ``planner.engine``, else :data:`DEFAULT_ENGINE`); ``options`` go to the
     engine (for example ``weight``).  The time and expansion limits apply to
-    the whole mission.
+    the whole mission.  ``snap=True`` (or the scenario's ``planner.snap``)
+    moves a start or goal that is off the lattice or collides to the nearest
+    valid lattice state (:mod:`drina.snap`); the plan's problem is then the
+    snapped one, and ``stats.snapped`` says what moved.
     """
+    options = dict(options)
+    snap = _snap_option(problem, options)
     name, eng, ignored = _make_engine(problem, engine, options)
     t0 = time.perf_counter()
+    notes: list[str] = []
+    if snap:
+        problem, notes = snapped(problem)
     checker, lattice, goal_keys = check_problem(problem)
     budget = Budget.of(problem.limits.time_limit, problem.limits.max_expansions, on_progress)
     budget.progress_every = progress_every
@@ -234,6 +265,10 @@ def plan(
     }
     if ignored:
         stats["ignored_options"] = ignored
+    if notes:
+        stats["snapped"] = notes
+    if status == NO_PATH and problem.world.inverted_hint():
+        message += problem.world.inverted_hint()
     if status == SOLVED:
         keys = np.concatenate(paths, axis=0)
         xs, ys, qs = lattice.states(keys)

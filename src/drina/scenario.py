@@ -7,17 +7,18 @@ file, the field (dotted, e.g. ``goals[1].q``) and what is wrong.
 from __future__ import annotations
 
 import math
+import warnings
 from importlib import resources
 from pathlib import Path
 from typing import Any
 
-from drina.errors import InputError
+from drina.errors import InputError, MapWarning
 from drina.problem import Limits, Pose, Problem
 from drina.robot import Robot
 from drina.safe_yaml import load_yaml
 from drina.trajectory.limits import parse_drive
 from drina.world.map import Map
-from drina.world.raster import image_obstacles, read_ros_meta, ros_map_obstacles
+from drina.world.raster import DEFAULT_THRESHOLD, Raster, image_obstacles, read_ros_meta, ros_map_obstacles
 
 SCENARIO_FORMAT = "drina-scenario/1"
 
@@ -26,7 +27,7 @@ EXPECTATIONS = ("", "solved", "no_path")
 
 #: Planner fields of the scenario itself; every other ``planner:`` field must be an option of the engine
 #: (``planner.engine``, else the default engine), as its own signature says (:func:`planner_fields`).
-SCENARIO_PLANNER_FIELDS = {"time_limit", "max_expansions", "angle_step", "engine", "max_memory_gb"}
+SCENARIO_PLANNER_FIELDS = {"time_limit", "max_expansions", "angle_step", "engine", "max_memory_gb", "snap"}
 
 #: Sane ranges of the scenario's numbers (the error names the range).
 COORDINATE = (-1e7, 1e7)  # positions and vertices (cm): 100 km
@@ -91,7 +92,7 @@ def parse_scenario(data: Any, *, base: Path = Path("."), source: str = "") -> Pr
     """Build a Problem from a scenario mapping (already parsed from YAML)."""
     root = _mapping(data, "")
     _fields(root, "", required={"format", "robot", "map", "start", "goals"},
-            optional={"name", "planner", "description", "expect", "world_family"})
+            optional={"name", "planner", "description", "expect", "world_family", "pose_frame"})
     if root["format"] != SCENARIO_FORMAT:
         raise InputError(f"must be {SCENARIO_FORMAT!r}, got {root['format']!r}", field="format")
     robot = _robot(root["robot"])
@@ -101,8 +102,10 @@ def parse_scenario(data: Any, *, base: Path = Path("."), source: str = "") -> Pr
 
     limit_gb = max_memory_gb(planner.get("max_memory_gb"))
     inputs = [source] if source else []
-    world = _map(root["map"], base, limit_gb, inputs)
+    world, ros_origin = _map(root["map"], base, limit_gb, inputs)
     _planner_fields(planner)
+    if not isinstance(planner.get("snap", False), bool):
+        raise InputError(f"must be true or false, got {_shown(planner['snap'])}", field="planner.snap")
     limits = Limits(
         time_limit=_number(planner.get("time_limit", Limits.time_limit), "planner.time_limit", positive=True,
                            within=TIME_LIMIT),
@@ -118,6 +121,7 @@ def parse_scenario(data: Any, *, base: Path = Path("."), source: str = "") -> Pr
     if not isinstance(goals_raw, list) or not goals_raw:
         raise InputError("must be a non-empty list of poses", field="goals")
     goals = tuple(_pose(g, f"goals[{i}]", robot) for i, g in enumerate(goals_raw))
+    start, goals = _in_map_frame(root.get("pose_frame", "drina"), ros_origin, start, goals)
     name = _name(root.get("name", Path(source).stem if source else "scenario"))
     if "description" in root and not isinstance(root["description"], (str, type(None))):
         raise InputError(f"must be text, got {type(root['description']).__name__}", field="description")
@@ -243,35 +247,67 @@ def _robot(v: Any) -> Robot:
     return Robot(modules, side, tuple(hinges), tuple(tuple(r) for r in limits), shapes)
 
 
-def _map(v: Any, base: Path, limit_gb: float, inputs: list[str]) -> Map:
-    """The map; the files it reads are appended to ``inputs``."""
+def _map(v: Any, base: Path, limit_gb: float, inputs: list[str]) -> tuple[Map, tuple[float, float] | None]:
+    """The map and its ROS origin (cm; None without a ros_map); the files it reads are appended to ``inputs``."""
     d = _mapping(v, "map")
     _fields(d, "map", required=set(), optional={"size", "resolution", "inflation", "obstacles", "image", "ros_map"})
     resolution = _number(d.get("resolution", 1.0), "map.resolution", positive=True, within=SIZE)
     inflation = _number(d.get("inflation", 2.0), "map.inflation", nonnegative=True, within=INFLATION)
-    obstacles = []
-    size = None
+    obstacles: list = []
+    rasters: list[tuple[str, Raster, tuple[float, float]]] = []  # (field, raster, its lower-left corner)
+    ros_origin = None
     if "ros_map" in d:
         ref = d["ros_map"]
         if not isinstance(ref, str):
             raise InputError("must be the path of a ROS map_server YAML file", field="map.ros_map")
-        polys, size, _origin = ros_map_obstacles(base / ref, max_memory_gb=limit_gb)
+        ros, ros_origin = ros_map_obstacles(base / ref, max_memory_gb=limit_gb)
         inputs += [str(base / ref), str((base / ref).parent / read_ros_meta(base / ref)["image"])]
-        obstacles.extend(polys)
-    if "size" in d:
-        s = d["size"]
-        if not isinstance(s, list) or len(s) != 2:
-            raise InputError("must be [width, height]", field="map.size")
-        size = (_number(s[0], "map.size[0]", positive=True, within=SIZE),
-                _number(s[1], "map.size[1]", positive=True, within=SIZE))
-    if size is None:
-        raise InputError("missing required field (or give a ros_map)", field="map.size")
+        rasters.append(("map.ros_map", ros, (0.0, 0.0)))
+    size = _size(d["size"]) if "size" in d else None
+    obstacles.extend(_obstacles(d.get("obstacles", []) or []))
+    if "image" in d:
+        rasters.append(_image(d["image"], base, resolution, limit_gb, inputs))
+    size = _size_of_rasters(size, rasters)
     if resolution > min(size):
         raise InputError(f"must be in (0, {min(size):g}] (at most the map's smaller side), got {resolution:g}",
                          field="map.resolution")
-    raw = d.get("obstacles", []) or []
+    for _field, raster, _corner in rasters:
+        obstacles.extend(raster.obstacles)
+    main = max(rasters, key=lambda r: r[1].occupied, default=None)
+    world = Map(size[0], size[1], tuple(obstacles), resolution, inflation,
+                raster=main[0] if main else "", raster_occupied=main[1].occupied if main else 0.0)
+    return world, ros_origin
+
+
+def _size(s: Any) -> tuple[float, float]:
+    if not isinstance(s, list) or len(s) != 2:
+        raise InputError("must be [width, height]", field="map.size")
+    return (_number(s[0], "map.size[0]", positive=True, within=SIZE),
+            _number(s[1], "map.size[1]", positive=True, within=SIZE))
+
+
+def _size_of_rasters(size: tuple[float, float] | None, rasters: list[tuple[str, Raster, tuple[float, float]]],
+                     ) -> tuple[float, float]:
+    """``map.size``, else the rasters' extent (the first one's, from the map's corner); warn when the two disagree."""
+    for name, raster, (ox, oy) in rasters:
+        far = (ox + raster.extent[0], oy + raster.extent[1])
+        if size is None:
+            if min(far) <= 0:
+                raise InputError("the image lies left of or below the map's corner: give map.size", field=name)
+            size = far
+        elif any(abs(a - b) > 1e-6 * max(1.0, abs(b)) for a, b in zip(size, far, strict=True)):
+            warnings.warn(f"map.size {size[0]:g} x {size[1]:g} differs from {name}'s extent {far[0]:g} x {far[1]:g} "
+                          "(from the map's corner): the map is map.size, the image is cut or padded with free space",
+                          MapWarning, stacklevel=2)
+    if size is None:
+        raise InputError("missing required field (or give an image or a ros_map)", field="map.size")
+    return size
+
+
+def _obstacles(raw: Any) -> list:
     if not isinstance(raw, list):
         raise InputError("must be a list of polygons", field="map.obstacles")
+    out = []
     for i, poly in enumerate(raw):
         f = f"map.obstacles[{i}]"
         if not isinstance(poly, list):
@@ -281,20 +317,51 @@ def _map(v: Any, base: Path, limit_gb: float, inputs: list[str]) -> Map:
                 raise InputError(f"vertex {j} must be [x, y]", field=f)
             _number(pt[0], f"{f}[{j}][0]")
             _number(pt[1], f"{f}[{j}][1]")
-        obstacles.append(Map.polygon(poly, field=f))
-    if "image" in d:
-        img = _mapping(d["image"], "map.image")
-        _fields(img, "map.image", required={"file"}, optional={"origin"})
-        if not isinstance(img["file"], str):
-            raise InputError("must be a file path", field="map.image.file")
-        origin = img.get("origin", [0, 0])
-        if not isinstance(origin, list) or len(origin) != 2:
-            raise InputError("must be [x, y]", field="map.image.origin")
-        ox = _number(origin[0], "map.image.origin[0]")
-        oy = _number(origin[1], "map.image.origin[1]")
-        obstacles.extend(image_obstacles(base / img["file"], resolution, (ox, oy), max_memory_gb=limit_gb))
-        inputs.append(str(base / img["file"]))
-    return Map(size[0], size[1], tuple(obstacles), resolution, inflation)
+        out.append(Map.polygon(poly, field=f))
+    return out
+
+
+def _image(v: Any, base: Path, resolution: float, limit_gb: float, inputs: list[str],
+           ) -> tuple[str, Raster, tuple[float, float]]:
+    """``map.image``: its file, origin, pixel size (``resolution``), ``negate`` and ``threshold``."""
+    img = _mapping(v, "map.image")
+    _fields(img, "map.image", required={"file"}, optional={"origin", "resolution", "negate", "threshold"})
+    if not isinstance(img["file"], str):
+        raise InputError("must be a file path", field="map.image.file")
+    origin = img.get("origin", [0, 0])
+    if not isinstance(origin, list) or len(origin) != 2:
+        raise InputError("must be [x, y]", field="map.image.origin")
+    corner = (_number(origin[0], "map.image.origin[0]"), _number(origin[1], "map.image.origin[1]"))
+    pixel = _number(img.get("resolution", resolution), "map.image.resolution", positive=True, within=SIZE)
+    negate = img.get("negate", False)
+    if not isinstance(negate, bool):
+        raise InputError(f"must be true or false, got {_shown(negate)}", field="map.image.negate")
+    threshold = _number(img.get("threshold", DEFAULT_THRESHOLD), "map.image.threshold", within=(0.0, 255.0))
+    raster = image_obstacles(base / img["file"], pixel, corner, negate=negate, threshold=threshold,
+                             max_memory_gb=limit_gb)
+    inputs.append(str(base / img["file"]))
+    return "map.image", raster, corner
+
+
+#: ``pose_frame``'s values: drina's map frame (cm, the map's lower-left corner at 0), or the ROS map's frame (metres).
+POSE_FRAMES = ("drina", "ros_map")
+
+
+def _in_map_frame(frame: Any, ros_origin: tuple[float, float] | None, start: Pose, goals: tuple[Pose, ...],
+                  ) -> tuple[Pose, tuple[Pose, ...]]:
+    """The poses in drina's frame: with ``pose_frame: ros_map``, x and y are metres in the ROS map's frame."""
+    if frame not in POSE_FRAMES:
+        raise InputError(f"must be one of {', '.join(POSE_FRAMES)}, got {_shown(frame)}", field="pose_frame")
+    if frame == "drina":
+        return start, goals
+    if ros_origin is None:
+        raise InputError("ros_map poses need a map.ros_map (whose origin they are measured from)", field="pose_frame")
+    ox, oy = ros_origin
+
+    def convert(p: Pose) -> Pose:
+        return Pose(round(100.0 * p.x - ox, 9), round(100.0 * p.y - oy, 9), p.q)
+
+    return convert(start), tuple(convert(g) for g in goals)
 
 
 def _pose(v: Any, field: str, robot: Robot) -> Pose:

@@ -80,8 +80,15 @@ def _angles_equal(a: float, b: float, tol: float = 1e-6) -> bool:
 
 
 def validate_plan(plan: Plan | dict[str, Any], problem: Problem, *, sample_mm: float = 0.5) -> list[str]:
-    """Everything wrong with a solved plan, or ``[]``."""
+    """Everything wrong with a solved plan, or ``[]``.
+
+    A scenario that sets ``planner.snap: true`` is checked with its poses snapped (:func:`drina.snap.snapped`).
+    """
     data = plan.to_dict() if isinstance(plan, Plan) else plan
+    if problem.options.get("snap") is True:
+        from drina.snap import snapped
+
+        problem = snapped(problem)[0]
     errors: list[str] = []
     if data.get("status") != "solved":
         return [f"status is {data.get('status')!r}, not 'solved'"]

@@ -28,6 +28,10 @@ class Map:
     obstacles: tuple[Polygon, ...] = ()
     resolution: float = 1.0
     inflation: float = 2.0
+    #: the field a raster came from (``map.image``, ``map.ros_map``), "" for a map of polygons only
+    raster: str = ""
+    #: the fraction of that raster's pixels that are obstacles
+    raster_occupied: float = 0.0
     _tree: shapely.STRtree = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
@@ -58,6 +62,18 @@ class Map:
         if not poly.is_valid:
             raise InputError(f"is not a simple polygon ({shapely.is_valid_reason(poly)})", field=field)
         return poly
+
+    def inverted_hint(self, *, collides: bool = False) -> str:
+        """A hint for an error on a raster map whose image may be inverted ("" when none applies).
+
+        Given when most of the raster is obstacle, or (``collides``) when a pose
+        collides on a raster map.
+        """
+        if not self.raster or not (collides or self.raster_occupied > 0.5):
+            return ""
+        fix = "negate in the ROS map YAML" if self.raster == "map.ros_map" else "map.image.negate or map.image.threshold"
+        return (f" (is the image inverted? {100 * self.raster_occupied:.0f} % of {self.raster}'s pixels are obstacles: "
+                f"see {fix})")
 
     @property
     def bounds(self) -> Polygon:

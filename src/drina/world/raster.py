@@ -4,7 +4,10 @@ from __future__ import annotations
 
 import math
 import warnings
+from collections.abc import Callable
+from dataclasses import dataclass
 from pathlib import Path
+from typing import TypeVar
 
 import numpy as np
 from numpy.typing import NDArray
@@ -14,6 +17,8 @@ from shapely.geometry import Polygon, box
 from drina import memory_budget as budget
 from drina.errors import InputError
 from drina.safe_yaml import load_yaml
+
+_T = TypeVar("_T")
 
 
 def occupied_rectangles(occupied: NDArray[np.bool_]) -> list[tuple[int, int, int, int]]:
@@ -99,6 +104,11 @@ def read_gray(path: Path, field: str, *, max_memory_gb: float = budget.DEFAULT_M
     Images of more pixels than Pillow's ``Image.MAX_IMAGE_PIXELS`` (or whose
     arrays would pass ``max_memory_gb``) are refused before they are decoded.
     """
+    return _read(path, field, max_memory_gb, _gray_values)
+
+
+def _read(path: Path, field: str, max_memory_gb: float, decode: Callable[[Image.Image, Path, str], _T]) -> _T:
+    """Open an image within the pixel cap and the memory budget, and ``decode`` it."""
     if not path.is_file():
         raise InputError(f"image file not found: {path}", field=field)
     try:
@@ -112,7 +122,7 @@ def read_gray(path: Path, field: str, *, max_memory_gb: float = budget.DEFAULT_M
                                      f"{cap:.3g} (Pillow's MAX_IMAGE_PIXELS) drina reads", field=field)
                 budget.check(w * h * 48.0, what=f"the image {path} ({w} x {h} pixels)", field=field,
                              limit_gb=max_memory_gb)
-                return _gray_values(im, path, field)
+                return decode(im, path, field)
     except Image.DecompressionBombError:  # Pillow's own refusal, above twice the cap
         raise InputError(f"the image {path} has more pixels than the {_pixel_cap() or 0:.3g} (Pillow's "
                          "MAX_IMAGE_PIXELS) drina reads", field=field) from None
@@ -121,27 +131,64 @@ def read_gray(path: Path, field: str, *, max_memory_gb: float = budget.DEFAULT_M
 
 
 def _gray_values(im: Image.Image, path: Path, field: str) -> NDArray[np.float64]:
+    grey, alpha = _grey_and_alpha(im, path, field)
+    return grey if alpha is None else grey * alpha + 255.0 * (1.0 - alpha)
+
+
+def _grey_and_alpha(im: Image.Image, path: Path, field: str) -> tuple[NDArray[np.float64], NDArray[np.float64] | None]:
+    """Grey values (0..255) and, for an image with an alpha channel, its opacity (0..1); None when it has none."""
     mode = im.mode
     if mode in _SIXTEEN_BIT:
-        return np.clip(np.asarray(im, dtype=np.float64), 0, 65535) * (255.0 / 65535.0)
+        return np.clip(np.asarray(im, dtype=np.float64), 0, 65535) * (255.0 / 65535.0), None
     if mode == "F":
         raise InputError(f"the image {path} holds floating-point pixels: use an 8- or 16-bit image", field=field)
     if mode == "P" and "transparency" in im.info or mode in ("LA", "La", "PA", "RGBA", "RGBa"):
         rgba = np.asarray(im.convert("RGBA"), dtype=np.float64)
         grey = rgba[..., 0] * 0.299 + rgba[..., 1] * 0.587 + rgba[..., 2] * 0.114
-        alpha = rgba[..., 3] / 255.0
-        return grey * alpha + 255.0 * (1.0 - alpha)
-    return np.asarray(im.convert("L"), dtype=np.float64)
+        return grey, rgba[..., 3] / 255.0
+    return np.asarray(im.convert("L"), dtype=np.float64), None
 
 
-def image_obstacles(path: Path, pixel: float, origin: tuple[float, float], *, field: str = "map.image",
-                    max_memory_gb: float = budget.DEFAULT_MAX_MEMORY_GB) -> list[Polygon]:
-    """Obstacles of a PNG (or any Pillow image): pixels darker than mid-grey (< 128)."""
+def read_grey_alpha(path: Path, field: str, *, max_memory_gb: float = budget.DEFAULT_MAX_MEMORY_GB,
+                    ) -> tuple[NDArray[np.float64], NDArray[np.float64] | None]:
+    """Like :func:`read_gray`, but the grey values are not composited: also the opacity (None without alpha)."""
+    return _read(path, field, max_memory_gb, _grey_and_alpha)
+
+
+@dataclass(frozen=True)
+class Raster:
+    """The obstacles a raster map makes, and what the map's checks and hints need to know of it."""
+
+    obstacles: list[Polygon]
+    #: the image's extent in map units (width, height)
+    extent: tuple[float, float]
+    #: the fraction of its pixels that are obstacles (a hint that an image is inverted when most are)
+    occupied: float
+
+
+#: The default threshold of ``map.image``: a pixel darker than this (0..255 grey) is an obstacle.
+DEFAULT_THRESHOLD = 128.0
+
+
+def image_obstacles(path: Path, pixel: float, origin: tuple[float, float], *, negate: bool = False,
+                    threshold: float = DEFAULT_THRESHOLD, field: str = "map.image",
+                    max_memory_gb: float = budget.DEFAULT_MAX_MEMORY_GB) -> Raster:
+    """Obstacles of a PNG (or any Pillow image): pixels darker than ``threshold`` (lighter ones with ``negate``).
+
+    ``pixel`` is the side of one pixel in map units; ``origin`` the map position of the image's lower-left corner.
+    """
     gray = read_gray(path, f"{field}.file", max_memory_gb=max_memory_gb)
-    return mask_to_polygons(gray < 128, pixel, origin, field=f"{field}.file")
+    occupied = gray > 255.0 - threshold if negate else gray < threshold
+    return _raster(occupied, pixel, origin, f"{field}.file")
 
 
-#: map_server's modes; drina treats unknown cells as obstacles in both it reads.
+def _raster(occupied: NDArray[np.bool_], pixel: float, origin: tuple[float, float], field: str) -> Raster:
+    rows, cols = occupied.shape
+    share = float(occupied.mean()) if occupied.size else 0.0
+    return Raster(mask_to_polygons(occupied, pixel, origin, field=field), (cols * pixel, rows * pixel), share)
+
+
+#: map_server's modes drina reads (see :func:`ros_occupied`); ``raw`` is refused.
 ROS_MODES = ("trinary", "scale")
 
 
@@ -183,6 +230,9 @@ def read_ros_meta(path: Path, field: str = "map.ros_map") -> dict:
     if negate not in (0, 1) or isinstance(negate, (bool, float)):
         raise InputError(f"negate must be 0 or 1, got {negate!r}"[:120], field=field, file=file)
     mode = meta.get("mode", "trinary")
+    if mode == "raw":
+        raise InputError("mode raw is not supported (its pixels are occupancy values, not grey levels): save the map "
+                         "in trinary or scale mode", field=field, file=file)
     if mode not in ROS_MODES:
         raise InputError(f"mode must be one of {', '.join(ROS_MODES)}, got {mode!r}"[:120], field=field, file=file)
     occ = _ros_number(meta, "occupied_thresh", path, field, 0.65)
@@ -194,27 +244,42 @@ def read_ros_meta(path: Path, field: str = "map.ros_map") -> dict:
 
 
 def ros_map_obstacles(path: Path, *, field: str = "map.ros_map", max_memory_gb: float = budget.DEFAULT_MAX_MEMORY_GB,
-                      ) -> tuple[list[Polygon], tuple[float, float], tuple[float, float]]:
+                      ) -> tuple[Raster, tuple[float, float]]:
     """Obstacles of a ROS map_server map, converted from metres to centimetres.
 
-    Returns the polygons, the map's size ``(width, height)`` in cm and the ROS
+    Returns the raster (its extent is the map's size in cm) and the ROS
     ``origin`` in cm.  map_server's origin is the world pose of the image's
     lower-left pixel; drina's map frame puts that corner at (0, 0), so a
     world point ``(X, Y)`` (cm) is ``(X - origin_x, Y - origin_y)`` in drina.
     A non-zero origin yaw is rejected: drina maps are axis-aligned.
-    Cells with occupancy probability above ``occupied_thresh`` are obstacles;
-    unknown cells are treated as free only if below ``free_thresh``, otherwise
-    as obstacles (a planner should not drive into the unknown).
     """
     meta = read_ros_meta(path, field)
     res_cm = meta["resolution"] * 100.0
     ox, oy = meta["origin"][0] * 100.0, meta["origin"][1] * 100.0
     if abs(meta["origin"][2]) > 1e-9:
         raise InputError(f"a rotated origin (yaw {meta['origin'][2]:g}) is not supported", field=field, file=str(path))
-    gray = read_gray(path.parent / meta["image"], f"{field}.image", max_memory_gb=max_memory_gb)
-    p = gray / 255.0 if meta["negate"] else (255.0 - gray) / 255.0
+    image = path.parent / meta["image"]
+    if meta["mode"] == "scale":
+        grey, alpha = read_grey_alpha(image, f"{field}.image", max_memory_gb=max_memory_gb)
+    else:
+        grey, alpha = read_gray(image, f"{field}.image", max_memory_gb=max_memory_gb), None
+    occupied = ros_occupied(grey, alpha, meta)
+    return _raster(occupied, res_cm, (0.0, 0.0), f"{field}.image"), (ox, oy)
+
+
+def ros_occupied(grey: NDArray[np.float64], alpha: NDArray[np.float64] | None, meta: dict) -> NDArray[np.bool_]:
+    """The cells drina keeps out of: map_server's occupied (100) and unknown (-1) cells.
+
+    As map_server reads them: ``p = (255 - grey) / 255`` (``grey / 255`` with
+    ``negate``); ``p > occupied_thresh`` is occupied, ``p < free_thresh`` free.
+    A cell in between is unknown in ``trinary`` mode; in ``scale`` mode it is a
+    cost of 1..99 (which drina, having no costs, drives through) unless the
+    pixel is not fully opaque, which makes it unknown.  In ``trinary`` mode an
+    alpha channel is composited over white, as every image drina reads.
+    """
+    p = grey / 255.0 if meta["negate"] else (255.0 - grey) / 255.0
     occ_t, free_t = meta["occupied_thresh"], meta["free_thresh"]
-    occupied = (p > occ_t) | (p >= free_t) & (p <= occ_t)
-    rows, cols = gray.shape
-    polys = mask_to_polygons(occupied, res_cm, (0.0, 0.0), field=f"{field}.image")
-    return polys, (cols * res_cm, rows * res_cm), (ox, oy)
+    between = (p >= free_t) & (p <= occ_t)
+    if meta["mode"] == "scale":
+        between &= np.zeros(grey.shape, dtype=bool) if alpha is None else alpha < 1.0
+    return (p > occ_t) | between
