@@ -215,7 +215,7 @@ def _load_plugins() -> None:
     """Import the modules that add sub-commands (each is optional)."""
     import importlib
 
-    for mod in ("drina.viz.commands", "drina.bench.commands", "drina.reproduce", "drina.generator.commands",
+    for mod in ("drina.viz.commands", "drina.viz.show", "drina.bench.commands", "drina.reproduce", "drina.generator.commands",
                 "drina.trajectory.commands"):
         try:
             importlib.import_module(mod)

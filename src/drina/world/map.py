@@ -10,10 +10,11 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 import shapely
-from numpy.typing import NDArray
+from numpy.typing import ArrayLike, NDArray
 from shapely.geometry import Polygon, box
 
 from drina.errors import InputError
@@ -41,9 +42,48 @@ class Map:
                 raise InputError(f"must be a positive number, got {v!r}", field=f"map.{name}")
         if not np.isfinite(self.inflation) or self.inflation < 0:
             raise InputError(f"must be a number >= 0, got {self.inflation!r}", field="map.inflation")
-        obs = tuple(o for o in self.obstacles if not o.is_empty)
+        obs = tuple(o if isinstance(o, shapely.Geometry) else Map.polygon(o, field=f"map.obstacles[{i}]")
+                    for i, o in enumerate(self.obstacles))
+        obs = tuple(o for o in obs if not o.is_empty)
         object.__setattr__(self, "obstacles", obs)
         object.__setattr__(self, "_tree", shapely.STRtree(list(obs)))
+
+    @classmethod
+    def from_polygons(cls, width: float, height: float, polygons: Sequence[Any] = (), *, resolution: float = 1.0,
+                      inflation: float = 2.0) -> Map:
+        """A ``width`` x ``height`` map (cm) with obstacles given as plain lists ``[[x, y], ...]`` (or shapely polygons).
+
+        ``Map.from_polygons(200, 120, [[[80, 0], [120, 0], [120, 45], [80, 45]]])`` is the map of a
+        scenario's ``map: {size: [200, 120], obstacles: [...]}``; a bad polygon raises InputError naming it.
+        """
+        if isinstance(polygons, (str, bytes)) or not isinstance(polygons, Sequence):
+            raise InputError("must be a list of polygons", field="map.obstacles")
+        return cls(float(width), float(height), tuple(polygons), float(resolution), float(inflation))
+
+    @classmethod
+    def from_array(cls, occupancy: ArrayLike, resolution: float, origin: Sequence[float] = (0.0, 0.0), *,
+                   inflation: float = 2.0, size: Sequence[float] | None = None, grid: float | None = None) -> Map:
+        """A map from an occupancy array: ``occupancy[j, i]`` is the cell whose lower-left corner is
+        ``origin + (i, j) * resolution`` (row 0 is the bottom, as in a ROS OccupancyGrid; flip an image's
+        rows with ``np.flipud``).
+
+        Any nonzero value (True, 100, -1 for unknown) is an obstacle.  ``resolution`` is a cell's side
+        (cm); ``size`` the map's (default: up to the array's far corner); ``grid`` the planning grid's
+        step (default ``resolution``).
+        """
+        from drina.world.raster import mask_to_polygons
+
+        occ = np.asarray(occupancy)
+        if occ.ndim != 2 or occ.size == 0:
+            raise InputError(f"must be a 2-D array of cells, got shape {occ.shape}", field="occupancy")
+        if not np.isfinite(resolution) or resolution <= 0:
+            raise InputError(f"must be a positive number, got {resolution!r}", field="resolution")
+        ox, oy = (float(v) for v in origin)
+        rows, cols = occ.shape
+        w, h = (float(v) for v in size) if size is not None else (ox + cols * resolution, oy + rows * resolution)
+        polys = mask_to_polygons(np.flipud(occ != 0), float(resolution), (ox, oy), field="occupancy")
+        return cls(w, h, tuple(polys), float(grid if grid is not None else resolution), float(inflation),
+                   raster="occupancy", raster_occupied=float(np.count_nonzero(occ)) / occ.size)
 
     @staticmethod
     def polygon(vertices: Sequence[Sequence[float]], *, field: str = "map.obstacles") -> Polygon:
@@ -71,7 +111,8 @@ class Map:
         """
         if not self.raster or not (collides or self.raster_occupied > 0.5):
             return ""
-        fix = "negate in the ROS map YAML" if self.raster == "map.ros_map" else "map.image.negate or map.image.threshold"
+        fix = {"map.ros_map": "negate in the ROS map YAML", "occupancy": "which value the array gives free cells"}.get(
+            self.raster, "map.image.negate or map.image.threshold")
         return (f" (is the image inverted? {100 * self.raster_occupied:.0f} % of {self.raster}'s pixels are obstacles: "
                 f"see {fix})")
 
