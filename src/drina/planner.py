@@ -13,7 +13,7 @@ from drina import memory_budget
 from drina.errors import InputError
 from drina.plan import Plan
 from drina.problem import Problem
-from drina.search.base import NO_PATH, SOLVED, Budget, ProgressCallback, SegmentResult
+from drina.search.base import LIMIT_REACHED, NO_PATH, SOLVED, Budget, ProgressCallback, SegmentResult
 from drina.search.lattice import Lattice
 from drina.search.paper import PaperEngine
 from drina.snap import nearest_note, snapped
@@ -147,6 +147,15 @@ def check_problem(problem: Problem) -> tuple[CollisionChecker, Lattice, list[tup
     return checker, lattice, keys
 
 
+def _failed_leg(i: int, goals: int, status: str, why: str) -> str:
+    """The message of a mission that stopped at goal ``i`` (0-based; numbered from 1 for people)."""
+    if goals == 1:
+        return why
+    reached = "goal 1" if i == 1 else f"goals 1 to {i}"
+    kept = f"; the plan keeps its way to {reached}" if i and status == LIMIT_REACHED else ""
+    return f"goal {i + 1} of {goals}: {why}{kept}"
+
+
 def _snap_option(problem: Problem, options: dict[str, Any]) -> bool:
     """``snap`` as given to :func:`plan` (taken out of the engine's options), else the scenario's ``planner.snap``."""
     value = options.pop("snap") if "snap" in options else problem.options.get("snap", False)
@@ -244,7 +253,7 @@ def plan(
         seg_stats.append({"goal": i, "status": res.status, "expansions": res.expansions, **res.stats})
         if res.status != SOLVED:
             status = res.status
-            message = f"goal {i}: {res.message}" if len(goal_keys) > 1 else res.message
+            message = _failed_leg(i, len(goal_keys), res.status, res.message)
             break
         path = res.path if not paths else res.path[1:]
         first = max(n_states - 1, 0)
@@ -269,7 +278,7 @@ def plan(
         stats["snapped"] = notes
     if status == NO_PATH and problem.world.inverted_hint():
         message += problem.world.inverted_hint()
-    if status == SOLVED:
+    if status == SOLVED or status == LIMIT_REACHED and paths:  # a stopped mission keeps the legs it solved
         keys = np.concatenate(paths, axis=0)
         xs, ys, qs = lattice.states(keys)
     else:

@@ -80,7 +80,13 @@ def _angles_equal(a: float, b: float, tol: float = 1e-6) -> bool:
 
 
 def validate_plan(plan: Plan | dict[str, Any], problem: Problem, *, sample_mm: float = 0.5) -> list[str]:
-    """Everything wrong with a solved plan, or ``[]``.
+    """Everything wrong with a plan, or ``[]``.
+
+    A solved plan must go from the start through every goal.  A plan that is
+    not solved (a mission stopped by a limit keeps the legs it solved) is held
+    to the same rules for the states it has: from the start, through the
+    goals its segments reach, each leg complete, fewer legs than goals; one
+    without states has nothing wrong.
 
     A scenario that sets ``planner.snap: true`` is checked with its poses snapped (:func:`drina.snap.snapped`).
     """
@@ -90,11 +96,10 @@ def validate_plan(plan: Plan | dict[str, Any], problem: Problem, *, sample_mm: f
 
         problem = snapped(problem)[0]
     errors: list[str] = []
-    if data.get("status") != "solved":
-        return [f"status is {data.get('status')!r}, not 'solved'"]
+    solved = data.get("status") == "solved"
     states = data["states"]
     if not states:
-        return ["a solved plan has no states"]
+        return ["a solved plan has no states"] if solved else []
     rob = data["robot"]
     n, side = int(rob["modules"]), float(rob["side"])
     hinges = list(rob.get("hinges") or problem.robot.hinges)
@@ -165,8 +170,10 @@ def validate_plan(plan: Plan | dict[str, Any], problem: Problem, *, sample_mm: f
     ):
         errors.append("the first state is not the scenario's start")
     segs = data.get("segments", [])
-    if len(segs) != len(problem.goals):
+    if solved and len(segs) != len(problem.goals):
         errors.append(f"{len(segs)} segments for {len(problem.goals)} goals")
+    if not solved and len(segs) >= len(problem.goals):
+        errors.append(f"a plan that is not solved has {len(segs)} segments for {len(problem.goals)} goals")
     for i, (seg, goal) in enumerate(zip(segs, problem.goals)):
         last = seg["last_state"]
         if not (0 <= last < len(states)):

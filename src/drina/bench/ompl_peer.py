@@ -253,7 +253,7 @@ def solve_with_ompl(
     for i, goal_pose in enumerate(problem.goals):
         left = time_limit - (time.perf_counter() - t_start)
         if left <= 0:
-            out.update(status="limit_reached", ompl_status=STATUS_TIMEOUT, message=f"goal {i}: time limit reached")
+            out.update(status="limit_reached", ompl_status=STATUS_TIMEOUT, message=f"goal {i + 1}: time limit reached")
             break
         s0 = start.copy()
         s0[2] = wrap180(s0[2])
@@ -286,7 +286,7 @@ def solve_with_ompl(
             out["ompl_status"] = code if code != STATUS_EXACT else STATUS_APPROXIMATE
             out["status"] = {STATUS_TIMEOUT: "limit_reached", STATUS_APPROXIMATE: "approximate"}.get(out["ompl_status"], "error")
             what = OMPL_STATUS[out["ompl_status"]]
-            out["message"] = f"goal {i}: {what}" if len(problem.goals) > 1 else what
+            out["message"] = f"goal {i + 1}: {what}" if len(problem.goals) > 1 else what
             break
         path = pdef.getSolutionPath()
         raw = _path_array(path, dim)
