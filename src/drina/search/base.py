@@ -26,6 +26,10 @@ class Progress:
     best_h: float
     elapsed: float
     segment: int = 0
+    #: what the engine is doing: ``preparing`` (the map's and the goal's fields), ``searching`` or ``improving``
+    phase: str = "searching"
+    #: the phase's own figures in a few words (the field being made and its cells, the best cost so far)
+    detail: str = ""
 
 
 ProgressCallback = Callable[[Progress], None]

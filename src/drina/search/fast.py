@@ -79,6 +79,7 @@ from drina.kinematics import module_centres
 from drina.robot import Robot
 from drina.search import fast_kernels as K
 from drina.search.base import LIMIT_REACHED, NO_PATH, SOLVED, Budget, Progress, SegmentResult, check_number, check_weight
+from drina.search.fields import FieldTimeout, distance_field
 from drina.search.lattice import Lattice, successor_moves
 from drina.search.shortcut import shortcut
 from drina.world.collision import EPS, CollisionChecker
@@ -180,6 +181,50 @@ class _Prepared:
     relaxed: NDArray[np.bool_]
     #: 8-connected components of ``relaxed`` (0: blocked), for the reachability test
     labels: NDArray[np.int32]
+    #: 4-connected components of ``free1`` (0: blocked): module 1's reachability (the paper's inner search)
+    labels4: NDArray[np.int32]
+
+
+@dataclass
+class _Fields:
+    """The heuristic's fields toward one goal (see :meth:`FastEngine._fields`)."""
+
+    lattice: Lattice
+    field4: NDArray[np.float64]
+    mfields: NDArray[np.float64]
+    centres: NDArray[np.float64]
+
+
+#: How many goals' fields an engine keeps: a segment's two searches need its goal's and its start's (the
+#: previous goal's), so that the next segment's reverse search finds its fields made.
+FIELDS_KEPT = 2
+
+
+class _OutOfTime(Exception):
+    """The time limit passed while preparing (caught by the search, which ends with ``limit_reached``)."""
+
+
+def _field(free: NDArray[np.bool_], si: list, sj: list, sd: list, res: float, neighbourhood: int,
+           budget: Budget | None, what: str) -> NDArray[np.float64]:
+    """A distance field (:func:`drina.search.fields.distance_field`), stopped by the budget's deadline."""
+    try:
+        return distance_field(free, np.array(si, dtype=np.int64), np.array(sj, dtype=np.int64),
+                              np.array(sd, dtype=np.float64), res, neighbourhood,
+                              None if budget is None else budget.deadline)
+    except FieldTimeout:
+        raise _OutOfTime(what) from None
+
+
+def _check_time(budget: Budget | None, what: str, segment: int = 0, cells: float = 0.0) -> None:
+    """Between preparation steps: stop past the deadline, and report the phase to the progress callback."""
+    if budget is None:
+        return
+    now = time.perf_counter()
+    if now >= budget.deadline:
+        raise _OutOfTime(what)
+    if budget.on_progress is not None:
+        budget.on_progress(Progress(0, 0, math.inf, now - budget.started, segment, phase="preparing",
+                                    detail=f"{what}, {cells / 1e6:.1f} M cells" if cells else what))
 
 
 class FastEngine:
@@ -243,33 +288,92 @@ class FastEngine:
         self.split = split
         self.paper_seed = paper_seed
         self._prepared: dict[int, tuple[Lattice, _Prepared]] = {}
+        self._field_cache: dict[tuple, _Fields] = {}  # by (lattice, goal, fields wanted); kept in use order
         # before any budget starts: compiling (first run after installing) or loading the kernels
         # from numba's disk cache must not eat the caller's time limit
         warm_up()
 
     # -- preparation (once per lattice, then once per goal) --------------------------
-    def _prepare(self, lattice: Lattice) -> _Prepared:
+    def _prepare(self, lattice: Lattice, budget: Budget | None = None, segment: int = 0) -> _Prepared:
+        """What depends on the map only: the collision tables, the free-cell masks and their components.
+
+        With ``budget``, the deadline is checked between the steps (raising :class:`_OutOfTime`).
+        """
         hit = self._prepared.get(id(lattice))
         if hit is not None and hit[0] is lattice:
             return hit[1]
         robot = lattice.robot
+        nx, ny = lattice.grid_shape
+        _check_time(budget, "collision tables", segment)
         theta0 = np.cumsum(np.asarray(lattice.q0, dtype=float))
         geo = build_geo(robot, lattice.world, theta0, lattice.angle_step, (lattice.origin.x, lattice.origin.y),
                         lattice.resolution)
+        _check_time(budget, "clearance grid", segment, nx * ny)
         gx, gy = lattice.grid_xy()
-        nx, ny = lattice.grid_shape
-        clearance = grid_clearance(lattice.world, gx[0], gy[0], lattice.resolution, nx, ny)
+        # exact wherever it is below the cap, which lies above both masks' thresholds: the masks are exact
+        cap = robot.side / 2.0 + lattice.world.inflation + 2.0 * lattice.resolution
+        clearance = grid_clearance(lattice.world, gx[0], gy[0], lattice.resolution, nx, ny, cap=cap)
         # as heuristics.single_module_free (which the paper engine's inner A* uses), compiled
         free1 = clearance >= robot.side / 2.0 - EPS
         # every module centre of a valid state lies within res/sqrt2 of a grid point of this mask
         relaxed = clearance >= robot.side / 2.0 - lattice.resolution / math.sqrt(2.0) - EPS
+        del clearance
+        _check_time(budget, "free-space components", segment, nx * ny)
         labels, _ = ndimage.label(relaxed, structure=np.ones((3, 3), dtype=bool))
-        prep = _Prepared(geo, free1, relaxed, labels)
+        labels4, _ = ndimage.label(free1)
+        prep = _Prepared(geo, free1, relaxed, labels, labels4)
         self._prepared = {id(lattice): (lattice, prep)}
         return prep
 
-    def _spec(self, lattice: Lattice, prep: _Prepared, goal: tuple[int, ...],
-              need_fields: bool = True, reverse: bool = False) -> tuple[K.Spec, NDArray[np.float64]]:
+    def _fields(self, lattice: Lattice, prep: _Prepared, goal: tuple[int, ...], need_fields: bool,
+                budget: Budget | None = None, segment: int = 0) -> _Fields:
+        """The heuristic's distance fields toward ``goal``, made once per goal (and kept for the next search).
+
+        Module 1's 4-connected field over single-module free cells (the
+        paper's heuristic, equation (8)'s inner A*) only for ``heuristic:
+        paper``; with ``need_fields`` every module's 16-connected field to its
+        goal centre over the relaxed mask.
+        """
+        key = (id(lattice), tuple(int(v) for v in goal), need_fields, self.heuristic)
+        hit = self._field_cache.pop(key, None)
+        if hit is not None and hit.lattice is lattice:
+            self._field_cache[key] = hit  # most recently used last
+            return hit
+        while len(self._field_cache) >= FIELDS_KEPT:  # before making new ones: never more than FIELDS_KEPT alive
+            self._field_cache.pop(next(iter(self._field_cache)))
+        robot = lattice.robot
+        n = robot.modules
+        nx, ny = lattice.grid_shape
+        res = lattice.resolution
+        goal_c = np.asarray(goal, dtype=np.int64)
+        if self.heuristic == "paper":
+            _check_time(budget, "module 1's distance field", segment, nx * ny)
+            gi, gj = goal[0] - lattice.ix_min, goal[1] - lattice.iy_min
+            field4 = _field(prep.free1, [gi], [gj], [0.0], res, 4, budget, "module 1's distance field")
+        else:
+            field4 = np.full((1, 1), np.inf)  # read by the paper's heuristic only (reachability uses labels4)
+        gx_, gy_, gq = lattice.states(goal_c[None, :])
+        centres = module_centres(robot, gx_[0], gy_[0], gq[0])
+        x0 = lattice.origin.x + lattice.ix_min * res
+        y0 = lattice.origin.y + lattice.iy_min * res
+        # the paper's heuristic with one queue reads no module field (reachability uses prep.labels)
+        mfields = np.zeros((n, nx, ny)) if need_fields else np.full((n, 2, 2), np.inf)
+        for i, (cx, cy) in enumerate(centres if need_fields else ()):
+            _check_time(budget, f"distance field of module {i + 1} of {n}", segment, nx * ny)
+            fi, fj = (cx - x0) / res, (cy - y0) / res
+            si, sj, sd = [], [], []
+            for a in range(int(math.floor(fi)) - 1, int(math.floor(fi)) + 3):
+                for b in range(int(math.floor(fj)) - 1, int(math.floor(fj)) + 3):
+                    si.append(a)
+                    sj.append(b)
+                    sd.append(math.hypot(a - fi, b - fj) * res)
+            mfields[i] = _field(prep.relaxed, si, sj, sd, res, 16, budget, f"distance field of module {i + 1}")
+        made = self._field_cache[key] = _Fields(lattice, field4, mfields, centres)
+        return made
+
+    def _spec(self, lattice: Lattice, prep: _Prepared, goal: tuple[int, ...], need_fields: bool = True,
+              reverse: bool = False, budget: Budget | None = None, segment: int = 0,
+              ) -> tuple[K.Spec, NDArray[np.float64]]:
         robot = lattice.robot
         n = robot.modules
         T = lattice.heading_steps
@@ -291,28 +395,10 @@ class FastEngine:
         move_lin = np.any(moves[:, :2] != 0, axis=1)
         goal_c = np.asarray(goal, dtype=np.int64)
         goal_key = int(((goal_c - lo) * stride).sum())
-        # module 1: 4-connected lattice distance over single-module free cells (equation (8)'s inner A*)
-        gi, gj = goal[0] - lattice.ix_min, goal[1] - lattice.iy_min
-        field4 = K.grid_dijkstra(prep.free1, np.array([gi]), np.array([gj]), np.array([0.0]), res, 4)
-        # every module: 16-connected distance to its goal centre over the relaxed mask
-        gx_, gy_, gq = lattice.states(goal_c[None, :])
-        centres = module_centres(robot, gx_[0], gy_[0], gq[0])
+        made = self._fields(lattice, prep, goal, need_fields, budget, segment)
+        field4, mfields, centres = made.field4, made.mfields, made.centres
         x0 = lattice.origin.x + lattice.ix_min * res
         y0 = lattice.origin.y + lattice.iy_min * res
-        if not need_fields:
-            # the paper's heuristic with one queue reads no module field (reachability uses prep.labels)
-            mfields = np.full((n, 2, 2), np.inf)
-        else:
-            mfields = np.zeros((n, nx, ny))
-        for i, (cx, cy) in enumerate(centres if need_fields else ()):
-            fi, fj = (cx - x0) / res, (cy - y0) / res
-            si, sj, sd = [], [], []
-            for a in range(int(math.floor(fi)) - 1, int(math.floor(fi)) + 3):
-                for b in range(int(math.floor(fj)) - 1, int(math.floor(fj)) + 3):
-                    si.append(a)
-                    sj.append(b)
-                    sd.append(math.hypot(a - fi, b - fj) * res)
-            mfields[i] = K.grid_dijkstra(prep.relaxed, np.array(si), np.array(sj), np.array(sd), res, 16)
         coef = self._angle_coef(lattice)
         shape_k = np.zeros(n - 1, dtype=np.int64)
         straight = straight_shape(robot)
@@ -528,10 +614,15 @@ class FastEngine:
         t0 = time.perf_counter()
         robot = lattice.robot
         n = robot.modules
-        prep = self._prepare(lattice)
         queues = 2 if self._use_straight_queue(robot) else 1
-        spec, goal_centres = self._spec(lattice, prep, goal, need_fields=self.heuristic == "modules" or queues > 1,
-                                        reverse=reverse)
+        try:
+            prep = self._prepare(lattice, budget, segment)
+            spec, goal_centres = self._spec(lattice, prep, goal, need_fields=self.heuristic == "modules" or queues > 1,
+                                            reverse=reverse, budget=budget, segment=segment)
+        except _OutOfTime as stop:
+            return SegmentResult(LIMIT_REACHED, np.zeros((0, lattice.dims), dtype=np.int64), 0, 0,
+                                 f"time limit reached while preparing ({stop})",
+                                 {"prepare_s": round(time.perf_counter() - t0, 6)})
         geo = prep.geo
         work = make_work(n)
         stats: dict[str, Any] = {
@@ -972,7 +1063,9 @@ class FastEngine:
         exactly the cells its 16-connected field reaches from the goal.
         """
         i, j = lattice_cell(lattice, centres[0])
-        if not math.isfinite(spec.field4[i, j]):
+        gi, gj = spec.goal[0] - lattice.ix_min, spec.goal[1] - lattice.iy_min
+        # module 1's 4-connected field from the goal cell reaches exactly the goal cell's component of free1
+        if prep.labels4[gi, gj] == 0 or prep.labels4[i, j] != prep.labels4[gi, gj]:
             return "module 1"
         labels = prep.labels
         for m, (c, g) in enumerate(zip(centres, goal_centres, strict=True)):

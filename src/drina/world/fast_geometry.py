@@ -180,11 +180,20 @@ def obstacle_distance_grid(edges, edge_poly, x0, y0, h, nx, ny, cap):  # noqa: A
     return out
 
 
-def grid_clearance(world: Map, x0: float, y0: float, h: float, nx: int, ny: int) -> NDArray[np.float64]:
-    """:meth:`drina.world.map.Map.point_clearance` on a grid (distance to obstacles and wall minus the inflation)."""
+def grid_clearance(world: Map, x0: float, y0: float, h: float, nx: int, ny: int, *,
+                   cap: float | None = None) -> NDArray[np.float64]:
+    """:meth:`drina.world.map.Map.point_clearance` on a grid (distance to obstacles and wall minus the inflation).
+
+    With ``cap`` the obstacle distance is exact where it is below ``cap`` and
+    ``cap`` elsewhere (so the clearance is exact below ``cap - inflation``, and
+    at least that elsewhere): each obstacle edge then visits only the grid
+    points within ``cap`` of it, which makes the grid's cost follow the
+    obstacles' perimeter instead of perimeter times the whole map.
+    """
     edges, owner = obstacle_edges(world)
+    far = float(world.width + world.height)
     d = obstacle_distance_grid(edges, owner, float(x0), float(y0), float(h), int(nx), int(ny),
-                               float(world.width + world.height))
+                               far if cap is None else min(float(cap), far))
     gx = x0 + np.arange(nx) * h
     gy = y0 + np.arange(ny) * h
     wx = np.minimum(gx, world.width - gx)[:, None]

@@ -1,0 +1,116 @@
+"""The heuristic's distance fields, computed in steps that a deadline can stop.
+
+:func:`distance_field` is :func:`drina.search.fast_kernels.grid_dijkstra`
+(the same cells, the same order of settling, the same distances) run in
+turns of :data:`POPS_PER_TURN` settled cells, with the deadline checked
+between turns: on a 20 m x 20 m map at 1 cm a field takes over a second, and
+a time limit must hold within half of one.  (Its kernels live apart from
+``fast_kernels`` so that the search's compiled code stays cached.)
+"""
+
+from __future__ import annotations
+
+import math
+import time
+
+import numpy as np
+from numpy.typing import NDArray
+
+from drina.compiled import kernel
+from drina.search.fast_kernels import _crop, _dpop, _dpush
+
+#: Cells settled between two looks at the clock (about 0.05 to 0.1 s on the development machine).
+POPS_PER_TURN = 1 << 18
+
+
+class FieldTimeout(Exception):
+    """The deadline passed while a field was being made."""
+
+
+def distance_field(free: NDArray[np.bool_], seeds_i: NDArray[np.int64], seeds_j: NDArray[np.int64],
+                   seeds_d: NDArray[np.float64], res: float, neighbourhood: int,
+                   deadline: float | None = None) -> NDArray[np.float64]:
+    """Shortest path lengths over ``free`` cells from the seeds, as ``grid_dijkstra``; FieldTimeout past ``deadline``."""
+    ok, dist, off, via1, via2, cost, hd, hc, size = _setup(free, np.asarray(seeds_i, dtype=np.int64),
+                                                           np.asarray(seeds_j, dtype=np.int64),
+                                                           np.asarray(seeds_d, dtype=np.float64), float(res),
+                                                           int(neighbourhood))
+    while size > 0:
+        if deadline is not None and time.perf_counter() >= deadline:
+            raise FieldTimeout
+        size = _settle(ok, dist, off, via1, via2, cost, hd, hc, size, POPS_PER_TURN)
+        if size + len(off) > len(hd):
+            hd = np.concatenate((hd, np.zeros(len(hd))))
+            hc = np.concatenate((hc, np.zeros(len(hc), dtype=np.int64)))
+    nx, ny = free.shape
+    return _crop(dist, nx, ny, 2, ny + 4)
+
+
+@kernel
+def _setup(free, seeds_i, seeds_j, seeds_d, res, neighbourhood):  # noqa: ANN001, ANN202
+    """grid_dijkstra's padded grid, moves and queue, with the seeds pushed."""
+    nx, ny = free.shape
+    P = 2
+    W = ny + 2 * P
+    NP = (nx + 2 * P) * W
+    ok = np.zeros(NP, dtype=np.bool_)
+    for i in range(nx):
+        base = (i + P) * W + P
+        for j in range(ny):
+            ok[base + j] = free[i, j]
+    dist = np.full(NP, np.inf)
+    di = np.array([1, -1, 0, 0, 1, 1, -1, -1, 1, 2, 2, 1, -1, -2, -2, -1])
+    dj = np.array([0, 0, 1, -1, 1, -1, 1, -1, 2, 1, -1, -2, -2, -1, 1, 2])
+    k = 4 if neighbourhood == 4 else (8 if neighbourhood == 8 else 16)
+    off = np.zeros(k, dtype=np.int64)
+    via1 = np.zeros(k, dtype=np.int64)
+    via2 = np.zeros(k, dtype=np.int64)
+    cost = np.zeros(k)
+    for t in range(k):
+        off[t] = di[t] * W + dj[t]
+        cost[t] = res * math.sqrt(di[t] * di[t] + dj[t] * dj[t])
+        if t >= 8:
+            ha = di[t] // 2 if abs(di[t]) == 2 else 0
+            hb = dj[t] // 2 if abs(dj[t]) == 2 else 0
+            via1[t] = ha * W + hb
+            via2[t] = (di[t] - ha) * W + (dj[t] - hb)
+    cap = max(1024, 2 * (len(seeds_i) + k))
+    hd = np.zeros(cap)
+    hc = np.zeros(cap, dtype=np.int64)
+    size = 0
+    for s in range(len(seeds_i)):
+        i, j = seeds_i[s], seeds_j[s]
+        if 0 <= i < nx and 0 <= j < ny and free[i, j]:
+            c = (i + P) * W + j + P
+            if seeds_d[s] < dist[c]:
+                dist[c] = seeds_d[s]
+                size = _dpush(hd, hc, size, seeds_d[s], c)
+    return ok, dist, off, via1, via2, cost, hd, hc, size
+
+
+@kernel
+def _settle(ok, dist, off, via1, via2, cost, hd, hc, size, max_pops):  # noqa: ANN001, ANN202
+    """Settle cells until the queue is empty (0), might overflow, or ``max_pops`` were taken (its size)."""
+    k = len(off)
+    cap = len(hd)
+    pops = 0
+    while size > 0:
+        if size + k > cap or pops >= max_pops:
+            return size
+        d = hd[0]
+        c = hc[0]
+        size = _dpop(hd, hc, size)
+        pops += 1
+        if d > dist[c]:
+            continue
+        for t in range(k):
+            a = c + off[t]
+            if not ok[a]:
+                continue
+            if t >= 8 and (not ok[c + via1[t]] or not ok[c + via2[t]]):
+                continue
+            nd = d + cost[t]
+            if nd < dist[a]:
+                dist[a] = nd
+                size = _dpush(hd, hc, size, nd, a)
+    return 0
