@@ -23,6 +23,18 @@ class FakeTTY(io.StringIO):
         return True
 
 
+def test_the_line_names_the_phase_with_its_figures() -> None:
+    p = TerminalProgress(FakeTTY(), width=200)
+    assert p.line(Progress(0, 0, float("inf"), 3.14, 0, phase="preparing",
+                           detail="distance field of module 2 of 4, 4.0 M cells")) == \
+        "goal 1  preparing: distance field of module 2 of 4, 4.0 M cells  3.1 s"
+    assert p.line(Progress(1000, 9000, 12.0, 2.0)).startswith("goal 1  searching  1,000 expansions  500/s  best h 12.0")
+    improving = p.line(Progress(4000, 30000, 0.0, 4.0, phase="improving", detail="best cost 412.7"))
+    assert improving == "goal 1  improving  4,000 expansions  1,000/s  best cost 412.7  4.0 s"
+    p.line(Progress(0, 0, float("inf"), 5.0, 1, phase="preparing", detail="x"))  # leaves the counts alone
+    assert "6,000 expansions" in p.line(Progress(2000, 100, 1.0, 6.0, 1))
+
+
 def test_nothing_before_the_delay_then_one_line_redrawn_in_place() -> None:
     s = FakeTTY()
     p = TerminalProgress(s, width=120)

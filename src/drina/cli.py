@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import os
 import sys
+import time
 import warnings
 from collections.abc import Callable, Sequence
 from pathlib import Path
@@ -167,18 +168,20 @@ def run_plan(args: argparse.Namespace) -> int:
     from drina.planner import plan
     from drina.scenario import scenario_path
 
+    started = time.perf_counter()
     problem = problem_from_args(args)
+    read_s = time.perf_counter() - started  # reading the map counts against the time limit
     # checked before the search, so that a plan is never lost to an output that cannot be written
     out = check_output(args.output or default_output(scenario_path(args.scenario), ".plan.json"), inputs=problem.inputs)
     # given here for this engine: an option it does not take is an error (a scenario's are only noted)
     options = engine_options_from_args(args)
     if args.quiet:
-        result = plan(problem, **options)
+        result = plan(problem, spent=read_s, **options)
     else:
         from drina.progress import terminal_progress
 
         with terminal_progress(sys.stderr) as on_progress:  # clears its line even on Ctrl-C
-            result = plan(problem, on_progress=on_progress, **options)
+            result = plan(problem, on_progress=on_progress, spent=read_s, **options)
     result.save(out)
     if not args.quiet:
         c = result.cost

@@ -215,6 +215,7 @@ def plan(
     *,
     on_progress: ProgressCallback | None = None,
     progress_every: float = 0.5,
+    spent: float = 0.0,
     **options: Any,
 ) -> Plan:
     """Plan the mission of ``problem``; always returns a Plan (solved or not).
@@ -226,17 +227,24 @@ def plan(
     moves a start or goal that is off the lattice or collides to the nearest
     valid lattice state (:mod:`drina.snap`); the plan's problem is then the
     snapped one, and ``stats.snapped`` says what moved.
+
+    The time limit covers everything after the engine is made (its compiled
+    code loaded): checking the poses, preparation, search and shortcutting;
+    ``spent`` seconds already went to the mission before the call (``drina
+    plan`` reading the map) and count against it too.
     """
     options = dict(options)
     snap = _snap_option(problem, options)
     name, eng, ignored = _make_engine(problem, engine, options)
-    t0 = time.perf_counter()
+    budget = Budget.of(problem.limits.time_limit, problem.limits.max_expansions, on_progress)
+    budget.progress_every = progress_every
+    t0 = budget.started
+    budget.started -= max(spent, 0.0)
+    budget.deadline -= max(spent, 0.0)
     notes: list[str] = []
     if snap:
         problem, notes = snapped(problem)
     checker, lattice, goal_keys = check_problem(problem)
-    budget = Budget.of(problem.limits.time_limit, problem.limits.max_expansions, on_progress)
-    budget.progress_every = progress_every
     start_key = lattice.key_of(problem.start, field="start")
     paths: list[np.ndarray] = []
     segments: list[tuple[int, int, int]] = []
@@ -272,6 +280,8 @@ def plan(
         "angle_step": problem.angle_step,
         "segments": seg_stats,
     }
+    if spent > 0:
+        stats["read_s"] = round(spent, 6)  # reading the map, before the call (not in time_s)
     if ignored:
         stats["ignored_options"] = ignored
     if notes:

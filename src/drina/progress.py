@@ -6,12 +6,17 @@ codes), only when the stream is a terminal and only once the mission has run
 for ``delay`` seconds (1 s): quick plans print nothing, and nothing ever goes
 into a file or a pipe.  ``--quiet`` does not create it at all.  The line reads::
 
-    goal 1  12,345 expansions  2,461/s  best h 37.5  5.0 s
+    goal 1  preparing: distance field of module 2 of 4, 4.0 M cells  3.1 s
+    goal 1  searching  12,345 expansions  2,461/s  best h 37.5  5.0 s
+    goal 1  improving  80,112 expansions  2,380/s  best cost 412.7  20.0 s
 
-Expansions are counted over the whole mission (engines report them per goal),
-``best h`` is the smallest heuristic value the search has reached so far (how
-far, in cost, the closest state is from the goal), and the time is the
-mission's wall-clock time.
+It names the phase: preparing (the engine's fields for the map and the goal,
+with the step and its cells), searching, or improving (the anytime mode,
+after a first path, with the best path's cost).  Expansions are counted over
+the whole mission (engines report them per goal), ``best h`` is the smallest
+heuristic value the search has reached so far (how far, in cost, the closest
+state is from the goal), and the time is the mission's wall-clock time
+(reading the map included).
 """
 
 from __future__ import annotations
@@ -55,14 +60,18 @@ class TerminalProgress:
 
     def line(self, p: Progress) -> str:
         """The status text for ``p`` (without the carriage return)."""
+        if p.phase == "preparing":  # no expansions yet: the counts are left as they are
+            return f"goal {p.segment + 1}  preparing: {p.detail}  {p.elapsed:.1f} s"
         if p.segment != self._segment:
             self._done_before += self._last_in_segment
             self._segment = p.segment
         self._last_in_segment = p.expansions
         total = self._done_before + p.expansions
         rate = total / p.elapsed if p.elapsed > 0 else 0.0
+        if p.phase == "improving":
+            return f"goal {p.segment + 1}  improving  {total:,} expansions  {rate:,.0f}/s  {p.detail}  {p.elapsed:.1f} s"
         best = f"{p.best_h:.1f}" if math.isfinite(p.best_h) else "-"
-        return f"goal {p.segment + 1}  {total:,} expansions  {rate:,.0f}/s  best h {best}  {p.elapsed:.1f} s"
+        return f"goal {p.segment + 1}  searching  {total:,} expansions  {rate:,.0f}/s  best h {best}  {p.elapsed:.1f} s"
 
     def __call__(self, p: Progress) -> None:
         if not self.enabled:

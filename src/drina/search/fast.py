@@ -711,8 +711,10 @@ class FastEngine:
                 break
             if budget.on_progress is not None and now - last_report >= budget.progress_every:
                 last_report = now
+                best = f"best cost {improvements[-1]['cost']:.1f}" if improving and improvements else ""
                 budget.on_progress(Progress(int(st.ctr[K.C_EXP]), int(st.ctr[K.C_GEN]), float(st.fv[K.V_BEST_H]),
-                                            now - budget.started, segment))
+                                            now - budget.started, segment,
+                                            phase="improving" if improving else "searching", detail=best))
             before = int(st.ctr[K.C_EXP])
             slicing = sliced and best_path is None
             if slicing and _work(st) >= slice_end:
