@@ -19,11 +19,50 @@ def test_the_same_distances_as_grid_dijkstra(monkeypatch, neighbourhood):
         si, sj = rng.integers(0, 40, 3), rng.integers(0, 30, 3)
         sd = rng.random(3)
         want = K.grid_dijkstra(free, si, sj, sd, 0.5, neighbourhood)
-        got = distance_field(free, si, sj, sd, 0.5, neighbourhood)
-        assert np.array_equal(want, got)
+        got, exact_to = distance_field(free, si, sj, sd, 0.5, neighbourhood)
+        assert np.array_equal(want, got) and exact_to == np.inf
+
+
+def test_a_probed_field_is_exact_near_and_a_lower_bound_beyond(monkeypatch):
+    monkeypatch.setattr(fields, "POPS_PER_TURN", 100)  # the probe is looked at between turns
+    free = np.ones((200, 200), dtype=bool)
+    free[100, 20:180] = False
+    want = K.grid_dijkstra(free, np.array([10]), np.array([10]), np.array([0.0]), 1.0, 16)
+    got, exact_to = distance_field(free, np.array([10]), np.array([10]), np.array([0.0]), 1.0, 16,
+                                   probe=(30, 40), reach=(1.5, 10.0))
+    assert exact_to == pytest.approx(1.5 * want[30, 40] + 10.0)
+    near = want <= exact_to
+    assert np.array_equal(got[near], want[near]) and near.sum() < free.sum()
+    assert np.all(got[~near & free] == exact_to) and np.all(got[~near & free] <= want[~near & free])
+    assert np.all(np.isinf(got[~free]))
 
 
 def test_a_passed_deadline_stops_the_field():
     free = np.ones((300, 300), dtype=bool)
     with pytest.raises(FieldTimeout):
         distance_field(free, np.array([0]), np.array([0]), np.array([0.0]), 1.0, 16, deadline=time.perf_counter())
+
+
+def test_bounded_fields_on_a_big_lattice_plan_validly_and_are_reused_only_where_they_reach(monkeypatch):
+    import drina
+    from drina.planner import check_problem
+    from drina.search import fast
+    from drina.search.base import Budget
+    from drina.validate import validate_plan
+
+    monkeypatch.setattr(fast, "BOUNDED_FIELD_CELLS", 1000)  # narrow-gap at 2 cm: 81 x 41 positions
+    monkeypatch.setattr(fast, "FIELD_REACH", (1.0, 1.0))
+    monkeypatch.setattr(fields, "POPS_PER_TURN", 50)
+    problem = drina.load_scenario("narrow-gap")
+    problem = problem.with_settings(world=problem.world.__class__(160, 80, problem.world.obstacles, 2.0, 2.0))
+    plan = drina.plan(problem)
+    assert plan.solved and validate_plan(plan, problem) == []
+    engine = fast.FastEngine()
+    _, lattice, (goal,) = check_problem(problem)
+    start = lattice.key_of(problem.start, field="start")
+    prep = engine._prepare(lattice)
+    made = engine._fields(lattice, prep, goal, True, Budget.of(60, 10**6), 0, start)
+    assert np.isfinite(made.exact_to).all() and np.isinf(made.mfields).sum() < made.mfields.size
+    near = tuple(int(v) for v in (goal[0] - 5, *goal[1:]))
+    assert engine._covers(lattice, made, engine._probes(lattice, near))
+    assert not engine._covers(lattice, made, engine._probes(lattice, (-10, -15, *start[2:])))  # (10, 10): far

@@ -9,12 +9,12 @@ from drina.world.map import Map
 
 
 def big_floor(time_limit: float) -> drina.Problem:
-    """20 m x 20 m at 1 cm with a few boxes: its distance fields alone take seconds."""
+    """20 m x 20 m at 1 cm with a few boxes, corner to corner: its distance fields alone take seconds."""
     boxes = [[[x, y], [x + 60, y], [x + 60, y + 40], [x, y + 40]] for x in range(100, 1900, 400)
              for y in range(100, 1900, 500)]
     robot = Robot(4, 10)
-    start = Pose(300.0, 1000.0, robot.shape("O"))
-    goal = Pose(1700.0, 1000.0, robot.shape("O"))
+    start = Pose(50.0, 50.0, robot.shape("O"))
+    goal = Pose(1950.0, 1950.0, robot.shape("O"))
     return drina.Problem(robot, Map.from_polygons(2000, 2000, boxes), start, (goal,),
                          Limits(time_limit, 10**7), angle_step=45.0, name="big-floor")
 

@@ -193,11 +193,19 @@ class _Fields:
     field4: NDArray[np.float64]
     mfields: NDArray[np.float64]
     centres: NDArray[np.float64]
+    #: up to which distance each module's field is exact (inf: everywhere; see BOUNDED_FIELD_CELLS)
+    exact_to: NDArray[np.float64]
 
 
 #: How many goals' fields an engine keeps: a segment's two searches need its goal's and its start's (the
 #: previous goal's), so that the next segment's reverse search finds its fields made.
 FIELDS_KEPT = 2
+
+#: On a lattice of more positions than this, each module's field stops once it has settled every cell within
+#: FIELD_REACH[0] times the search's start centre's distance plus FIELD_REACH[1] module sides; the cells beyond
+#: read that bound (a lower bound of their distance), so a short mission on a big floor makes a small field.
+BOUNDED_FIELD_CELLS = 2_000_000
+FIELD_REACH = (1.5, 10.0)
 
 
 class _OutOfTime(Exception):
@@ -205,12 +213,17 @@ class _OutOfTime(Exception):
 
 
 def _field(free: NDArray[np.bool_], si: list, sj: list, sd: list, res: float, neighbourhood: int,
-           budget: Budget | None, what: str) -> NDArray[np.float64]:
-    """A distance field (:func:`drina.search.fields.distance_field`), stopped by the budget's deadline."""
+           budget: Budget | None, what: str, probe: tuple[int, int] | None = None, side: float = 0.0,
+           ) -> tuple[NDArray[np.float64], float]:
+    """A distance field (:func:`drina.search.fields.distance_field`), stopped by the budget's deadline.
+
+    With ``probe`` it is bounded (see BOUNDED_FIELD_CELLS); returns the field and the distance it is exact to.
+    """
     try:
         return distance_field(free, np.array(si, dtype=np.int64), np.array(sj, dtype=np.int64),
                               np.array(sd, dtype=np.float64), res, neighbourhood,
-                              None if budget is None else budget.deadline)
+                              None if budget is None else budget.deadline, probe=probe,
+                              reach=(FIELD_REACH[0], FIELD_REACH[1] * side))
     except FieldTimeout:
         raise _OutOfTime(what) from None
 
@@ -326,7 +339,7 @@ class FastEngine:
         return prep
 
     def _fields(self, lattice: Lattice, prep: _Prepared, goal: tuple[int, ...], need_fields: bool,
-                budget: Budget | None = None, segment: int = 0) -> _Fields:
+                budget: Budget | None = None, segment: int = 0, start: tuple[int, ...] | None = None) -> _Fields:
         """The heuristic's distance fields toward ``goal``, made once per goal (and kept for the next search).
 
         Module 1's 4-connected field over single-module free cells (the
@@ -335,8 +348,9 @@ class FastEngine:
         goal centre over the relaxed mask.
         """
         key = (id(lattice), tuple(int(v) for v in goal), need_fields, self.heuristic)
+        probes = self._probes(lattice, start)
         hit = self._field_cache.pop(key, None)
-        if hit is not None and hit.lattice is lattice:
+        if hit is not None and hit.lattice is lattice and self._covers(lattice, hit, probes):
             self._field_cache[key] = hit  # most recently used last
             return hit
         while len(self._field_cache) >= FIELDS_KEPT:  # before making new ones: never more than FIELDS_KEPT alive
@@ -349,7 +363,7 @@ class FastEngine:
         if self.heuristic == "paper":
             _check_time(budget, "module 1's distance field", segment, nx * ny)
             gi, gj = goal[0] - lattice.ix_min, goal[1] - lattice.iy_min
-            field4 = _field(prep.free1, [gi], [gj], [0.0], res, 4, budget, "module 1's distance field")
+            field4 = _field(prep.free1, [gi], [gj], [0.0], res, 4, budget, "module 1's distance field")[0]
         else:
             field4 = np.full((1, 1), np.inf)  # read by the paper's heuristic only (reachability uses labels4)
         gx_, gy_, gq = lattice.states(goal_c[None, :])
@@ -358,6 +372,7 @@ class FastEngine:
         y0 = lattice.origin.y + lattice.iy_min * res
         # the paper's heuristic with one queue reads no module field (reachability uses prep.labels)
         mfields = np.zeros((n, nx, ny)) if need_fields else np.full((n, 2, 2), np.inf)
+        exact_to = np.full(n, np.inf)
         for i, (cx, cy) in enumerate(centres if need_fields else ()):
             _check_time(budget, f"distance field of module {i + 1} of {n}", segment, nx * ny)
             fi, fj = (cx - x0) / res, (cy - y0) / res
@@ -367,13 +382,36 @@ class FastEngine:
                     si.append(a)
                     sj.append(b)
                     sd.append(math.hypot(a - fi, b - fj) * res)
-            mfields[i] = _field(prep.relaxed, si, sj, sd, res, 16, budget, f"distance field of module {i + 1}")
-        made = self._field_cache[key] = _Fields(lattice, field4, mfields, centres)
+            mfields[i], exact_to[i] = _field(prep.relaxed, si, sj, sd, res, 16, budget,
+                                             f"distance field of module {i + 1}", None if probes is None else probes[i],
+                                             lattice.robot.side)
+        made = self._field_cache[key] = _Fields(lattice, field4, mfields, centres, exact_to)
         return made
+
+    @staticmethod
+    def _probes(lattice: Lattice, start: tuple[int, ...] | None) -> list[tuple[int, int]] | None:
+        """The grid cells of the search's start centres, by which a big lattice's fields are bounded (else None)."""
+        nx, ny = lattice.grid_shape
+        if start is None or nx * ny <= BOUNDED_FIELD_CELLS:
+            return None
+        x, y, q = lattice.states(np.asarray([start], dtype=np.int64))
+        return [lattice_cell(lattice, c) for c in module_centres(lattice.robot, x[0], y[0], q[0])]
+
+    @staticmethod
+    def _covers(lattice: Lattice, made: _Fields, probes: list[tuple[int, int]] | None) -> bool:
+        """Whether fields made for one search are exact far enough for a search from ``probes``."""
+        if not np.isfinite(made.exact_to).any():
+            return True
+        if probes is None:
+            return False
+        for f, bound, (i, j) in zip(made.mfields, made.exact_to, probes, strict=True):
+            if math.isfinite(bound) and not FIELD_REACH[0] * f[i, j] + FIELD_REACH[1] * lattice.robot.side <= bound:
+                return False
+        return True
 
     def _spec(self, lattice: Lattice, prep: _Prepared, goal: tuple[int, ...], need_fields: bool = True,
               reverse: bool = False, budget: Budget | None = None, segment: int = 0,
-              ) -> tuple[K.Spec, NDArray[np.float64]]:
+              start: tuple[int, ...] | None = None) -> tuple[K.Spec, NDArray[np.float64]]:
         robot = lattice.robot
         n = robot.modules
         T = lattice.heading_steps
@@ -395,7 +433,7 @@ class FastEngine:
         move_lin = np.any(moves[:, :2] != 0, axis=1)
         goal_c = np.asarray(goal, dtype=np.int64)
         goal_key = int(((goal_c - lo) * stride).sum())
-        made = self._fields(lattice, prep, goal, need_fields, budget, segment)
+        made = self._fields(lattice, prep, goal, need_fields, budget, segment, start)
         field4, mfields, centres = made.field4, made.mfields, made.centres
         x0 = lattice.origin.x + lattice.ix_min * res
         y0 = lattice.origin.y + lattice.iy_min * res
@@ -618,7 +656,7 @@ class FastEngine:
         try:
             prep = self._prepare(lattice, budget, segment)
             spec, goal_centres = self._spec(lattice, prep, goal, need_fields=self.heuristic == "modules" or queues > 1,
-                                            reverse=reverse, budget=budget, segment=segment)
+                                            reverse=reverse, budget=budget, segment=segment, start=start)
         except _OutOfTime as stop:
             return SegmentResult(LIMIT_REACHED, np.zeros((0, lattice.dims), dtype=np.int64), 0, 0,
                                  f"time limit reached while preparing ({stop})",

@@ -29,21 +29,41 @@ class FieldTimeout(Exception):
 
 def distance_field(free: NDArray[np.bool_], seeds_i: NDArray[np.int64], seeds_j: NDArray[np.int64],
                    seeds_d: NDArray[np.float64], res: float, neighbourhood: int,
-                   deadline: float | None = None) -> NDArray[np.float64]:
-    """Shortest path lengths over ``free`` cells from the seeds, as ``grid_dijkstra``; FieldTimeout past ``deadline``."""
+                   deadline: float | None = None, *, probe: tuple[int, int] | None = None,
+                   reach: tuple[float, float] = (1.5, 100.0)) -> tuple[NDArray[np.float64], float]:
+    """Shortest path lengths over ``free`` cells from the seeds, as ``grid_dijkstra``; FieldTimeout past ``deadline``.
+
+    Returns the field and the distance up to which it is exact (inf: all of it).
+    With ``probe`` (a cell), the field stops once every cell nearer than
+    ``a * d(probe) + b`` (``reach = (a, b)``, map units) is settled; every
+    free cell beyond gets that bound, a lower bound of its distance (cells
+    not yet settled are at least as far as the queue's head); the probe is
+    looked at between turns, so up to a turn more is settled.  A probe that
+    is never reached leaves the field whole.
+    """
     ok, dist, off, via1, via2, cost, hd, hc, size = _setup(free, np.asarray(seeds_i, dtype=np.int64),
                                                            np.asarray(seeds_j, dtype=np.int64),
                                                            np.asarray(seeds_d, dtype=np.float64), float(res),
                                                            int(neighbourhood))
+    nx, ny = free.shape
+    limit = math.inf
+    at = None if probe is None else (probe[0] + 2) * (ny + 4) + probe[1] + 2
     while size > 0:
         if deadline is not None and time.perf_counter() >= deadline:
             raise FieldTimeout
-        size = _settle(ok, dist, off, via1, via2, cost, hd, hc, size, POPS_PER_TURN)
+        size = _settle(ok, dist, off, via1, via2, cost, hd, hc, size, POPS_PER_TURN, limit)
+        if at is not None and limit == math.inf and size > 0 and dist[at] <= hd[0]:  # the probe is settled
+            limit = reach[0] * float(dist[at]) + reach[1]
+        if size > 0 and hd[0] > limit:
+            break
         if size + len(off) > len(hd):
             hd = np.concatenate((hd, np.zeros(len(hd))))
             hc = np.concatenate((hc, np.zeros(len(hc), dtype=np.int64)))
-    nx, ny = free.shape
-    return _crop(dist, nx, ny, 2, ny + 4)
+    out = _crop(dist, nx, ny, 2, ny + 4)
+    if size == 0:
+        return out, math.inf
+    out[free & (out > limit)] = limit
+    return out, limit
 
 
 @kernel
@@ -89,13 +109,14 @@ def _setup(free, seeds_i, seeds_j, seeds_d, res, neighbourhood):  # noqa: ANN001
 
 
 @kernel
-def _settle(ok, dist, off, via1, via2, cost, hd, hc, size, max_pops):  # noqa: ANN001, ANN202
-    """Settle cells until the queue is empty (0), might overflow, or ``max_pops`` were taken (its size)."""
+def _settle(ok, dist, off, via1, via2, cost, hd, hc, size, max_pops, limit):  # noqa: ANN001, ANN202
+    """Settle cells until the queue is empty (0), might overflow, ``max_pops`` were taken, or its head lies
+    beyond ``limit`` (its size)."""
     k = len(off)
     cap = len(hd)
     pops = 0
     while size > 0:
-        if size + k > cap or pops >= max_pops:
+        if size + k > cap or pops >= max_pops or hd[0] > limit:
             return size
         d = hd[0]
         c = hc[0]
