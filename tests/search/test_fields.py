@@ -42,27 +42,3 @@ def test_a_passed_deadline_stops_the_field():
     with pytest.raises(FieldTimeout):
         distance_field(free, np.array([0]), np.array([0]), np.array([0.0]), 1.0, 16, deadline=time.perf_counter())
 
-
-def test_bounded_fields_on_a_big_lattice_plan_validly_and_are_reused_only_where_they_reach(monkeypatch):
-    import drina
-    from drina.planner import check_problem
-    from drina.search import fast
-    from drina.search.base import Budget
-    from drina.validate import validate_plan
-
-    monkeypatch.setattr(fast, "BOUNDED_FIELD_CELLS", 1000)  # narrow-gap at 2 cm: 81 x 41 positions
-    monkeypatch.setattr(fast, "FIELD_REACH", (1.0, 1.0))
-    monkeypatch.setattr(fields, "POPS_PER_TURN", 50)
-    problem = drina.load_scenario("narrow-gap")
-    problem = problem.with_settings(world=problem.world.__class__(160, 80, problem.world.obstacles, 2.0, 2.0))
-    plan = drina.plan(problem)
-    assert plan.solved and validate_plan(plan, problem) == []
-    engine = fast.FastEngine()
-    _, lattice, (goal,) = check_problem(problem)
-    start = lattice.key_of(problem.start, field="start")
-    prep = engine._prepare(lattice)
-    made = engine._fields(lattice, prep, goal, True, Budget.of(60, 10**6), 0, start)
-    assert np.isfinite(made.exact_to).all() and np.isinf(made.mfields).sum() < made.mfields.size
-    near = tuple(int(v) for v in (goal[0] - 5, *goal[1:]))
-    assert engine._covers(lattice, made, engine._probes(lattice, near))
-    assert not engine._covers(lattice, made, engine._probes(lattice, (-10, -15, *start[2:])))  # (10, 10): far

@@ -79,7 +79,7 @@ from drina.kinematics import module_centres
 from drina.robot import Robot
 from drina.search import fast_kernels as K
 from drina.search.base import LIMIT_REACHED, NO_PATH, SOLVED, Budget, Progress, SegmentResult, check_number, check_weight
-from drina.search.fields import FieldTimeout, distance_field
+from drina.search.goal_fields import FieldCache, GoalFields, OutOfTime, check_time
 from drina.search.lattice import Lattice, successor_moves
 from drina.search.shortcut import shortcut
 from drina.world.collision import EPS, CollisionChecker
@@ -185,61 +185,6 @@ class _Prepared:
     labels4: NDArray[np.int32]
 
 
-@dataclass
-class _Fields:
-    """The heuristic's fields toward one goal (see :meth:`FastEngine._fields`)."""
-
-    lattice: Lattice
-    field4: NDArray[np.float64]
-    mfields: NDArray[np.float64]
-    centres: NDArray[np.float64]
-    #: up to which distance each module's field is exact (inf: everywhere; see BOUNDED_FIELD_CELLS)
-    exact_to: NDArray[np.float64]
-
-
-#: How many goals' fields an engine keeps: a segment's two searches need its goal's and its start's (the
-#: previous goal's), so that the next segment's reverse search finds its fields made.
-FIELDS_KEPT = 2
-
-#: On a lattice of more positions than this, each module's field stops once it has settled every cell within
-#: FIELD_REACH[0] times the search's start centre's distance plus FIELD_REACH[1] module sides; the cells beyond
-#: read that bound (a lower bound of their distance), so a short mission on a big floor makes a small field.
-BOUNDED_FIELD_CELLS = 2_000_000
-FIELD_REACH = (1.5, 10.0)
-
-
-class _OutOfTime(Exception):
-    """The time limit passed while preparing (caught by the search, which ends with ``limit_reached``)."""
-
-
-def _field(free: NDArray[np.bool_], si: list, sj: list, sd: list, res: float, neighbourhood: int,
-           budget: Budget | None, what: str, probe: tuple[int, int] | None = None, side: float = 0.0,
-           ) -> tuple[NDArray[np.float64], float]:
-    """A distance field (:func:`drina.search.fields.distance_field`), stopped by the budget's deadline.
-
-    With ``probe`` it is bounded (see BOUNDED_FIELD_CELLS); returns the field and the distance it is exact to.
-    """
-    try:
-        return distance_field(free, np.array(si, dtype=np.int64), np.array(sj, dtype=np.int64),
-                              np.array(sd, dtype=np.float64), res, neighbourhood,
-                              None if budget is None else budget.deadline, probe=probe,
-                              reach=(FIELD_REACH[0], FIELD_REACH[1] * side))
-    except FieldTimeout:
-        raise _OutOfTime(what) from None
-
-
-def _check_time(budget: Budget | None, what: str, segment: int = 0, cells: float = 0.0) -> None:
-    """Between preparation steps: stop past the deadline, and report the phase to the progress callback."""
-    if budget is None:
-        return
-    now = time.perf_counter()
-    if now >= budget.deadline:
-        raise _OutOfTime(what)
-    if budget.on_progress is not None:
-        budget.on_progress(Progress(0, 0, math.inf, now - budget.started, segment, phase="preparing",
-                                    detail=f"{what}, {cells / 1e6:.1f} M cells" if cells else what))
-
-
 class FastEngine:
     """The compiled DRiNA* engine (see the module doc for the options)."""
 
@@ -301,7 +246,7 @@ class FastEngine:
         self.split = split
         self.paper_seed = paper_seed
         self._prepared: dict[int, tuple[Lattice, _Prepared]] = {}
-        self._field_cache: dict[tuple, _Fields] = {}  # by (lattice, goal, fields wanted); kept in use order
+        self._field_cache = FieldCache()  # shared with the copies that seed searches make
         # before any budget starts: compiling (first run after installing) or loading the kernels
         # from numba's disk cache must not eat the caller's time limit
         warm_up()
@@ -310,18 +255,18 @@ class FastEngine:
     def _prepare(self, lattice: Lattice, budget: Budget | None = None, segment: int = 0) -> _Prepared:
         """What depends on the map only: the collision tables, the free-cell masks and their components.
 
-        With ``budget``, the deadline is checked between the steps (raising :class:`_OutOfTime`).
+        With ``budget``, the deadline is checked between the steps (raising :class:`OutOfTime`).
         """
         hit = self._prepared.get(id(lattice))
         if hit is not None and hit[0] is lattice:
             return hit[1]
         robot = lattice.robot
         nx, ny = lattice.grid_shape
-        _check_time(budget, "collision tables", segment)
+        check_time(budget, "collision tables", segment)
         theta0 = np.cumsum(np.asarray(lattice.q0, dtype=float))
         geo = build_geo(robot, lattice.world, theta0, lattice.angle_step, (lattice.origin.x, lattice.origin.y),
                         lattice.resolution)
-        _check_time(budget, "clearance grid", segment, nx * ny)
+        check_time(budget, "clearance grid", segment, nx * ny)
         gx, gy = lattice.grid_xy()
         # exact wherever it is below the cap, which lies above both masks' thresholds: the masks are exact
         cap = robot.side / 2.0 + lattice.world.inflation + 2.0 * lattice.resolution
@@ -331,7 +276,7 @@ class FastEngine:
         # every module centre of a valid state lies within res/sqrt2 of a grid point of this mask
         relaxed = clearance >= robot.side / 2.0 - lattice.resolution / math.sqrt(2.0) - EPS
         del clearance
-        _check_time(budget, "free-space components", segment, nx * ny)
+        check_time(budget, "free-space components", segment, nx * ny)
         labels, _ = ndimage.label(relaxed, structure=np.ones((3, 3), dtype=bool))
         labels4, _ = ndimage.label(free1)
         prep = _Prepared(geo, free1, relaxed, labels, labels4)
@@ -339,75 +284,10 @@ class FastEngine:
         return prep
 
     def _fields(self, lattice: Lattice, prep: _Prepared, goal: tuple[int, ...], need_fields: bool,
-                budget: Budget | None = None, segment: int = 0, start: tuple[int, ...] | None = None) -> _Fields:
-        """The heuristic's distance fields toward ``goal``, made once per goal (and kept for the next search).
-
-        Module 1's 4-connected field over single-module free cells (the
-        paper's heuristic, equation (8)'s inner A*) only for ``heuristic:
-        paper``; with ``need_fields`` every module's 16-connected field to its
-        goal centre over the relaxed mask.
-        """
-        key = (id(lattice), tuple(int(v) for v in goal), need_fields, self.heuristic)
-        probes = self._probes(lattice, start)
-        hit = self._field_cache.pop(key, None)
-        if hit is not None and hit.lattice is lattice and self._covers(lattice, hit, probes):
-            self._field_cache[key] = hit  # most recently used last
-            return hit
-        while len(self._field_cache) >= FIELDS_KEPT:  # before making new ones: never more than FIELDS_KEPT alive
-            self._field_cache.pop(next(iter(self._field_cache)))
-        robot = lattice.robot
-        n = robot.modules
-        nx, ny = lattice.grid_shape
-        res = lattice.resolution
-        goal_c = np.asarray(goal, dtype=np.int64)
-        if self.heuristic == "paper":
-            _check_time(budget, "module 1's distance field", segment, nx * ny)
-            gi, gj = goal[0] - lattice.ix_min, goal[1] - lattice.iy_min
-            field4 = _field(prep.free1, [gi], [gj], [0.0], res, 4, budget, "module 1's distance field")[0]
-        else:
-            field4 = np.full((1, 1), np.inf)  # read by the paper's heuristic only (reachability uses labels4)
-        gx_, gy_, gq = lattice.states(goal_c[None, :])
-        centres = module_centres(robot, gx_[0], gy_[0], gq[0])
-        x0 = lattice.origin.x + lattice.ix_min * res
-        y0 = lattice.origin.y + lattice.iy_min * res
-        # the paper's heuristic with one queue reads no module field (reachability uses prep.labels)
-        mfields = np.zeros((n, nx, ny)) if need_fields else np.full((n, 2, 2), np.inf)
-        exact_to = np.full(n, np.inf)
-        for i, (cx, cy) in enumerate(centres if need_fields else ()):
-            _check_time(budget, f"distance field of module {i + 1} of {n}", segment, nx * ny)
-            fi, fj = (cx - x0) / res, (cy - y0) / res
-            si, sj, sd = [], [], []
-            for a in range(int(math.floor(fi)) - 1, int(math.floor(fi)) + 3):
-                for b in range(int(math.floor(fj)) - 1, int(math.floor(fj)) + 3):
-                    si.append(a)
-                    sj.append(b)
-                    sd.append(math.hypot(a - fi, b - fj) * res)
-            mfields[i], exact_to[i] = _field(prep.relaxed, si, sj, sd, res, 16, budget,
-                                             f"distance field of module {i + 1}", None if probes is None else probes[i],
-                                             lattice.robot.side)
-        made = self._field_cache[key] = _Fields(lattice, field4, mfields, centres, exact_to)
-        return made
-
-    @staticmethod
-    def _probes(lattice: Lattice, start: tuple[int, ...] | None) -> list[tuple[int, int]] | None:
-        """The grid cells of the search's start centres, by which a big lattice's fields are bounded (else None)."""
-        nx, ny = lattice.grid_shape
-        if start is None or nx * ny <= BOUNDED_FIELD_CELLS:
-            return None
-        x, y, q = lattice.states(np.asarray([start], dtype=np.int64))
-        return [lattice_cell(lattice, c) for c in module_centres(lattice.robot, x[0], y[0], q[0])]
-
-    @staticmethod
-    def _covers(lattice: Lattice, made: _Fields, probes: list[tuple[int, int]] | None) -> bool:
-        """Whether fields made for one search are exact far enough for a search from ``probes``."""
-        if not np.isfinite(made.exact_to).any():
-            return True
-        if probes is None:
-            return False
-        for f, bound, (i, j) in zip(made.mfields, made.exact_to, probes, strict=True):
-            if math.isfinite(bound) and not FIELD_REACH[0] * f[i, j] + FIELD_REACH[1] * lattice.robot.side <= bound:
-                return False
-        return True
+                budget: Budget | None = None, segment: int = 0, start: tuple[int, ...] | None = None) -> GoalFields:
+        """The heuristic's distance fields toward ``goal``, made once per goal (see :class:`FieldCache`)."""
+        return self._field_cache.get(lattice, prep.free1, prep.relaxed, goal, need_fields, self.heuristic == "paper",
+                                     budget, segment, start)
 
     def _spec(self, lattice: Lattice, prep: _Prepared, goal: tuple[int, ...], need_fields: bool = True,
               reverse: bool = False, budget: Budget | None = None, segment: int = 0,
@@ -657,7 +537,7 @@ class FastEngine:
             prep = self._prepare(lattice, budget, segment)
             spec, goal_centres = self._spec(lattice, prep, goal, need_fields=self.heuristic == "modules" or queues > 1,
                                             reverse=reverse, budget=budget, segment=segment, start=start)
-        except _OutOfTime as stop:
+        except OutOfTime as stop:
             return SegmentResult(LIMIT_REACHED, np.zeros((0, lattice.dims), dtype=np.int64), 0, 0,
                                  f"time limit reached while preparing ({stop})",
                                  {"prepare_s": round(time.perf_counter() - t0, 6)})
