@@ -14,7 +14,7 @@ from pathlib import Path
 
 import pytest
 
-from drina.progress import TerminalProgress, terminal_progress
+from drina.progress import COMPILING, TerminalProgress, compiling_notice, terminal_progress
 from drina.search.base import Progress
 
 
@@ -33,6 +33,19 @@ def test_the_line_names_the_phase_with_its_figures() -> None:
     assert improving == "goal 1  improving  4,000 expansions  1,000/s  best cost 412.7  4.0 s"
     p.line(Progress(0, 0, float("inf"), 5.0, 1, phase="preparing", detail="x"))  # leaves the counts alone
     assert "6,000 expansions" in p.line(Progress(2000, 100, 1.0, 6.0, 1))
+
+
+def test_a_long_warm_up_is_named_on_a_terminal_only() -> None:
+    tty, pipe = FakeTTY(), io.StringIO()
+    for stream in (tty, pipe):
+        with compiling_notice(stream, after=0.01):
+            time.sleep(0.2)
+    assert tty.getvalue() == f"drina: {COMPILING}\n" and pipe.getvalue() == ""
+    quick = FakeTTY()
+    with compiling_notice(quick, after=5.0):
+        pass
+    time.sleep(0.05)
+    assert quick.getvalue() == ""
 
 
 def test_nothing_before_the_delay_then_one_line_redrawn_in_place() -> None:

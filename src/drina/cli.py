@@ -178,8 +178,14 @@ def run_plan(args: argparse.Namespace) -> int:
     if args.quiet:
         result = plan(problem, spent=read_s, **options)
     else:
-        from drina.progress import terminal_progress
+        from drina.planner import DEFAULT_ENGINE
+        from drina.progress import compiling_notice, terminal_progress
 
+        if (problem.options.get("engine") or DEFAULT_ENGINE) == "fast":
+            from drina.search.fast import warm_up
+
+            with compiling_notice(sys.stderr):
+                warm_up()  # what plan() does first, before its clock starts (not in read_s): with a word if long
         with terminal_progress(sys.stderr) as on_progress:  # clears its line even on Ctrl-C
             result = plan(problem, on_progress=on_progress, spent=read_s, **options)
     result.save(out)

@@ -10,7 +10,9 @@ into a file or a pipe.  ``--quiet`` does not create it at all.  The line reads::
     goal 1  searching  12,345 expansions  2,461/s  best h 37.5  5.0 s
     goal 1  improving  80,112 expansions  2,380/s  best cost 412.7  20.0 s
 
-It names the phase: preparing (the engine's fields for the map and the goal,
+Before it, when loading the compiled engine takes more than 3 s (compiling
+on the first run after installing), :func:`compiling_notice` says so in one
+line.  The status line names the phase: preparing (the engine's fields for the map and the goal,
 with the step and its cells), searching, or improving (the anytime mode,
 after a first path, with the best path's cost).  Expansions are counted over
 the whole mission (engines report them per goal), ``best h`` is the smallest
@@ -24,6 +26,9 @@ from __future__ import annotations
 import io
 import math
 import os
+import threading
+from collections.abc import Iterator
+from contextlib import contextmanager
 from typing import TextIO
 
 from drina.search.base import Progress
@@ -109,3 +114,37 @@ class TerminalProgress:
 def terminal_progress(stream: TextIO) -> TerminalProgress:
     """The progress display ``drina plan`` uses (see the module's doc)."""
     return TerminalProgress(stream)
+
+
+#: What :func:`compiling_notice` says when loading the compiled engine takes a while.
+COMPILING = "compiling the fast engine (the first run after installing: about 2.5 min; cached afterwards) ..."
+
+
+@contextmanager
+def compiling_notice(stream: TextIO, after: float = 3.0) -> Iterator[None]:
+    """Say, on a terminal only, that the engine is compiling when what runs inside takes more than ``after`` s.
+
+    Loading the compiled kernels from numba's cache takes about a second;
+    compiling them (once, after installing) minutes, before any time limit
+    starts: this is the progress line's first phase.
+    """
+    if not _is_tty(stream):
+        yield
+        return
+    said = threading.Event()
+
+    def say() -> None:
+        try:
+            stream.write(f"drina: {COMPILING}\n")
+            stream.flush()
+        except (OSError, ValueError):
+            return
+        said.set()
+
+    timer = threading.Timer(after, say)
+    timer.daemon = True
+    timer.start()
+    try:
+        yield
+    finally:
+        timer.cancel()
