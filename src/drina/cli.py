@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import os
 import sys
+import time
 import warnings
 from collections.abc import Callable, Sequence
 from pathlib import Path
@@ -167,18 +168,26 @@ def run_plan(args: argparse.Namespace) -> int:
     from drina.planner import plan
     from drina.scenario import scenario_path
 
+    started = time.perf_counter()
     problem = problem_from_args(args)
+    read_s = time.perf_counter() - started  # reading the map counts against the time limit
     # checked before the search, so that a plan is never lost to an output that cannot be written
     out = check_output(args.output or default_output(scenario_path(args.scenario), ".plan.json"), inputs=problem.inputs)
     # given here for this engine: an option it does not take is an error (a scenario's are only noted)
     options = engine_options_from_args(args)
     if args.quiet:
-        result = plan(problem, **options)
+        result = plan(problem, spent=read_s, **options)
     else:
-        from drina.progress import terminal_progress
+        from drina.planner import DEFAULT_ENGINE
+        from drina.progress import compiling_notice, terminal_progress
 
+        if (problem.options.get("engine") or DEFAULT_ENGINE) == "fast":
+            from drina.search.fast import warm_up
+
+            with compiling_notice(sys.stderr):
+                warm_up()  # what plan() does first, before its clock starts (not in read_s): with a word if long
         with terminal_progress(sys.stderr) as on_progress:  # clears its line even on Ctrl-C
-            result = plan(problem, on_progress=on_progress, **options)
+            result = plan(problem, on_progress=on_progress, spent=read_s, **options)
     result.save(out)
     if not args.quiet:
         c = result.cost
@@ -215,7 +224,7 @@ def _load_plugins() -> None:
     """Import the modules that add sub-commands (each is optional)."""
     import importlib
 
-    for mod in ("drina.viz.commands", "drina.bench.commands", "drina.reproduce", "drina.generator.commands",
+    for mod in ("drina.viz.commands", "drina.viz.show", "drina.bench.commands", "drina.reproduce", "drina.generator.commands",
                 "drina.trajectory.commands"):
         try:
             importlib.import_module(mod)
