@@ -210,3 +210,18 @@ def test_max_memory_gb_is_the_budget_s_for_every_engine(tmp_path, capsys):
     assert "ignored_options" not in json.loads(out.read_text())["stats"]
     assert main(["plan", "open-space", "-o", str(out), "--resolution", "0.05", "--max-memory-gb", "0.05"]) == 2
     assert "map.resolution: a grid of 2401 x 1601 positions" in capsys.readouterr().err
+
+
+def test_scenarios_lists_each_with_its_first_sentence(capsys):
+    assert main(["scenarios"]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    assert len(lines) == len(drina.shipped_scenarios())
+    name, summary, path = lines[0].split("\t")
+    assert name == "narrow-gap" and summary.startswith("A shape change to pass a narrow gap") and path.endswith(".yaml")
+
+
+def test_a_scenario_given_as_a_plan_gets_a_hint(tmp_path, capsys):
+    assert main(["plot", str(scenario_path("narrow-gap")), "-o", str(tmp_path / "x.png")]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and "is a scenario, not a plan file" in err and "drina plan" in err
+    assert not (tmp_path / "x.png").exists()

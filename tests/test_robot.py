@@ -135,3 +135,11 @@ def test_given_joint_limits_must_lie_in_the_geometric_range():
 def test_unknown_shape():
     with pytest.raises(InputError, match="unknown shape 'Q'"):
         Robot(4, 10.0).shape("Q")
+
+
+def test_shape_names_are_found_whatever_their_case():
+    robot = Robot(4, 10.0)
+    assert robot.shape("o") == robot.shape("O")
+    assert robot.shape("i", heading=90.0)[0] == 90.0
+    with pytest.raises(InputError):
+        robot.shape("q")

@@ -210,10 +210,11 @@ def _scenarios_arguments(p: argparse.ArgumentParser) -> None:
 
 
 def run_scenarios(args: argparse.Namespace) -> int:
-    from drina.scenario import scenario_path, shipped_scenarios
+    from drina.scenario import scenario_path, scenario_summary, shipped_scenarios
 
     for name in shipped_scenarios():
-        print(f"{name}\t{scenario_path(name)}")
+        path = scenario_path(name)
+        print(f"{name}\t{scenario_summary(path)}\t{path}")
     return 0
 
 

@@ -158,6 +158,16 @@ def plan_fields(data: Any, *, max_memory_gb: float = memory_budget.DEFAULT_MAX_M
     }
 
 
+def _looks_like_a_scenario(path: Path) -> bool:
+    """Whether ``path`` starts like a drina scenario (YAML with ``format: drina-scenario/...``)."""
+    try:
+        with open(path, "rb") as fh:
+            head = fh.read(4096)
+    except OSError:
+        return False
+    return b"drina-scenario/" in head or path.suffix.lower() in (".yaml", ".yml")
+
+
 def read_plan_file(path: str | Path, *, max_memory_gb: float = memory_budget.DEFAULT_MAX_MEMORY_GB) -> dict[str, Any]:
     """Read a plan file safely: its size against the memory cap first, then the JSON, then every field."""
     path = Path(path)
@@ -168,7 +178,13 @@ def read_plan_file(path: str | Path, *, max_memory_gb: float = memory_budget.DEF
         raise InputError(f"cannot read plan: {exc.strerror}", file=str(path)) from None
     memory_budget.check(size * JSON_BYTES_PER_BYTE, what=f"reading a plan file of {size / 1e6:.0f} MB", field="",
                         file=str(path), limit_gb=max_memory_gb)
-    data = load_json(path, max_bytes=cap)
+    try:
+        data = load_json(path, max_bytes=cap)
+    except InputError as exc:
+        if _looks_like_a_scenario(path):
+            raise InputError(f"is a scenario, not a plan file: plan it first (drina plan {path.name} -o PLAN.json), "
+                             "or draw the map alone with drina show", file=str(path)) from None
+        raise exc
     try:
         return plan_fields(data, max_memory_gb=max_memory_gb)
     except InputError as exc:

@@ -194,8 +194,13 @@ class Robot:
     def shape(self, name: str, heading: float | None = None) -> tuple[float, ...]:
         """The angle vector of a named shape, optionally with another heading (q1)."""
         if name not in self.shapes:
-            known = ", ".join(sorted(self.shapes)) or "none"
-            raise InputError(f"unknown shape {name!r} (this robot knows: {known})", field="shape")
+            # shape names are letters people type either way: 'o' is the O
+            folded = {k.casefold(): k for k in self.shapes}
+            if isinstance(name, str) and name.casefold() in folded:
+                name = folded[name.casefold()]
+            else:
+                known = ", ".join(sorted(self.shapes)) or "none"
+                raise InputError(f"unknown shape {name!r} (this robot knows: {known})", field="shape")
         q = list(self.shapes[name])
         if heading is not None:
             q[0] = float(heading)

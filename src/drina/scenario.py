@@ -74,6 +74,27 @@ def scenario_path(name_or_path: str | Path) -> Path:
     return p
 
 
+def scenario_summary(path: str | Path, width: int = 100) -> str:
+    """A scenario file's first sentence: of its ``description``, else of its opening comment ("" if neither)."""
+    try:
+        text = Path(path).read_text(encoding="utf-8", errors="replace")[:20_000]
+    except OSError:
+        return ""
+    words = []
+    for line in text.splitlines():
+        if line.startswith("description:"):
+            words = [line.split(":", 1)[1].strip().strip("'\"")]
+            break
+        if line.startswith("#"):
+            words.append(line.lstrip("#").strip())
+        elif words:
+            break
+    import re
+
+    first = re.split(r"(?<!Fig)(?<!Eq)\.\s+(?=[A-Z])", " ".join(w for w in words if w))[0].rstrip(".")
+    return first if len(first) <= width else first[: width - 3].rstrip() + "..."
+
+
 def load_scenario(name_or_path: str | Path) -> Problem:
     """Read a scenario file (or a shipped scenario by name) into a Problem."""
     path = scenario_path(name_or_path)
