@@ -31,6 +31,11 @@ SAME = ("scenario", "planner", "family", "name", "options", "status", "solved", 
 
 @pytest.fixture(scope="module")
 def client() -> Iterator[Client]:
+    # the compiled kernels into numba's disk cache first: on a fresh install the workers' first runs would
+    # compile them at once, slowly, and be killed at their limit (as a user is told to plan once per host)
+    from drina.search.fast import warm_up
+
+    warm_up()
     with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None,
                       silence_logs=logging.ERROR) as lc, Client(lc, set_as_default=False) as c:
         c.wait_for_workers(2, timeout=120)

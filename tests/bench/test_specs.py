@@ -15,7 +15,7 @@ def test_drina_specs() -> None:
     s = parse_spec("fast:w=2,h=modules")
     assert s.options == {"weight": 2, "heuristic": "modules"}
     assert parse_spec("fast:weight=2.5,anytime=true").options == {"weight": 2.5, "anytime": True}
-    assert parse_spec("fast:a=true,d=reverse").options == {"anytime": True, "direction": "reverse"}
+    assert parse_spec("fast:a=true,s=diagonal").options == {"anytime": True, "successors": "diagonal"}
     assert parse_spec("paper").options == {}
     assert parse_spec("baseline-energy").name == "baseline-energy"
 
