@@ -53,3 +53,42 @@ def test_an_unknown_engine_in_a_scenario_names_the_file():
     with pytest.raises(InputError) as err:
         plan(p, engine="warp-drive")
     assert err.value.field == "engine"
+
+
+# -- drina.Planner: prepare once, solve many --------------------------------------------------------
+def test_a_planner_answers_as_plan_does_and_reuses_its_preparation():
+    import drina
+    from drina.validate import validate_plan
+
+    problem = drina.load_scenario("paper-fig5c")
+    planner = drina.Planner(problem.robot, problem.world)
+    first = planner.solve(problem.start, list(problem.goals))
+    ref = drina.plan(problem)
+    assert first.status == ref.status == "solved"
+    assert first.stats["expansions"] == ref.stats["expansions"]
+    assert first.cost["module_travel"] == ref.cost["module_travel"]
+    again = planner.solve(problem.start, list(problem.goals))
+    assert again.stats["expansions"] == ref.stats["expansions"]
+    # replanning from a state of the plan: the same lattice, so the map's preparation is not done again
+    k = len(first) // 2
+    mid = drina.Pose(float(first.xs[k]), float(first.ys[k]), tuple(float(v) for v in first.qs[k]))
+    rest = planner.solve(mid, problem.goals[-1], time_limit=30.0)
+    assert rest.solved
+    sub = problem.with_settings(start=mid, goals=(problem.goals[-1],))
+    assert validate_plan(rest, sub) == []
+    assert rest.stats["segments"][0]["prepare_s"] < first.stats["segments"][0]["prepare_s"]
+
+
+def test_a_planner_takes_tuples_and_its_own_grid_and_limits():
+    import drina
+
+    problem = drina.load_scenario("narrow-gap")
+    planner = drina.Planner(problem.robot, problem.world, resolution=5, angle_step=45, weight=3)
+    s, g = problem.start, problem.goals[0]
+    plan = planner.solve((s.x, s.y, s.q), [(g.x, g.y, g.q)], max_expansions=3)
+    assert plan.status == "limit_reached" and plan.stats["expansions"] <= 3
+    assert planner.solve((s.x, s.y, s.q), (g.x, g.y, g.q)).solved
+    with pytest.raises(drina.InputError):
+        drina.Planner(problem.robot, problem.world, weight=-1)
+    with pytest.raises(drina.InputError):
+        planner.solve("here", [(g.x, g.y, g.q)])

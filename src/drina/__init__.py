@@ -11,7 +11,7 @@ import drina.baseline  # noqa: F401  (registers the baseline engines)
 from drina.errors import DrinaError, InputError
 from drina.generator import generate
 from drina.plan import Plan
-from drina.planner import ENGINES, plan, register_engine
+from drina.planner import ENGINES, Planner, plan, register_engine
 from drina.problem import Limits, Pose, Problem
 from drina.robot import Robot
 from drina.scenario import load_scenario, shipped_scenarios
@@ -28,6 +28,7 @@ __all__ = [
     "Limits",
     "Map",
     "Plan",
+    "Planner",
     "Pose",
     "Problem",
     "Robot",

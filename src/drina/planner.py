@@ -5,6 +5,7 @@ from __future__ import annotations
 import inspect
 import time
 from collections.abc import Callable
+from dataclasses import replace
 from typing import Any, Protocol
 
 import numpy as np
@@ -12,12 +13,14 @@ import numpy as np
 from drina import memory_budget
 from drina.errors import InputError
 from drina.plan import Plan
-from drina.problem import Problem
+from drina.problem import Limits, Pose, Problem
+from drina.robot import Robot
 from drina.search.base import LIMIT_REACHED, NO_PATH, SOLVED, Budget, ProgressCallback, SegmentResult
 from drina.search.lattice import Lattice
 from drina.search.paper import PaperEngine
 from drina.snap import nearest_note, snapped
 from drina.world.collision import CollisionChecker, explain_state
+from drina.world.map import Map
 
 
 class Engine(Protocol):
@@ -116,16 +119,22 @@ def _check_on_grid(lattice: Lattice, pose: Any, key: tuple[int, ...], field: str
                              f"the start (the nearest grid position is {got:g})", field=field, file=file)
 
 
-def check_problem(problem: Problem) -> tuple[CollisionChecker, Lattice, list[tuple[int, ...]]]:
+def check_problem(problem: Problem, lattice: Lattice | None = None,
+                  checker: CollisionChecker | None = None) -> tuple[CollisionChecker, Lattice, list[tuple[int, ...]]]:
     """Validate start and goals against the map and the lattice; raise InputError if bad.
 
     An error names the nearest valid lattice state (see :mod:`drina.snap`) and,
-    on a raster map, asks whether the image is inverted.
+    on a raster map, asks whether the image is inverted.  ``lattice`` (and
+    ``checker``), from an earlier problem of the same robot and map, are kept
+    when the start lies on that lattice, so that an engine's preparation for
+    it is reused (:class:`Planner`).
     """
     check_settings(problem)
-    checker = CollisionChecker(problem.robot, problem.world)
+    checker = checker or CollisionChecker(problem.robot, problem.world)
+    if lattice is not None and not _on_lattice(lattice, problem.start):
+        lattice = None
     try:
-        origin = Lattice(problem.robot, problem.world, problem.start, problem.angle_step)
+        origin = lattice or Lattice(problem.robot, problem.world, problem.start, problem.angle_step)
     except InputError as exc:
         raise exc.located(file=problem.source) from None
     poses = [("start", problem.start)] + [(f"goals[{i}]", g) for i, g in enumerate(problem.goals)]
@@ -145,6 +154,16 @@ def check_problem(problem: Problem) -> tuple[CollisionChecker, Lattice, list[tup
     for i, (g, k) in enumerate(zip(problem.goals, keys, strict=True)):
         _check_on_grid(lattice, g, k, f"goals[{i}]", problem.source)
     return checker, lattice, keys
+
+
+def _on_lattice(lattice: Lattice, pose: Any) -> bool:
+    """Whether ``pose`` is a state of ``lattice`` (whole cells and angle steps from its origin)."""
+    try:
+        key = lattice.key_of(pose, field="start")
+    except InputError:
+        return False
+    x, y, q = lattice.states(np.asarray([key], dtype=np.int64))
+    return abs(float(x[0]) - pose.x) <= 1e-6 and abs(float(y[0]) - pose.y) <= 1e-6
 
 
 def _failed_leg(i: int, goals: int, status: str, why: str) -> str:
@@ -236,6 +255,18 @@ def plan(
     options = dict(options)
     snap = _snap_option(problem, options)
     name, eng, ignored = _make_engine(problem, engine, options)
+    return run_mission(problem, name, eng, ignored=ignored, snap=snap, on_progress=on_progress,
+                       progress_every=progress_every, spent=spent)
+
+
+def run_mission(problem: Problem, name: str, eng: Engine, *, ignored: list[str] = (), snap: bool = False,
+                on_progress: ProgressCallback | None = None, progress_every: float = 0.5, spent: float = 0.0,
+                lattice: Lattice | None = None, checker: CollisionChecker | None = None) -> Plan:
+    """Plan ``problem``'s mission with the engine ``eng`` (named ``name``), made already: :func:`plan`'s work.
+
+    ``lattice`` and ``checker`` from an earlier mission in the same world are
+    reused when the start lies on that lattice (see :class:`Planner`).
+    """
     budget = Budget.of(problem.limits.time_limit, problem.limits.max_expansions, on_progress)
     budget.progress_every = progress_every
     t0 = budget.started
@@ -244,7 +275,7 @@ def plan(
     notes: list[str] = []
     if snap:
         problem, notes = snapped(problem)
-    checker, lattice, goal_keys = check_problem(problem)
+    checker, lattice, goal_keys = check_problem(problem, lattice, checker)
     start_key = lattice.key_of(problem.start, field="start")
     paths: list[np.ndarray] = []
     segments: list[tuple[int, int, int]] = []
@@ -307,3 +338,69 @@ def plan(
         stats=stats,
         problem=problem,
     )
+
+
+PoseLike = Pose | tuple[float, float, tuple[float, ...]] | list
+
+
+def _pose(p: PoseLike, field: str) -> Pose:
+    """A Pose from a Pose or ``(x, y, q)``."""
+    if isinstance(p, Pose):
+        return p
+    try:
+        x, y, q = p
+        return Pose(float(x), float(y), tuple(float(v) for v in q))
+    except (TypeError, ValueError):
+        raise InputError(f"must be a Pose or (x, y, q), got {p!r}"[:120], field=field) from None
+
+
+class Planner:
+    """One robot in one world, prepared once, answering many queries (replanning, benchmarking, servers).
+
+    ``Planner(robot, world, engine="fast", resolution=None, angle_step=None,
+    **options)`` makes the engine at once (its compiled code loaded, so that
+    no query pays for it); :meth:`solve` plans a mission from a start through
+    goals and returns a :class:`~drina.plan.Plan`, as :func:`plan` does.  A
+    query whose start lies on the first query's lattice (whole grid cells and
+    angle steps from it, as every state of a plan does) reuses what the
+    engine prepared for that lattice: the map's collision tables, the
+    clearance grid and masks, and the heuristic fields of its recent goals.
+    ``resolution`` (default: the world's) is the grid step, ``angle_step``
+    (default 5) the hinge step in degrees; ``options`` are the engine's.
+    """
+
+    def __init__(self, robot: Robot, world: Map, engine: str = DEFAULT_ENGINE, resolution: float | None = None,
+                 angle_step: float | None = None, **options: Any) -> None:
+        if resolution is not None:
+            world = replace(world, resolution=float(resolution))
+        self.robot = robot
+        self.world = world
+        self.angle_step = 5.0 if angle_step is None else float(angle_step)
+        self.options = dict(options)
+        self._snap = _snap_option(self._problem(None, ()), self.options)
+        self.engine_name, self.engine, _ = _make_engine(self._problem(None, ()), engine, dict(self.options))
+        self._lattice: Lattice | None = None
+        self._checker: CollisionChecker | None = None
+
+    def _problem(self, start: Pose | None, goals: tuple[Pose, ...], limits: Limits | None = None,
+                 name: str = "") -> Problem:
+        """A problem in this planner's world (a placeholder pose where none is given: for the engine's checks)."""
+        zero = Pose(0.0, 0.0, (0.0,) * self.robot.modules)
+        return Problem(self.robot, self.world, start or zero, goals or (zero,), limits or Limits(), self.angle_step,
+                       name=name)
+
+    def solve(self, start: PoseLike, goals: PoseLike | list[PoseLike], *, time_limit: float = Limits.time_limit,
+              max_expansions: int = Limits.max_expansions, on_progress: ProgressCallback | None = None,
+              name: str = "") -> Plan:
+        """Plan from ``start`` through ``goals`` (one pose or a list), within the limits, for the whole mission."""
+        if isinstance(goals, Pose) or (isinstance(goals, tuple) and len(goals) == 3 and not isinstance(goals[0], Pose)
+                                       and isinstance(goals[2], (tuple, list))):
+            goals = [goals]
+        problem = self._problem(_pose(start, "start"), tuple(_pose(g, f"goals[{i}]") for i, g in enumerate(goals)),
+                                Limits(float(time_limit), int(max_expansions)), name)
+        result = run_mission(problem, self.engine_name, self.engine, snap=self._snap, on_progress=on_progress,
+                             lattice=self._lattice, checker=self._checker)
+        if self._lattice is None and result.problem is problem:
+            # the first query's lattice (and checker), kept for the next queries that start on it
+            self._checker, self._lattice, _ = check_problem(problem)
+        return result
