@@ -11,9 +11,9 @@ from shapely.geometry import Polygon, box
 from drina.kinematics import module_corners
 from drina.problem import Pose
 from drina.robot import ADJACENT, DIAGONAL, Robot
+from drina.search.fast_checker import FastChecker
 from drina.search.lattice import Lattice, paper_moves
 from drina.world.collision import CollisionChecker
-from drina.world.fast_checker import FastChecker
 from drina.world.fast_geometry import centres_blocked, clip_area, convex_hull, sat_penetration, seg_seg_dist
 from drina.world.map import Map
 

@@ -2,7 +2,10 @@
 
 The fast engine calls the kernels directly; this class is for tests and
 tools: it answers the same questions as
-:class:`drina.world.collision.CollisionChecker` for lattice keys.
+:class:`drina.world.collision.CollisionChecker` for lattice keys.  (It lives
+in ``search`` because it speaks the lattice's keys; for states off the
+lattice, such as a sampling planner's, see
+:class:`drina.world.compiled_checker.CompiledChecker`.)
 """
 
 from __future__ import annotations
