@@ -1,0 +1,269 @@
+"""The fast engine's compiled state and step tests on arbitrary states ``(x, y, q1..qn)``, for peers and tools.
+
+:class:`CompiledChecker` answers the questions of
+:class:`drina.world.collision.CollisionChecker` (the reference) with the
+compiled tests of :mod:`drina.world.fast_geometry`, :func:`state_clear` and
+:func:`step_clear`, unchanged.  Those tests read each module's cumulative
+angle from a cosine and sine table indexed by lattice angle numbers; here the
+table has two columns that are filled with the angles at hand before each
+test, so the angles need not lie on any lattice:
+
+* a state: column 0 holds its angles; :func:`state_clear` tests it;
+* a step a -> b follows the reference's execution model, the linear move,
+  then each changed hinge in chain order.  The linear move is one
+  :func:`step_clear` call that turns no hinge; each hinge ``j`` that turns by
+  ``d`` degrees is one call whose move turns hinge ``j`` by one "angle step"
+  from column 0 (the angles before the turn) to column 1 (after it), with the
+  geometry's angle step set to ``|d|`` (its arc bounds and apex points).
+  That is the phase :func:`step_clear` runs for a lattice step, with the
+  reference's turn.
+
+The same guarantee as the fast engine's: the answers are the reference's
+(with ``inflation == 0`` a subset of them, see :mod:`drina.world.fast_geometry`).
+:meth:`CompiledChecker.motion_valid` checks one straight-line motion cut into
+sub-steps of at most one lattice step in every coordinate, in one compiled
+call.  One checker is not safe to use from several threads at once (it keeps
+its scratch arrays and tables); the compiled calls hold the GIL.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from drina.compiled import kernel
+from drina.robot import JOINT_SLACK, Robot
+from drina.world.fast_geometry import (
+    F_STEP,
+    I_N,
+    Geo,
+    build_geo,
+    centres_of,
+    fk,
+    make_work,
+    parent_bounds,
+    state_clear,
+    step_clear,
+)
+from drina.world.map import Map
+
+#: Largest angle sub-step of a motion, degrees (the reference's apex points need a turn below 180 degrees).
+MAX_ANGLE_STEP = 90.0
+
+
+class CompiledChecker:
+    """State, step and motion validity of one robot in one map with the fast engine's compiled tests.
+
+    ``resolution`` (map units; default the map's) and ``angle_step``
+    (degrees, at most :data:`MAX_ANGLE_STEP`) are the lattice step: the size of
+    the clearance field's grid depends on the resolution, and
+    :meth:`motion_valid` cuts a motion into sub-steps no larger than one cell
+    in x and y and one angle step in every angle.
+    """
+
+    def __init__(self, robot: Robot, world: Map, resolution: float | None = None, angle_step: float = 5.0) -> None:
+        res = float(world.resolution if resolution is None else resolution)
+        if not (res > 0 and 0 < angle_step <= MAX_ANGLE_STEP):
+            raise ValueError(f"resolution must be positive and angle_step in (0, {MAX_ANGLE_STEP:g}] degrees")
+        n = robot.modules
+        self.robot, self.map = robot, world
+        # a two-column angle table (angle step 180 degrees): columns are filled per test
+        self.geo: Geo = build_geo(robot, world, np.zeros(n), 180.0, (0.0, 0.0), res)
+        self.work = make_work(n)
+        self.lo = np.array([lim[0] for lim in robot.joint_limits], dtype=float) - JOINT_SLACK
+        self.hi = np.array([lim[1] for lim in robot.joint_limits], dtype=float) + JOINT_SLACK
+        self.max_step = np.array([res, res] + [float(angle_step)] * n)
+        self._scratch = _Scratch(n)
+
+    def states_valid(self, x: ArrayLike, y: ArrayLike, q: ArrayLike) -> NDArray[np.bool_]:
+        """Whether each state is in its joint ranges and free of collisions (shape of ``x``)."""
+        x, y, q, shape = _states(x, y, q)
+        s = self._scratch
+        out = _states_ok(self.geo, self.lo, self.hi, x, y, q, s.m0, s.corners, s.hinges, s.cen)
+        return out.reshape(shape)
+
+    def state_valid(self, v: ArrayLike) -> bool:
+        """One state given as a vector ``(x, y, q1..qn)`` (the shortest path for a single test)."""
+        v = np.ascontiguousarray(v, dtype=np.float64)
+        s = self._scratch
+        return bool(_vector_ok(self.geo, self.lo, self.hi, v, s.m0, s.corners, s.hinges, s.cen, s.qa))
+
+    def steps_valid(self, xa: ArrayLike, ya: ArrayLike, qa: ArrayLike,
+                    xb: ArrayLike, yb: ArrayLike, qb: ArrayLike) -> NDArray[np.bool_]:
+        """Whether each step a -> b is free along its motion, as :meth:`CollisionChecker.steps_valid`.
+
+        Both ends in their joint ranges, their validity assumed; q1 turns the
+        short way round, every hinge by less than 180 degrees.
+        """
+        xa, ya, qa, shape = _states(xa, ya, qa)
+        xb, yb, qb, _ = _states(xb, yb, qb)
+        s = self._scratch
+        out = _steps_ok(self.geo, self.work, self.lo, self.hi, xa, ya, qa, xb, yb, qb, s.m0, s.dk, s.corners,
+                        s.hinges, s.cen, s.qcur)
+        return out.reshape(shape)
+
+    def motion_valid(self, a: ArrayLike, b: ArrayLike) -> bool:
+        """Whether the straight line from state ``a`` to ``b`` (rows ``x, y, q1..qn``) is valid.
+
+        The line is cut into equal sub-steps no larger than ``max_step`` in
+        any coordinate; every sub-step's end state (not ``a``) and every
+        sub-step are tested, in one compiled call.
+        """
+        a = np.ascontiguousarray(a, dtype=np.float64)
+        b = np.ascontiguousarray(b, dtype=np.float64)
+        s = self._scratch
+        return bool(_motion_ok(self.geo, self.work, self.lo, self.hi, a, b, self.max_step, s.m0, s.dk, s.corners,
+                               s.hinges, s.cen, s.qcur, s.qa, s.qb))
+
+    def substeps(self, a: ArrayLike, b: ArrayLike) -> int:
+        """How many sub-steps :meth:`motion_valid` cuts the motion a -> b into."""
+        d = np.abs(np.asarray(b, dtype=float) - np.asarray(a, dtype=float))
+        return max(1, int(math.ceil(float(np.max(d / self.max_step)) - 1e-9)))
+
+
+class _Scratch:
+    """Arrays the compiled calls work in (allocated once per checker)."""
+
+    def __init__(self, n: int) -> None:
+        self.m0 = np.zeros(n, dtype=np.int64)
+        self.dk = np.zeros(n, dtype=np.int64)
+        self.corners = np.zeros((n, 4, 2))
+        self.hinges = np.zeros((n, 2))
+        self.cen = np.zeros((n, 2))
+        self.qcur = np.zeros(n)
+        self.qa = np.zeros(n)
+        self.qb = np.zeros(n)
+
+
+def _states(x: ArrayLike, y: ArrayLike, q: ArrayLike) -> tuple[NDArray, NDArray, NDArray, tuple[int, ...]]:
+    xa = np.asarray(x, dtype=np.float64)
+    shape = xa.shape
+    xs = np.ascontiguousarray(xa.reshape(-1))
+    ys = np.ascontiguousarray(np.broadcast_to(np.asarray(y, dtype=np.float64), shape).reshape(-1))
+    qa = np.asarray(q, dtype=np.float64)
+    qs = np.ascontiguousarray(np.broadcast_to(qa, shape + qa.shape[-1:]).reshape(len(xs), qa.shape[-1]))
+    return xs, ys, qs, shape
+
+
+@kernel
+def _load(geo, q, col):  # noqa: ANN001, ANN202
+    """Fill column ``col`` of the angle tables with the cumulative angles of ``q`` (degrees)."""
+    acc = 0.0
+    for i in range(geo.ip[I_N]):
+        acc += q[i]
+        t = math.radians(acc)
+        geo.cos_t[i, col] = math.cos(t)
+        geo.sin_t[i, col] = math.sin(t)
+
+
+@kernel
+def _joints_ok(lo, hi, q):  # noqa: ANN001, ANN202
+    for i in range(1, len(q)):
+        if q[i] < lo[i - 1] or q[i] > hi[i - 1]:
+            return False
+    return True
+
+
+@kernel
+def _state_ok(geo, lo, hi, x, y, q, m0, corners, hinges, cen):  # noqa: ANN001, ANN202
+    if not _joints_ok(lo, hi, q):
+        return False
+    _load(geo, q, 0)
+    fk(geo, x, y, m0, corners, hinges)
+    centres_of(corners, cen)
+    return state_clear(geo, corners, cen)
+
+
+@kernel
+def _vector_ok(geo, lo, hi, v, m0, corners, hinges, cen, q):  # noqa: ANN001, ANN202
+    for i in range(geo.ip[I_N]):
+        q[i] = v[2 + i]
+    return _state_ok(geo, lo, hi, v[0], v[1], q, m0, corners, hinges, cen)
+
+
+@kernel
+def _step_ok(geo, w, lo, hi, xa, ya, qa, xb, yb, qb, m0, dk, corners, hinges, cen, qcur):  # noqa: ANN001, ANN202
+    """One step: the linear move at a's angles, then each changed hinge in chain order (the reference's model)."""
+    n = geo.ip[I_N]
+    if not (_joints_ok(lo, hi, qa) and _joints_ok(lo, hi, qb)):
+        return False
+    for i in range(n):
+        dk[i] = 0
+        qcur[i] = qa[i]
+    if xa != xb or ya != yb:
+        _load(geo, qa, 0)
+        fk(geo, xa, ya, m0, corners, hinges)
+        centres_of(corners, cen)
+        parent_bounds(geo, w, corners, cen, hinges)
+        if not step_clear(geo, w, xa, ya, m0, corners, cen, xb, yb, dk):
+            return False
+    for j in range(n):
+        d = qb[j] - qa[j]
+        if j == 0:
+            d = (d + 180.0) % 360.0 - 180.0
+        if d == 0.0:
+            continue
+        _load(geo, qcur, 0)
+        qcur[j] += d
+        _load(geo, qcur, 1)
+        turn = math.radians(abs(d))
+        geo.fp[F_STEP] = turn
+        geo.apex_scale[1] = 1.0 / math.cos(turn / 2.0) ** 2
+        fk(geo, xb, yb, m0, corners, hinges)
+        centres_of(corners, cen)
+        parent_bounds(geo, w, corners, cen, hinges)
+        dk[j] = 1
+        ok = step_clear(geo, w, xb, yb, m0, corners, cen, xb, yb, dk)
+        dk[j] = 0
+        if not ok:
+            return False
+    return True
+
+
+@kernel
+def _states_ok(geo, lo, hi, xs, ys, qs, m0, corners, hinges, cen):  # noqa: ANN001, ANN202
+    out = np.zeros(len(xs), dtype=np.bool_)
+    for t in range(len(xs)):
+        out[t] = _state_ok(geo, lo, hi, xs[t], ys[t], qs[t], m0, corners, hinges, cen)
+    return out
+
+
+@kernel
+def _steps_ok(geo, w, lo, hi, xa, ya, qa, xb, yb, qb, m0, dk, corners, hinges, cen, qcur):  # noqa: ANN001, ANN202
+    out = np.zeros(len(xa), dtype=np.bool_)
+    for t in range(len(xa)):
+        out[t] = _step_ok(geo, w, lo, hi, xa[t], ya[t], qa[t], xb[t], yb[t], qb[t], m0, dk, corners, hinges, cen,
+                          qcur)
+    return out
+
+
+@kernel
+def _motion_ok(geo, w, lo, hi, a, b, max_step, m0, dk, corners, hinges, cen, qcur, qa, qb):  # noqa: ANN001, ANN202
+    """Every sub-step of the line a -> b and its end state is valid (a itself is not tested)."""
+    n = geo.ip[I_N]
+    dim = len(a)
+    k = 1.0
+    for i in range(dim):
+        k = max(k, math.ceil(abs(b[i] - a[i]) / max_step[i] - 1e-9))
+    steps = int(k)
+    xa = a[0]
+    ya = a[1]
+    for i in range(n):
+        qa[i] = a[2 + i]
+    for t in range(1, steps + 1):
+        f = t / steps
+        xb = a[0] + f * (b[0] - a[0])
+        yb = a[1] + f * (b[1] - a[1])
+        for i in range(n):
+            qb[i] = a[2 + i] + f * (b[2 + i] - a[2 + i])
+        if not _state_ok(geo, lo, hi, xb, yb, qb, m0, corners, hinges, cen):
+            return False
+        if not _step_ok(geo, w, lo, hi, xa, ya, qa, xb, yb, qb, m0, dk, corners, hinges, cen, qcur):
+            return False
+        xa = xb
+        ya = yb
+        for i in range(n):
+            qa[i] = qb[i]
+    return True

@@ -1,0 +1,141 @@
+"""CompiledChecker (the fast engine's compiled tests on any state) against the reference CollisionChecker."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+from shapely.geometry import Polygon, box
+
+from drina.robot import ADJACENT, DIAGONAL, Robot
+from drina.world.collision import CollisionChecker
+from drina.world.compiled_checker import CompiledChecker
+from drina.world.map import Map
+
+SETTINGS = settings(max_examples=20, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+
+
+@st.composite
+def cases(draw: st.DrawFn) -> tuple[Robot, Map, float, float]:
+    n = draw(st.integers(2, 5))
+    hinges = tuple(draw(st.sampled_from((ADJACENT, DIAGONAL))) for _ in range(n - 1))
+    robot = Robot(n, draw(st.sampled_from((4.0, 6.0))), hinges)
+    obstacles = []
+    for _ in range(draw(st.integers(1, 5))):
+        x0, y0 = draw(st.integers(0, 50)), draw(st.integers(0, 30))
+        w, h = draw(st.integers(1, 15)), draw(st.integers(1, 15))
+        if draw(st.booleans()):
+            obstacles.append(box(x0, y0, x0 + w, y0 + h))
+        else:
+            obstacles.append(Polygon([(x0, y0), (x0 + w, y0 + 0.5 * h), (x0 + 0.3 * w, y0 + h)]))
+    res = draw(st.sampled_from((1.0, 2.0)))
+    world = Map(60.0, 40.0, tuple(obstacles), resolution=res, inflation=draw(st.sampled_from((0.5, 1.0, 2.0))))
+    return robot, world, res, draw(st.sampled_from((5.0, 15.0, 45.0, 90.0)))
+
+
+def _random_states(robot: Robot, world: Map, rng: np.random.Generator, count: int) -> np.ndarray:
+    """Rows (x, y, q1..qn): anywhere in the map, q1 over two turns, the hinges over (a little beyond) their ranges."""
+    cols = [rng.uniform(0, world.width, count), rng.uniform(0, world.height, count), rng.uniform(-360, 360, count)]
+    cols += [rng.uniform(lo - 5.0, hi + 5.0, count) for lo, hi in robot.joint_limits]
+    return np.stack(cols, axis=1)
+
+
+def _split(v: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    return v[:, 0], v[:, 1], v[:, 2:]
+
+
+@SETTINGS
+@given(cases(), st.integers(0, 2**31))
+def test_states_agree_with_the_reference(case: tuple, seed: int) -> None:
+    robot, world, res, step = case
+    s = _random_states(robot, world, np.random.default_rng(seed), 400)
+    ref = CollisionChecker(robot, world).states_valid(*_split(s))
+    checker = CompiledChecker(robot, world, res, step)
+    got = checker.states_valid(*_split(s))
+    assert not np.any(got & ~ref), "the compiled check accepts a state the reference rejects"
+    assert np.array_equal(got, ref)
+    assert [checker.state_valid(v) for v in s[:40]] == list(ref[:40])
+
+
+def _steps(robot: Robot, world: Map, checker: CompiledChecker, rng: np.random.Generator, size: float, turn: float,
+           count: int) -> tuple[np.ndarray, np.ndarray]:
+    """Steps between valid states: a random move of up to ``size`` in x, y and ``turn`` per angle, some coordinates still."""
+    a = _random_states(robot, world, rng, 4 * count)
+    a = a[checker.states_valid(*_split(a))][:count]
+    d = np.concatenate([rng.uniform(-size, size, (len(a), 2)), rng.uniform(-turn, turn, (len(a), robot.modules))],
+                       axis=1)
+    d[rng.random(d.shape) < 0.3] = 0.0
+    b = a + d
+    keep = checker.states_valid(*_split(b))
+    return a[keep], b[keep]
+
+
+@SETTINGS
+@given(cases(), st.integers(0, 2**31))
+def test_steps_agree_with_the_reference(case: tuple, seed: int) -> None:
+    robot, world, res, step = case
+    rng = np.random.default_rng(seed)
+    checker = CompiledChecker(robot, world, res, step)
+    a, b = _steps(robot, world, checker, rng, res, step, 300)
+    if not len(a):
+        return
+    ref = CollisionChecker(robot, world).steps_valid(*_split(a), *_split(b))
+    got = checker.steps_valid(*_split(a), *_split(b))
+    assert not np.any(got & ~ref), "the compiled check accepts a step the reference rejects"
+    assert np.array_equal(got, ref)
+
+
+def test_steps_in_a_tight_corridor_agree_and_some_fail() -> None:
+    """Borderline steps: a four-module robot in a passage it only just fits, turning and moving."""
+    robot = Robot(4, 10.0)
+    world = Map(120.0, 40.0, (box(40, 0, 80, 12), box(40, 28, 80, 40)), resolution=1.0, inflation=2.0)
+    checker = CompiledChecker(robot, world, 1.0, 5.0)
+    rng = np.random.default_rng(7)
+    n = 6000
+    a = np.stack([rng.uniform(20, 80, n), rng.uniform(17, 23, n), rng.uniform(170, 190, n),
+                  *(rng.uniform(-10, 10, n) for _ in range(3))], axis=1)
+    ok = checker.states_valid(*_split(a))
+    ref_checker = CollisionChecker(robot, world)
+    assert np.array_equal(ok, ref_checker.states_valid(*_split(a)))
+    a = a[ok][:600]
+    b = a + np.concatenate([rng.uniform(-1, 1, (len(a), 2)), rng.uniform(-6, 6, (len(a), 4))], axis=1)
+    keep = checker.states_valid(*_split(b))
+    a, b = a[keep], b[keep]
+    ref = ref_checker.steps_valid(*_split(a), *_split(b))
+    assert np.array_equal(checker.steps_valid(*_split(a), *_split(b)), ref)
+    assert ref.sum() > 20 and not ref.all()
+
+
+@SETTINGS
+@given(cases(), st.integers(0, 2**31))
+def test_a_motion_is_its_substeps(case: tuple, seed: int) -> None:
+    """motion_valid is the reference's verdict on every sub-step (at most one lattice step) and its end state."""
+    robot, world, res, step = case
+    rng = np.random.default_rng(seed)
+    checker = CompiledChecker(robot, world, res, step)
+    ref = CollisionChecker(robot, world)
+    a, b = _steps(robot, world, checker, rng, 6 * res, 3 * step, 30)
+    for u, v in zip(a, b, strict=True):
+        k = checker.substeps(u, v)
+        pts = u + np.linspace(0.0, 1.0, k + 1)[:, None] * (v - u)
+        assert np.all(np.abs(np.diff(pts, axis=0)) <= checker.max_step + 1e-9)
+        want = bool(ref.states_valid(*_split(pts[1:])).all() and ref.steps_valid(*_split(pts[:-1]), *_split(pts[1:])).all())
+        assert checker.motion_valid(u, v) == want
+
+
+def test_a_motion_through_a_wall_fails_and_one_beside_it_passes() -> None:
+    robot = Robot(3, 5.0)
+    world = Map(100.0, 40.0, (box(48, 0, 52, 40),), resolution=1.0, inflation=1.0)
+    checker = CompiledChecker(robot, world, 1.0, 5.0)
+    start = np.array([20.0, 20.0, 0.0, 0.0, 0.0])
+    assert checker.state_valid(start) and checker.state_valid(start + [50, 0, 0, 0, 0])
+    assert not checker.motion_valid(start, start + [50, 0, 0, 0, 0])
+    assert checker.motion_valid(start, start + [10, -5, 60, -45, -30])
+    assert checker.substeps(start, start + [10, -5, 60, -45, -30]) == 12
+
+
+def test_bad_lattice_steps_are_refused() -> None:
+    world = Map(10.0, 10.0, (), resolution=1.0, inflation=0.5)
+    with pytest.raises(ValueError, match="angle_step"):
+        CompiledChecker(Robot(2, 1.0), world, 1.0, 120.0)
