@@ -57,8 +57,28 @@ def test_interpolated_path_keeps_its_waypoints() -> None:
     assert np.all(np.abs(np.diff(dense, axis=0)) <= v.max_step + 1e-9)
 
 
+def test_the_planners_checks_are_the_reference_checks() -> None:
+    """The compiled state and motion tests OMPL calls give the reference checker's verdicts (no OMPL needed)."""
+    problem = load_scenario("narrow-gap")
+    v = DrinaValidity(problem)
+    rng = np.random.default_rng(3)
+    a = _state(problem.start)
+    lo = np.array([0.0, 0.0, -360.0] + [lim[0] for lim in problem.robot.joint_limits])
+    hi = np.array([problem.world.width, problem.world.height, 360.0] + [lim[1] for lim in problem.robot.joint_limits])
+    states = rng.uniform(lo, hi, (400, len(a)))
+    ref = v.checker.states_valid(states[:, 0], states[:, 1], states[:, 2:])
+    assert [v.state_valid(s) for s in states] == list(ref) and 0 < ref.sum() < len(ref)
+    valid = states[ref]
+    verdicts = []
+    for i in range(40):
+        b = valid[i] + (valid[i + 1] - valid[i]) * 0.1
+        verdicts.append(v.motion_valid(valid[i], b))
+        assert verdicts[-1] == (v.path_valid(v.substeps(valid[i], b)))
+    assert any(verdicts) and not all(verdicts)
+
+
 @needs_ompl
-@pytest.mark.parametrize("planner", ["ompl:RRTConnect", "ompl:BITstar"])
+@pytest.mark.parametrize("planner", ["ompl:RRTConnect", "ompl:BITstar", "ompl:KPIECE1"])
 def test_ompl_solves_the_tiny_case(planner: str, tiny_scenario: Path) -> None:
     task = Task(str(tiny_scenario), planner, 0, 7, 20.0)
     outcome = run_child(task)
@@ -69,7 +89,8 @@ def test_ompl_solves_the_tiny_case(planner: str, tiny_scenario: Path) -> None:
     assert row["solved"] is True and row["verified"] is True and row["ompl_status"] == STATUS_EXACT
     assert row["module_travel"] >= bound * (1 - 1e-3)
     assert row["module_travel_raw"] >= bound * (1 - 1e-3)
-    assert row["state_checks"] > 0 and row["motion_checks"] > 0 and row["graph_states"] >= 2
+    assert row["state_checks"] + row["motion_checks"] > 0 and row["graph_states"] >= 2
+    assert row["checks_per_s"] > 0
     assert 0 < row["time_s"] <= 20.0 + 1.0
     assert row["peak_rss_mb"] > 5
 
@@ -80,3 +101,4 @@ def test_ompl_reports_failure_on_the_no_path_case() -> None:
     row = row_of(task, parse_spec("ompl:RRTConnect"), run_child(task), math.inf, "no-path")
     assert row["status"] == "limit_reached" and row["solved"] is False
     assert 1.9 <= row["time_s"] <= 4.0
+    assert row["state_checks"] > 0 and row["motion_checks"] > 0 and row["checks_per_s"] > 0  # counts, unsolved too

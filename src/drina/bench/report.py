@@ -36,6 +36,7 @@ PER_EXPANSION_TARGET = 300.0
 #: Properties recorded for every run in the OMPL log: (name, type), sorted by name as OMPL does.
 LOG_RUN_PROPERTIES: tuple[tuple[str, str], ...] = tuple(sorted((
     ("approximate solution", "BOOLEAN"),
+    ("checks per second", "REAL"),
     ("correct solution", "BOOLEAN"),
     ("expansions", "INTEGER"),
     ("generated", "INTEGER"),
@@ -350,6 +351,7 @@ def _run_values(r: dict[str, Any]) -> dict[str, Any]:
     per = _num(r.get("us_per_expansion"))
     return {
         "approximate solution": code == STATUS_APPROXIMATE,
+        "checks per second": _num(r.get("checks_per_s")),
         "correct solution": r.get("verified") if r.get("verified") not in (None, "") else None,
         "expansions": None if is_ompl else r.get("expansions"),
         "generated": None if is_ompl else r.get("generated"),

@@ -50,7 +50,7 @@ RUN_FIELDS = (
     "warmup_s", "expansions", "generated", "us_per_expansion", "us_per_expansion_search",
     "peak_rss_mb", "plan_mem_mb",
     "module_travel", "module_travel_raw", "lower_bound", "travel_ratio", "paper_g", "solution_length",
-    "path_states", "graph_states", "state_checks", "motion_checks", "verified", "ompl_status", "message",
+    "path_states", "graph_states", "state_checks", "motion_checks", "checks_per_s", "verified", "ompl_status", "message",
     "weight_reached", "world_family", "expect", "correct", "witness_travel", "witness_ratio",
     "worker",
 )
@@ -247,6 +247,10 @@ def row_of(task: Task, spec: PlannerSpec, outcome: Outcome, lower_bound: float, 
                 if isinstance(res.get(part), (int, float)):
                     search -= float(res[part])
         row["us_per_expansion_search"] = round(1e6 * max(search, 0.0) / exp, 3)
+    gen = res.get("generated")
+    if spec.family == "drina" and isinstance(gen, int) and gen > 0 and res.get("time_s"):
+        # children that passed the compiled tests, per second of planning: a lower bound of drina's checks
+        row["checks_per_s"] = round(gen / float(res["time_s"]), 1)
     if row["solved"] and row.get("verified") is False:  # a plan the checks reject does not count as solved
         row.update(status="invalid", solved=False)
     mt = res.get("module_travel")
