@@ -78,20 +78,32 @@ def test_bad_input_exits_2(argv: list[str], tiny_scenario: Path, tmp_path: Path)
     assert not (tmp_path / "o" / "results.csv").exists()
 
 
-def test_ompl_specs_are_skipped_with_a_note_when_ompl_is_missing(monkeypatch: pytest.MonkeyPatch) -> None:
+def test_a_requested_ompl_spec_without_ompl_stops_before_any_run(monkeypatch: pytest.MonkeyPatch, tiny_scenario: Path,
+                                                                   tmp_path: Path, capsys: pytest.CaptureFixture) -> None:
     import drina.bench.commands as commands
 
     monkeypatch.setattr(commands, "ompl_importable", lambda python=None: False)
+    with pytest.raises(InputError, match="drina\\[ompl\\]"):
+        commands.choose_specs(["paper", "ompl:RRTConnect"], False, [])
+    out = tmp_path / "o"
+    code = main(["bench", str(tiny_scenario), "--planners", "fast", "ompl:KPIECE1", "--out", str(out), "-q"])
+    err = capsys.readouterr().err.strip()
+    assert code == EXIT_BAD_INPUT and not out.exists()
+    assert len(err.splitlines()) == 1 and "ompl:KPIECE1" in err and "pip install 'drina[ompl]'" in err
     notes: list[str] = []
-    specs = commands.choose_specs(["paper", "ompl:RRTConnect"], False, notes)
-    assert [s.text for s in specs] == ["paper"]
-    assert len(notes) == 1 and "ompl:RRTConnect" in notes[0] and "drina[ompl]" in notes[0]
-    notes.clear()
-    defaults = commands.choose_specs(None, False, notes)
+    defaults = commands.choose_specs(None, False, notes)  # the defaults leave OMPL out, with a note
     assert defaults and not any(s.is_ompl for s in defaults)
-    assert "paper" in [s.text for s in defaults] and notes
-    with pytest.raises(InputError):
-        commands.choose_specs(["ompl:RRTConnect"], False, [])
+    assert "paper" in [s.text for s in defaults] and len(notes) == 1 and "drina[ompl]" in notes[0]
+
+
+def test_an_ompl_planner_the_bindings_lack_stops_before_any_run(monkeypatch: pytest.MonkeyPatch) -> None:
+    import drina.bench.commands as commands
+
+    monkeypatch.setattr(commands, "ompl_importable", lambda python=None: True)
+    monkeypatch.setattr(commands, "ompl_planners_missing", lambda names, python=None: [n for n in names if n == "STRIDE"])
+    assert [s.name for s in commands.choose_specs(["fast", "ompl:KPIECE1"], False, [])] == ["fast", "KPIECE1"]
+    with pytest.raises(InputError, match="no Python binding for STRIDE"):
+        commands.choose_specs(["fast", "ompl:STRIDE"], False, [])
 
 
 def test_a_spec_option_its_engine_does_not_take_fails_before_any_run() -> None:

@@ -82,6 +82,28 @@ def _check_options(spec: PlannerSpec) -> None:
         raise InputError(f"planner spec {spec.text!r}: {exc.problem}", field="planners") from None
 
 
+def ompl_planners_missing(names: list[str], python: str | None = None) -> list[str]:
+    """Which of the OMPL planners ``names`` this interpreter's OMPL bindings lack (checked in a child)."""
+    code = "import sys, ompl.geometric as og; print(' '.join(n for n in sys.argv[1:] if not hasattr(og, n)))"
+    try:
+        r = subprocess.run([python or sys.executable, "-c", code, *names], capture_output=True, text=True, timeout=120)
+    except (OSError, subprocess.TimeoutExpired):
+        return []
+    return r.stdout.split() if r.returncode == 0 else []
+
+
+def _check_ompl_planners(specs: list[PlannerSpec]) -> None:
+    """Fail before any run when a requested OMPL planner is not in the installed bindings."""
+    wanted = sorted({s.name for s in specs if s.is_ompl})
+    missing = set(ompl_planners_missing(wanted))
+    for s in specs:
+        if s.is_ompl and s.name in missing:
+            from drina.bench.ompl_peer import ompl_version
+
+            raise InputError(f"planner spec {s.text!r}: the installed OMPL ({ompl_version() or 'unknown version'}) has "
+                             f"no Python binding for {s.name}", field="planners")
+
+
 def choose_specs(requested: list[str] | None, quick: bool, notes: list[str],
                  ompl_check: Callable[[], bool] | None = None) -> list[PlannerSpec]:
     """The planner specs to run: the requested ones (checked), or the defaults that are installed.
@@ -106,10 +128,16 @@ def choose_specs(requested: list[str] | None, quick: bool, notes: list[str],
         specs = [s for s in specs if s.family != "drina" or s.name in engines]
     if any(s.is_ompl for s in specs):
         have_ompl = ompl_check() if ompl_check is not None else ompl_importable()
+        if not have_ompl and requested:
+            first = next(s.text for s in specs if s.is_ompl)
+            raise InputError(f"planner spec {first!r} needs OMPL, which does not import here: pip install 'drina[ompl]'",
+                             field="planners")
         if not have_ompl:
             skipped = " ".join(s.text for s in specs if s.is_ompl)
             notes.append(f"OMPL planners skipped ({skipped}): the ompl package does not import; pip install 'drina[ompl]'")
             specs = [s for s in specs if not s.is_ompl]
+        elif requested and ompl_check is None:
+            _check_ompl_planners(specs)
     if not specs:
         raise InputError("no planner left to run", field="planners")
     return specs

@@ -3,7 +3,8 @@
 Grammar (no spaces inside a spec; specs are separated by spaces)::
 
     spec    ::= engine [":" options]                  drina engines: fast, paper, ...
-              | "ompl:" planner [":" options]         OMPL peers: RRTConnect, RRTstar, BITstar, PRMstar
+              | "ompl:" planner [":" options]         OMPL peers: RRTConnect, RRTstar, BITstar, PRMstar,
+                                                      KPIECE1, BKPIECE1, LBKPIECE1, BiEST, STRIDE
     options ::= key "=" value ("," key "=" value)*
 
 Examples: ``fast``, ``fast:w=2``, ``fast:w=2,h=modules``, ``paper``,
@@ -36,6 +37,11 @@ OMPL_PLANNERS = {
     "RRTstar": ("rrtstar", "rrt*"),
     "BITstar": ("bitstar", "bit*"),
     "PRMstar": ("prmstar", "prm*"),
+    "KPIECE1": ("kpiece", "kpiece1"),
+    "BKPIECE1": ("bkpiece", "bkpiece1"),
+    "LBKPIECE1": ("lbkpiece", "lbkpiece1"),
+    "BiEST": ("biest",),
+    "STRIDE": ("stride",),
 }
 OMPL_KEYS = {"run": ("first", "budget"), "simplify": (0, 1), "range": None}
 #: Planners run by default when ``--planners`` is not given (drina engines that are not installed are skipped).
