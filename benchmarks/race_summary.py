@@ -1,0 +1,55 @@
+"""Per family and planner: correct / runs, median time and median checks per second, from drina bench CSVs.
+
+    python benchmarks/race_summary.py benchmarks/ompl-race/*/results.csv
+
+A run counts as correct when it solved (or, on an infeasible world, when it
+answered ``no_path``); the median time is over every run, a failed run with
+its time (about the budget).  Shipped scenarios count each as its own family.
+"""
+
+from __future__ import annotations
+
+import csv
+import statistics
+import sys
+from collections import defaultdict
+
+
+def _family(row: dict[str, str]) -> str:
+    fam = row.get("world_family") or ""
+    return row["scenario"] if fam in ("", "shipped") else fam
+
+
+def _ok(row: dict[str, str]) -> bool:
+    return row["solved"] == "True" or (row.get("expect") == "no_path" and row["status"] == "no_path")
+
+
+def summary(paths: list[str]) -> str:
+    runs: dict[tuple[str, str], list[dict[str, str]]] = defaultdict(list)
+    planners: list[str] = []
+    for path in paths:
+        with open(path, newline="") as fh:
+            for row in csv.DictReader(fh):
+                runs[(_family(row), row["planner"])].append(row)
+                if row["planner"] not in planners:
+                    planners.append(row["planner"])
+    families = sorted({f for f, _ in runs}, key=lambda f: (f.startswith(("narrow", "no-", "open", "paper")), f))
+    head = "| family | " + " | ".join(f"`{p}`" for p in planners) + " |"
+    lines = [head, "|---" * (len(planners) + 1) + "|"]
+    for fam in families:
+        cells = []
+        for p in planners:
+            rows = runs.get((fam, p), [])
+            if not rows:
+                cells.append("–")
+                continue
+            t = statistics.median(float(r["time_s"] or 0) for r in rows)
+            cps = [float(r["checks_per_s"]) for r in rows if r.get("checks_per_s")]
+            rate = f", {statistics.median(cps) / 1000:.0f}k/s" if cps else ""
+            cells.append(f"{sum(_ok(r) for r in rows)}/{len(rows)}, {t:.2f} s{rate}")
+        lines.append(f"| {fam} | " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
+if __name__ == "__main__":
+    print(summary(sys.argv[1:]))
