@@ -20,8 +20,13 @@ def _family(row: dict[str, str]) -> str:
     return row["scenario"] if fam in ("", "shipped") else fam
 
 
+#: Shipped scenarios without a path (their files carry no ``expect``).
+NO_PATH_SHIPPED = {"no-path"}
+
+
 def _ok(row: dict[str, str]) -> bool:
-    return row["solved"] == "True" or (row.get("expect") == "no_path" and row["status"] == "no_path")
+    no_path = row.get("expect") == "no_path" or row["scenario"] in NO_PATH_SHIPPED
+    return row["solved"] == "True" or (no_path and row["status"] == "no_path")
 
 
 def summary(paths: list[str]) -> str:
