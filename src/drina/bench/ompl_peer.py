@@ -95,16 +95,6 @@ STATUS_TIMEOUT, STATUS_APPROXIMATE, STATUS_EXACT, STATUS_CRASH, STATUS_ABORT, ST
 HEADING_BOUNDS = (-360.0, 360.0)
 
 
-def ompl_available() -> bool:
-    """Whether OMPL's Python bindings import in this process."""
-    try:
-        import ompl.base  # noqa: F401
-        import ompl.geometric  # noqa: F401
-    except ImportError:
-        return False
-    return True
-
-
 def ompl_version() -> str:
     """The installed ``ompl`` distribution's version, or ``""``."""
     from importlib import metadata

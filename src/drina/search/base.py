@@ -53,9 +53,6 @@ class Budget:
         now = time.perf_counter()
         return cls(deadline=now + time_limit, expansions=max_expansions, started=now, on_progress=on_progress)
 
-    def out_of_time(self) -> bool:
-        return time.perf_counter() >= self.deadline
-
     def share_left(self, now: float) -> float:
         """This segment's share of the time left at ``now``: what remains over the segments still to plan."""
         return max(0.0, self.deadline - now) / max(1, self.segments_left)

@@ -381,13 +381,6 @@ def shape_heuristic(spec, comps, cen):  # noqa: ANN001, ANN201
     return shape_heuristic_of(spec.shape_k, spec.fparams, comps, vals, msum)
 
 
-@kernel
-def module_sum(spec, cen):  # noqa: ANN001, ANN201
-    """Sum over modules of the centre's field distance to its goal centre (inf if one cannot reach it)."""
-    vals = np.empty(cen.shape[0])
-    return module_values(spec.mfields, spec.fparams, cen, vals)
-
-
 # -- the loop -----------------------------------------------------------------------
 @kernel(inline=True)
 def _heap_add(hf, hg, hn, ctr, slot, f, g, node):  # noqa: ANN001, ANN202

@@ -13,9 +13,6 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
-import numpy as np
-from numpy.typing import NDArray
-
 from drina.io_safety import atomic_path
 from drina.plan import Plan
 from drina.problem import Problem
@@ -125,8 +122,3 @@ def plot_plan(
     with atomic_path(out) as tmp:
         fig.savefig(tmp, format=fmt, dpi=dpi, metadata=meta)
     return out
-
-
-def corners_bbox(corners: NDArray[np.float64]) -> tuple[float, float, float, float]:
-    pts = corners.reshape(-1, 2)
-    return float(pts[:, 0].min()), float(pts[:, 0].max()), float(pts[:, 1].min()), float(pts[:, 1].max())
