@@ -100,8 +100,16 @@ def _bench(reps: int) -> BenchPlan:
     return BenchPlan(["open-space"], [parse_spec("fast")], reps=reps, time_limit=10.0)
 
 
-def _variables(client: Client) -> list[str]:
-    return client.run_on_scheduler(lambda dask_scheduler: list(dask_scheduler.extensions["variables"].variables))
+def _variables(client: Client, settle: float = 10.0) -> list[str]:
+    """The Dask Variables left on the scheduler, once a deletion sent (Variable.delete does not wait) has landed."""
+    import time
+
+    deadline = time.monotonic() + settle
+    while True:
+        left = client.run_on_scheduler(lambda dask_scheduler: list(dask_scheduler.extensions["variables"].variables))
+        if not left or time.monotonic() > deadline:
+            return left
+        time.sleep(0.1)
 
 
 def test_a_run_whose_worker_dies_is_retried_once_elsewhere(client: Client, tmp_path: Path) -> None:
