@@ -10,7 +10,7 @@ from numba.core.caching import FunctionCache
 
 from drina.compiled import OPTIONS, kernel
 from drina.search import fast_kernels, shortcut
-from drina.world import fast_geometry
+from drina.world import fast_geometry, fast_primitives, fast_validity
 
 
 def test_kernel_uses_numpy_error_model_and_cache() -> None:
@@ -38,7 +38,7 @@ def test_inline_kernel_is_inlined_at_numba_level() -> None:
 
 
 def test_every_engine_kernel_has_the_options() -> None:
-    for module in (fast_kernels, fast_geometry, shortcut):
+    for module in (fast_kernels, fast_geometry, fast_primitives, fast_validity, shortcut):
         found = [v for v in vars(module).values() if isinstance(v, nb.core.registry.CPUDispatcher)
                  and v.py_func.__module__ == module.__name__]
         assert found

@@ -5,9 +5,10 @@ import time
 import numpy as np
 import pytest
 
-from drina.search import fast_kernels as K
 from drina.search import fields
 from drina.search.fields import FieldTimeout, distance_field
+
+from .reference_dijkstra import grid_dijkstra
 
 
 @pytest.mark.parametrize("neighbourhood", [4, 8, 16])
@@ -18,7 +19,7 @@ def test_the_same_distances_as_grid_dijkstra(monkeypatch, neighbourhood):
         free = rng.random((40, 30)) < 0.75
         si, sj = rng.integers(0, 40, 3), rng.integers(0, 30, 3)
         sd = rng.random(3)
-        want = K.grid_dijkstra(free, si, sj, sd, 0.5, neighbourhood)
+        want = grid_dijkstra(free, si, sj, sd, 0.5, neighbourhood)
         got, exact_to = distance_field(free, si, sj, sd, 0.5, neighbourhood)
         assert np.array_equal(want, got) and exact_to == np.inf
 
@@ -27,7 +28,7 @@ def test_a_probed_field_is_exact_near_and_a_lower_bound_beyond(monkeypatch):
     monkeypatch.setattr(fields, "POPS_PER_TURN", 100)  # the probe is looked at between turns
     free = np.ones((200, 200), dtype=bool)
     free[100, 20:180] = False
-    want = K.grid_dijkstra(free, np.array([10]), np.array([10]), np.array([0.0]), 1.0, 16)
+    want = grid_dijkstra(free, np.array([10]), np.array([10]), np.array([0.0]), 1.0, 16)
     got, exact_to = distance_field(free, np.array([10]), np.array([10]), np.array([0.0]), 1.0, 16,
                                    probe=(30, 40), reach=(1.5, 10.0))
     assert exact_to == pytest.approx(1.5 * want[30, 40] + 10.0)

@@ -14,7 +14,8 @@ from drina.robot import ADJACENT, DIAGONAL, Robot
 from drina.search.fast_checker import FastChecker
 from drina.search.lattice import Lattice, paper_moves
 from drina.world.collision import CollisionChecker
-from drina.world.fast_geometry import centres_blocked, clip_area, convex_hull, sat_penetration, seg_seg_dist
+from drina.world.fast_primitives import clip_area, convex_hull, sat_penetration, seg_seg_dist
+from drina.world.fast_validity import centres_blocked
 from drina.world.map import Map
 
 SETTINGS = settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow])

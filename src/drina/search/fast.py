@@ -62,7 +62,6 @@ from __future__ import annotations
 
 import copy
 import dataclasses
-import inspect
 import math
 import time
 from collections.abc import Generator
@@ -79,6 +78,19 @@ from drina.kinematics import module_centres
 from drina.robot import Robot
 from drina.search import fast_kernels as K
 from drina.search.base import LIMIT_REACHED, NO_PATH, SOLVED, Budget, Progress, SegmentResult, check_number, check_weight
+from drina.search.fast_state import (  # noqa: F401 - _nbytes and _grow are used by the tests through here
+    _compacted,
+    _grow,
+    _nbytes,
+    _Paused,
+    _rehash,
+    _resume,
+    _reversed,
+    _short_of_room,
+    _start_search,
+    _work,
+)
+from drina.search.fast_tube import _goal_labels, _grid_position, lattice_cell, path_tube  # noqa: F401
 from drina.search.goal_fields import FieldCache, GoalFields, OutOfTime, check_time
 from drina.search.lattice import Lattice, successor_moves
 from drina.search.shortcut import shortcut
@@ -146,32 +158,6 @@ def next_weight(w: float) -> float:
     """The anytime mode's weight schedule: halve the excess over 1, then 1."""
     nxt = 1.0 + (w - 1.0) / 2.0
     return 1.0 if nxt < 1.1 else nxt
-
-
-@dataclass
-class _Paused:
-    """A search paused at its first solution (see :meth:`FastEngine._interleaved`)."""
-
-    keys: NDArray[np.int64]  # the path, lattice coordinates
-    expansions: int
-    generated: int
-    nbytes: int
-    loop_s: float
-
-
-def _resume(gen: Generator[_Paused, int, SegmentResult], spent: int = 0) -> SegmentResult:
-    """Run a search generator to its end (resuming it with ``spent`` if it is paused)."""
-    try:
-        gen.send(spent) if inspect.getgeneratorstate(gen) == inspect.GEN_SUSPENDED else next(gen)
-    except StopIteration as stop:
-        return stop.value
-    raise RuntimeError("a search paused twice")
-
-
-def _reversed(res: SegmentResult) -> SegmentResult:
-    """A reverse search's result as the forward segment's: the path from the start to the goal."""
-    return SegmentResult(res.status, np.ascontiguousarray(res.path[::-1]), res.expansions, res.generated,
-                         res.message, res.stats)
 
 
 @dataclass
@@ -996,61 +982,6 @@ class FastEngine:
         return ""
 
 
-def path_tube(lattice: Lattice, keys: NDArray[np.int64], radius: int, halfwidth: int
-              ) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
-    """A tube about a lattice path (rows ``ix, iy, k1..kn``) for :func:`drina.search.fast_kernels.in_tube`.
-
-    Its cells are those within ``radius`` cells (along each axis) of a path
-    state's; in each, every angle may lie between the smallest and the
-    largest value of the path states that cover the cell, widened by
-    ``halfwidth`` steps (k1, the heading, unwrapped along the path).
-    """
-    nx, ny = lattice.grid_shape
-    d = keys.shape[1] - 2
-    T = lattice.heading_steps
-    ang = keys[:, 2:].astype(np.int64).copy()
-    steps = np.diff(ang[:, 0])
-    ang[1:, 0] = ang[0, 0] + np.cumsum((steps + T // 2) % T - T // 2)  # the heading, unwrapped
-    big = np.iinfo(np.int64).max // 4
-    lo = np.full((nx, ny, d), big, dtype=np.int64)
-    hi = np.full((nx, ny, d), -big, dtype=np.int64)
-    for row, a in zip(keys, ang, strict=True):
-        i, j = int(row[0]) - lattice.ix_min, int(row[1]) - lattice.iy_min
-        win = (slice(max(i - radius, 0), min(i + radius + 1, nx)), slice(max(j - radius, 0), min(j + radius + 1, ny)))
-        lo[win] = np.minimum(lo[win], a)
-        hi[win] = np.maximum(hi[win], a)
-    inside = hi[:, :, 0] >= lo[:, :, 0]
-    centre = np.where(inside[:, :, None], (lo + hi) // 2, 0)
-    half = np.where(inside[:, :, None], (hi - lo + 1) // 2 + halfwidth, -1)
-    centre[:, :, 0] %= T
-    return np.ascontiguousarray(centre), np.ascontiguousarray(half)
-
-
-def _grid_position(lattice: Lattice, point: NDArray[np.float64]) -> tuple[float, float]:
-    """A point's fractional position in the grid's array indices."""
-    res = lattice.resolution
-    return (point[0] - lattice.origin.x) / res - lattice.ix_min, (point[1] - lattice.origin.y) / res - lattice.iy_min
-
-
-def lattice_cell(lattice: Lattice, point: NDArray[np.float64]) -> tuple[int, int]:
-    """The grid cell (array indices) nearest to a point, clamped to the grid."""
-    nx, ny = lattice.grid_shape
-    fi, fj = _grid_position(lattice, point)
-    return min(max(int(round(fi)), 0), nx - 1), min(max(int(round(fj)), 0), ny - 1)
-
-
-def _goal_labels(lattice: Lattice, labels: NDArray[np.int32], point: NDArray[np.float64]) -> set[int]:
-    """The components of the seed cells of a goal centre's field (the 4 x 4 cells about it)."""
-    nx, ny = lattice.grid_shape
-    fi, fj = _grid_position(lattice, point)
-    out = set()
-    for a in range(int(math.floor(fi)) - 1, int(math.floor(fi)) + 3):
-        for b in range(int(math.floor(fj)) - 1, int(math.floor(fj)) + 3):
-            if 0 <= a < nx and 0 <= b < ny and labels[a, b] > 0:
-                out.add(int(labels[a, b]))
-    return out
-
-
 _WARM = False
 
 
@@ -1105,114 +1036,3 @@ def straight_shape(robot: Robot) -> tuple[float, ...] | None:
         return None
 
 
-def _start_search(spec: K.Spec, geo: Geo, work: Any, start: NDArray[np.int64], centres: NDArray[np.float64],
-                  h0: float, weight: float, queues: int) -> K.SearchState:
-    """A new search state holding the start (lattice components ``start``, module ``centres``, its ``h0``)."""
-    h2 = float(K.shape_heuristic(spec, start, centres)) if queues > 1 else 0.0
-    nodes0 = 1 << 13
-    st = K.new_state(nodes0, 2 * nodes0, 4 * nodes0, weight, queues, centres.shape[0])
-    K.add_start(st, spec, geo, work, int(K.encode(spec, start)), h0, h2)
-    return st
-
-
-def _work(st: K.SearchState) -> int:
-    """A search's work so far: its state and step tests."""
-    return int(st.ctr[K.C_STATE_TESTS] + st.ctr[K.C_STEP_TESTS])
-
-
-def _nbytes(st: K.SearchState) -> int:
-    return sum(a.nbytes for a in st)
-
-
-def _grow(st: K.SearchState, cap: float = math.inf, room: int = 0) -> K.SearchState | None:
-    """The search state with room for ``room`` more nodes and queue entries (one expansion's children).
-
-    Returns ``st`` itself, or None (with ``st`` unchanged but for dropped
-    queue entries) when that would pass ``cap`` bytes.  When only the hash
-    table is full (half its slots taken) and the nodes alone would fill at
-    most a quarter of it, its BLOCKED entries are dropped (forgotten: such
-    a state is tested again when it is next generated).
-    Otherwise the arrays that are filling up double, in place
-    (``ndarray.resize``): a copy would hold the old and the new arrays at
-    once, half as much again as the cap at the last growth; nothing else
-    holds a view of them between calls of the loop.  The hash table keeps
-    at least four slots per node, except at the last growth that fits the
-    cap, where two are enough.  When nothing more fits, the queues' stale
-    entries are dropped instead, if that leaves a quarter of them free.
-    """
-    nodes = int(st.ctr[K.C_NODES])
-    two = st.ctr[K.C_QUEUES] > 1
-    heap = int(max(st.ctr[K.C_HEAP], st.ctr[K.C_HEAP2] if two else 0))
-    N = len(st.nkey)
-    Q = len(st.heap_f)
-    H = len(st.htab)
-    if _short_of_room(st, room) == K.ROOM_HASH and 4 * (nodes + room) <= H:
-        # the BLOCKED entries fill it: drop them (a queue short of room too grows at the loop's next call)
-        _rehash(st, nodes)
-        return st
-    newN = 2 * N if nodes > N // 2 else N
-    newQ = 2 * Q if heap > Q // 2 else Q
-    newH = H
-    while newH < 4 * newN:
-        newH *= 2
-    if newN == N and newQ == Q and newH == H:
-        newN, newQ, newH = 2 * N, 2 * Q, 2 * H
-    node_arrays = (st.nkey, st.ng, st.nh, st.npar, st.nflag, st.incons, st.nh2, st.ncen, st.nmove)
-    heap_arrays = (st.heap_f, st.heap_g, st.heap_n) + ((st.heap2_f, st.heap2_g, st.heap2_n)
-                                                       if len(st.heap2_f) > 1 else ())
-
-    def sizes(hash_slots: int) -> list[tuple[NDArray, int]]:
-        return [(a, newN) for a in node_arrays] + [(a, newQ) for a in heap_arrays] + [(st.htab, hash_slots)]
-
-    def total(grown: list[tuple[NDArray, int]]) -> int:
-        return _nbytes(st) + sum((size - len(a)) * (a.nbytes // len(a)) for a, size in grown)
-
-    grown = sizes(newH)
-    if total(grown) > cap:
-        # the last growth: the hash table as it is, if it stays at most half full (longer probes, twice the nodes)
-        grown = sizes(H)
-        if H < 2 * newN or total(grown) > cap:
-            return _compacted(st, room)
-        newH = H
-    for a, size in grown:
-        if size != len(a):
-            # the loop initialises every node and heap entry it creates; resize fills the tail with zeros
-            a.resize((size, *a.shape[1:]), refcheck=False)
-    if newH != H:
-        _rehash(st, nodes)
-    return st
-
-
-def _short_of_room(st: K.SearchState, room: int) -> int:
-    """What the search loop would find short of room for ``room`` more children (:func:`K.short_of_room`)."""
-    return int(K.short_of_room(st.ctr, len(st.nkey), len(st.heap_f), len(st.heap2_f), len(st.htab), room))
-
-
-def _rehash(st: K.SearchState, nodes: int) -> None:
-    """The hash table rebuilt from the nodes (its BLOCKED entries dropped)."""
-    K.rehash(st.htab, st.nkey, nodes)
-    st.ctr[K.C_BLOCKED] = 0
-
-
-def _compacted(st: K.SearchState, room: int) -> K.SearchState | None:
-    """The search state with its BLOCKED entries and its queues' stale entries dropped, if that makes room.
-
-    Room as the loop counts it (:func:`K.short_of_room`), and the queues must
-    come out at most three quarters full (else the next call would follow at once).
-    """
-    why = _short_of_room(st, room)
-    if why == K.ROOM_NODES:
-        return None
-    if why == K.ROOM_HASH:
-        _rehash(st, int(st.ctr[K.C_NODES]))
-        if _short_of_room(st, room) == K.ROOM_HASH:
-            return None  # the nodes alone fill the table
-    K.compact_queues(st)
-    if _short_of_room(st, room) != K.ROOM_OK:
-        return None
-    queues = [(st.ctr[K.C_HEAP], len(st.heap_f))]
-    if st.ctr[K.C_QUEUES] > 1:
-        queues.append((st.ctr[K.C_HEAP2], len(st.heap2_f)))
-    if any(count > 0.75 * length for count, length in queues):
-        return None
-    return st

@@ -14,14 +14,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from drina.search.lattice import Lattice
-from drina.world.fast_geometry import (
-    Geo,
-    build_geo,
-    corners_batch,
-    make_work,
-    states_clear_batch,
-    steps_clear_batch,
-)
+from drina.world.fast_geometry import Geo, build_geo, make_work
+from drina.world.fast_validity import corners_batch, states_clear_batch, steps_clear_batch
 
 
 class FastChecker:

@@ -16,170 +16,74 @@ that is the usual "goal popped").
 from __future__ import annotations
 
 import math
-from collections import namedtuple
 
 import numpy as np
 
 from drina.compiled import borrowed, kernel
-from drina.world.fast_geometry import (
-    I_N,
-    I_T,
-    centres_blocked,
-    centres_of,
-    cumulative,
-    fk,
-    fk_centres,
-    parent_bounds,
-    state_clear,
-    step_clear,
+from drina.search.fast_heuristics import (  # noqa: F401
+    _bilinear,
+    angle_term,
+    heuristic,
+    heuristic_of,
+    module_values,
+    shape_heuristic,
+    shape_heuristic_of,
 )
-
-# node flags
-CHECKED, VALID, CLOSED, INCONS, UNVERIFIED, HAVE, EAGER, EXPANDED = 1, 2, 4, 8, 16, 32, 64, 128
-# (CLOSED: expanded in this ARA* iteration; EXPANDED: in any iteration, so its own path is checked)
-# ctr slots
-C_NODES, C_HEAP, C_EXP, C_GEN, C_GOAL, C_NINC, C_STATUS, C_HEAP2, C_QUEUES, C_STATE_TESTS, C_STEP_TESTS, C_BLOCKED = \
-    range(12)
-# (C_BLOCKED: hash entries of BLOCKED states)
-#: The hash table's node for a state its module centres alone show blocked: such a state gets no node, only its
-#: entry (which the table's spare slots hold; a rehash forgets them, and a state forgotten is tested again).
-BLOCKED = -2
-# fv slots
-V_WEIGHT, V_BEST_H, V_GOAL_G, V_PRUNE = range(4)
-# return codes
-RUNNING, SOLVED, EXHAUSTED, NEED_ROOM, CHUNK_DONE = range(5)
-#: short_of_room's answers
-ROOM_OK, ROOM_NODES, ROOM_HASH, ROOM_QUEUE = range(4)
-# heuristic and cost kinds
-H_PAPER, H_MODULES = 0, 1
-COST_PAPER, COST_TRAVEL = 0, 1
-
-#: Everything the loop reads and writes (grown by Python when the loop returns NEED_ROOM).
-SearchState = namedtuple(
-    "SearchState",
-    ["nkey", "ng", "nh", "npar", "nflag", "htab", "heap_f", "heap_g", "heap_n", "incons", "ctr", "fv",
-     "nh2", "heap2_f", "heap2_g", "heap2_n", "ncen", "nmove"],
+from drina.search.fast_keys import decode, decode_many, encode, in_tube  # noqa: F401
+from drina.search.fast_layout import (  # noqa: F401 - the layout, used here and through this module
+    BLOCKED,
+    C_BLOCKED,
+    C_EXP,
+    C_GEN,
+    C_GOAL,
+    C_HEAP,
+    C_HEAP2,
+    C_NINC,
+    C_NODES,
+    C_QUEUES,
+    C_STATE_TESTS,
+    C_STATUS,
+    C_STEP_TESTS,
+    CHECKED,
+    CHUNK_DONE,
+    CLOSED,
+    COST_PAPER,
+    COST_TRAVEL,
+    EAGER,
+    EXHAUSTED,
+    EXPANDED,
+    H_MODULES,
+    H_PAPER,
+    HAVE,
+    INCONS,
+    NEED_ROOM,
+    P_ALIGN,
+    P_ANGLE_COEF,
+    P_RES,
+    P_REVERSE,
+    P_SHAPE_COEF,
+    P_SIDE,
+    P_X0,
+    P_Y0,
+    ROOM_HASH,
+    ROOM_NODES,
+    ROOM_OK,
+    ROOM_QUEUE,
+    RUNNING,
+    SOLVED,
+    UNVERIFIED,
+    V_BEST_H,
+    V_GOAL_G,
+    V_PRUNE,
+    V_WEIGHT,
+    VALID,
+    SearchState,
+    Spec,
+    new_state,
 )
-
-#: What the loop only reads: the moves, the lattice's bounds, the goal, the heuristic's fields.
-Spec = namedtuple(
-    "Spec",
-    ["moves", "move_lin", "move_cost", "lo", "size", "stride", "goal", "goal_key", "hkind", "ckind",
-     "field4", "mfields", "fparams", "shape_k", "tube_c", "tube_h"],
-)
-# Spec.tube_c, tube_h (nx, ny, n): a tube about a path (see in_tube), or arrays of shape (1, 1, n): no tube
-# Spec.fparams slots
-P_X0, P_Y0, P_RES, P_ANGLE_COEF, P_SHAPE_COEF, P_ALIGN, P_SIDE, P_REVERSE = range(8)
-# (P_REVERSE: 1 when the search runs from the goal to the start; each step is then tested from the child to
-# the parent, the direction the robot will drive it, since the execution model is not symmetric in time)
-
-
-def new_state(nodes: int, heap: int, hash_slots: int, weight: float, queues: int = 1, modules: int = 2) -> SearchState:
-    heap2 = heap if queues > 1 else 1
-    return SearchState(
-        np.zeros(nodes, dtype=np.int64), np.full(nodes, np.inf), np.zeros(nodes), np.full(nodes, -1, dtype=np.int64),
-        np.zeros(nodes, dtype=np.uint8), np.full((hash_slots, 2), -1, dtype=np.int64),
-        np.zeros(heap), np.zeros(heap), np.zeros(heap, dtype=np.int64), np.zeros(nodes, dtype=np.int64),
-        np.array([0, 0, 0, 0, -1, 0, RUNNING, 0, queues, 0, 0, 0], dtype=np.int64), np.array([weight, np.inf, np.inf, np.inf]),
-        np.zeros(nodes), np.zeros(heap2), np.zeros(heap2), np.zeros(heap2, dtype=np.int64),
-        np.zeros((nodes, modules, 2)), np.full(nodes, -1, dtype=np.int64),
-    )
-
-
-# -- hash table -------------------------------------------------------------------
-@kernel(inline=True)
-def _hash(key, mask):  # noqa: ANN001, ANN202
-    h = (key * 0x9E3779B97F4A7C15) & 0x7FFFFFFFFFFFFFFF
-    return (h ^ (h >> 29)) & mask
-
-
-@kernel(inline=True)
-def _probe(htab, key, s, mask):  # noqa: ANN001, ANN202
-    """From slot ``s`` on: the node of ``key`` (or -1) and its slot (or the empty slot where it would go)."""
-    while True:
-        k = htab[s, 0]
-        if k == key:
-            return htab[s, 1], s
-        if k < 0:
-            return -1, s
-        s = (s + 1) & mask
-
-
-@kernel
-def hash_find(htab, key):  # noqa: ANN001, ANN201
-    """The node of ``key`` (or -1) and its slot; a slot holds the key beside its node, so a probe reads one line."""
-    mask = len(htab) - 1
-    return _probe(htab, key, _hash(key, mask), mask)
-
-
-@kernel
-def hash_put(htab, slot, key, node):  # noqa: ANN001, ANN201
-    htab[slot, 0] = key
-    htab[slot, 1] = node
-
-
-@kernel
-def rehash(htab, nkey, count):  # noqa: ANN001, ANN201
-    htab[:] = -1
-    mask = len(htab) - 1
-    for v in range(count):
-        key = nkey[v]
-        s = _hash(key, mask)
-        while htab[s, 0] >= 0:
-            s = (s + 1) & mask
-        htab[s, 0] = key
-        htab[s, 1] = v
-
-
-# -- heap (min f, then max g) -----------------------------------------------------
-@kernel(inline=True)
-def _less(f1, g1, f2, g2):  # noqa: ANN001, ANN202
-    return f1 < f2 or (f1 == f2 and g1 > g2)
-
-
-@kernel
-def heap_push(hf, hg, hn, size, f, g, node):  # noqa: ANN001, ANN201
-    i = size
-    while i > 0:
-        p = (i - 1) >> 1
-        if _less(f, g, hf[p], hg[p]):
-            hf[i] = hf[p]
-            hg[i] = hg[p]
-            hn[i] = hn[p]
-            i = p
-        else:
-            break
-    hf[i] = f
-    hg[i] = g
-    hn[i] = node
-    return size + 1
-
-
-@kernel
-def heap_pop(hf, hg, hn, size):  # noqa: ANN001, ANN201
-    size -= 1
-    f = hf[size]
-    g = hg[size]
-    node = hn[size]
-    i = 0
-    while True:
-        c = 2 * i + 1
-        if c >= size:
-            break
-        if c + 1 < size and _less(hf[c + 1], hg[c + 1], hf[c], hg[c]):
-            c += 1
-        if _less(hf[c], hg[c], f, g):
-            hf[i] = hf[c]
-            hg[i] = hg[c]
-            hn[i] = hn[c]
-            i = c
-        else:
-            break
-    # (also when the heap is now empty: the slot is past its end)
-    hf[i] = f
-    hg[i] = g
-    hn[i] = node
-    return size
+from drina.search.fast_queues import _hash, _less, _probe, hash_find, hash_put, heap_pop, heap_push, rehash  # noqa: F401
+from drina.world.fast_geometry import I_N, I_T, cumulative, fk, fk_centres
+from drina.world.fast_validity import centres_blocked, centres_of, parent_bounds, state_clear, step_clear
 
 
 @kernel
@@ -218,167 +122,6 @@ def short_of_room(ctr, nodes, heap, heap2, hash_slots, m):  # noqa: ANN001, ANN2
     if ctr[C_HEAP] + m > heap or (ctr[C_QUEUES] > 1 and ctr[C_HEAP2] + m > heap2):
         return ROOM_QUEUE
     return ROOM_OK
-
-
-# -- keys -------------------------------------------------------------------------
-@kernel
-def decode(spec, key, comps):  # noqa: ANN001, ANN201
-    d = len(comps)
-    for t in range(d - 1, -1, -1):
-        sz = spec.size[t]
-        comps[t] = key % sz + spec.lo[t]
-        key //= sz
-
-
-@kernel
-def encode(spec, comps):  # noqa: ANN001, ANN201
-    key = 0
-    for t in range(len(comps)):
-        key += (comps[t] - spec.lo[t]) * spec.stride[t]
-    return key
-
-
-@kernel(inline=True)
-def in_tube(spec, cc, T):  # noqa: ANN001, ANN201
-    """Whether lattice state cc lies in the spec's tube (always, without one).
-
-    Inlined: it runs for every child in a tube search, and a call that passes
-    the spec costs two atomic reference count updates per array in it.
-
-    Cell (i, j) of the grid holds, per angle dimension t (k1 .. kn), a centre
-    ``tube_c[i, j, t]`` and a half-width ``tube_h[i, j, t]``: the state is in
-    the tube when each of its angles is within the half-width of the centre
-    (k1 the short way round).  A negative half-width marks a cell outside it.
-    """
-    if spec.tube_h.shape[0] == 1:
-        return True
-    i = cc[0] - spec.lo[0]
-    j = cc[1] - spec.lo[1]
-    if spec.tube_h[i, j, 0] < 0:
-        return False
-    for t in range(2, len(cc)):
-        d = cc[t] - spec.tube_c[i, j, t - 2]
-        if t == 2:
-            d = (d + T // 2) % T - T // 2
-        if abs(d) > spec.tube_h[i, j, t - 2]:
-            return False
-    return True
-
-
-# -- heuristics -------------------------------------------------------------------
-@kernel(inline=True)
-def _bilinear(a, b, c, d, tx, ty, res):  # noqa: ANN001, ANN201
-    """The bilinear blend of a cell's corner values a (i, j), b (i+1, j), c (i, j+1), d (i+1, j+1) at (tx, ty).
-
-    A corner that is inf (unreachable) is bridged instead: the best finite
-    corner plus its Euclidean distance.  (Values, not the field: an inlined
-    function that takes an array and reads it in a branch has the array's
-    reference count updated, atomically, on every call.)
-    """
-    if a < math.inf and b < math.inf and c < math.inf and d < math.inf:
-        return (a * (1 - tx) + b * tx) * (1 - ty) + (c * (1 - tx) + d * tx) * ty
-    best = math.inf
-    for di in range(2):
-        for dj in range(2):
-            v = a if di == 0 and dj == 0 else (b if dj == 0 else (c if di == 0 else d))
-            if v < math.inf:
-                ex = tx - di
-                ey = ty - dj
-                v += math.sqrt(ex * ex + ey * ey) * res
-                if v < best:
-                    best = v
-    return best
-
-
-@kernel
-def angle_term(goal, coef, comps, T):  # noqa: ANN001, ANN201
-    """The heuristics' angle term: ``coef * (|dk1| the short way + sum |dk_i|)``."""
-    d = abs(comps[2] - goal[2])
-    if T - d < d:
-        d = T - d
-    ang = float(d)
-    for t in range(3, len(comps)):
-        ang += abs(comps[t] - goal[t])
-    return ang * coef
-
-
-@kernel(inline=True)
-def module_values(mfields, fp, cen, vals):  # noqa: ANN001, ANN201
-    """Each module centre's field distance to its goal centre into ``vals``; returns their sum (inf if one is inf).
-
-    ``mfields`` and ``fp`` are the spec's ``mfields`` and ``fparams``.  It
-    runs for every new state, so it is inlined (at numba's level) and takes
-    arrays, not the spec (a call that passes the spec costs two atomic
-    reference count updates per array in it; see docs/engines.md).
-    """
-    res = fp[P_RES]
-    nx = mfields.shape[1]
-    ny = mfields.shape[2]
-    s = 0.0
-    for i in range(cen.shape[0]):
-        gx = (cen[i, 0] - fp[P_X0]) / res
-        gy = (cen[i, 1] - fp[P_Y0]) / res
-        ci = min(max(int(math.floor(gx)), 0), nx - 2)
-        cj = min(max(int(math.floor(gy)), 0), ny - 2)
-        v = _bilinear(mfields[i, ci, cj], mfields[i, ci + 1, cj], mfields[i, ci, cj + 1], mfields[i, ci + 1, cj + 1],
-                      gx - ci, gy - cj, res)
-        vals[i] = v
-        s += v
-    return s
-
-
-# (The functions that run for every new state take the arrays they read, not the spec: a function
-# that takes a tuple updates the reference count of every array in it, atomically, on every call.)
-@kernel
-def heuristic_of(hkind, field4, lo, goal, coef, comps, msum, T):  # noqa: ANN001, ANN201
-    """h of a state from its lattice components and its module sum (unused by the paper heuristic).
-
-    The search loop writes this out instead of calling it: called there
-    (inlined or not), its arrays' reference counts are updated for every new
-    state (the optimised IR, checked twice).
-    """
-    h = msum
-    if hkind == H_PAPER:
-        h = field4[comps[0] - lo[0], comps[1] - lo[1]]
-    return h + angle_term(goal, coef, comps, T)
-
-
-@kernel
-def shape_heuristic_of(shape_k, fp, comps, vals, msum):  # noqa: ANN001, ANN201
-    """The second queue's h: the module sum plus the distance of the hinge angles to the straight shape.
-
-    With ``align_weight > 0`` it adds a penalty for neighbours whose distances
-    to go differ by less than a side: a chain that lies along its way has
-    neighbours one side apart.
-    """
-    d = 0.0
-    for t in range(3, len(comps)):
-        d += abs(comps[t] - shape_k[t - 3])
-    side = fp[P_SIDE]
-    pen = 0.0
-    for i in range(1, len(vals)):
-        gap = side - abs(vals[i] - vals[i - 1])
-        if gap > 0.0:
-            pen += gap
-    # (the penalty is summed also when its weight is 0: reading vals in one branch only would cost
-    # reference count updates on every call)
-    return msum + fp[P_SHAPE_COEF] * d + fp[P_ALIGN] * pen
-
-
-@kernel
-def heuristic(spec, comps, cen, T):  # noqa: ANN001, ANN201
-    """h of a state (its lattice components and module centres), unweighted; inf when hopeless."""
-    vals = np.empty(cen.shape[0])
-    msum = module_values(spec.mfields, spec.fparams, cen, vals) if spec.hkind == H_MODULES else 0.0
-    return heuristic_of(spec.hkind, spec.field4, spec.lo, spec.goal, spec.fparams[P_ANGLE_COEF], comps, msum, T)
-
-
-@kernel
-def shape_heuristic(spec, comps, cen):  # noqa: ANN001, ANN201
-    """:func:`shape_heuristic_of` from the module centres."""
-    vals = np.empty(cen.shape[0])
-    msum = module_values(spec.mfields, spec.fparams, cen, vals)
-    return shape_heuristic_of(spec.shape_k, spec.fparams, comps, vals, msum)
 
 
 # -- the loop -----------------------------------------------------------------------
@@ -922,151 +665,3 @@ def path_nodes(st, node):  # noqa: ANN001, ANN201
         u = st.npar[u]
     return out
 
-
-@kernel
-def decode_many(spec, keys):  # noqa: ANN001, ANN201
-    d = len(spec.lo)
-    out = np.zeros((len(keys), d), dtype=np.int64)
-    comps = np.zeros(d, dtype=np.int64)
-    for t in range(len(keys)):
-        decode(spec, keys[t], comps)
-        out[t] = comps
-    return out
-
-
-# -- fields ---------------------------------------------------------------------------
-@kernel
-def grid_dijkstra(free, seeds_i, seeds_j, seeds_d, res, neighbourhood):  # noqa: ANN001, ANN201
-    """Shortest path lengths over ``free`` cells from the seeds (map units).
-
-    ``neighbourhood``: 4 (unit moves, each costing ``res``), 8 (plus diagonals)
-    or 16 (plus knight moves, whose two cells crossed must be free).  The grid
-    is padded by two blocked cells on every side and flattened, so that a
-    neighbour is one offset away and needs no bounds test.
-    """
-    nx, ny = free.shape
-    P = 2
-    W = ny + 2 * P
-    NP = (nx + 2 * P) * W
-    ok = np.zeros(NP, dtype=np.bool_)
-    for i in range(nx):
-        base = (i + P) * W + P
-        for j in range(ny):
-            ok[base + j] = free[i, j]
-    dist = np.full(NP, np.inf)
-    di = np.array([1, -1, 0, 0, 1, 1, -1, -1, 1, 2, 2, 1, -1, -2, -2, -1])
-    dj = np.array([0, 0, 1, -1, 1, -1, 1, -1, 2, 1, -1, -2, -2, -1, 1, 2])
-    k = 4 if neighbourhood == 4 else (8 if neighbourhood == 8 else 16)
-    off = np.zeros(k, dtype=np.int64)
-    via1 = np.zeros(k, dtype=np.int64)
-    via2 = np.zeros(k, dtype=np.int64)
-    cost = np.zeros(k)
-    for t in range(k):
-        off[t] = di[t] * W + dj[t]
-        cost[t] = res * math.sqrt(di[t] * di[t] + dj[t] * dj[t])
-        if t >= 8:
-            # a knight move crosses two cells: the half-step along its long axis, and the rest
-            ha = di[t] // 2 if abs(di[t]) == 2 else 0
-            hb = dj[t] // 2 if abs(dj[t]) == 2 else 0
-            via1[t] = ha * W + hb
-            via2[t] = (di[t] - ha) * W + (dj[t] - hb)
-    cap = 1024
-    hd = np.zeros(cap)
-    hc = np.zeros(cap, dtype=np.int64)
-    size = 0
-    for s in range(len(seeds_i)):
-        i, j = seeds_i[s], seeds_j[s]
-        if 0 <= i < nx and 0 <= j < ny and free[i, j]:
-            c = (i + P) * W + j + P
-            if seeds_d[s] < dist[c]:
-                dist[c] = seeds_d[s]
-                if size >= cap:
-                    cap *= 2
-                    hd = np.concatenate((hd, np.zeros(cap - len(hd))))
-                    hc = np.concatenate((hc, np.zeros(cap - len(hc), dtype=np.int64)))
-                size = _dpush(hd, hc, size, seeds_d[s], c)
-    # (the loop is a function of its own that returns when the queue may overflow, so that the queue's
-    # arrays never change inside it: an array variable that a loop reassigns has its reference count
-    # updated, atomically, at every use)
-    while size > 0:
-        size = _dijkstra_settle(ok, dist, off, via1, via2, cost, hd, hc, size)
-        if size > 0:
-            hd = np.concatenate((hd, np.zeros(len(hd))))
-            hc = np.concatenate((hc, np.zeros(len(hc), dtype=np.int64)))
-    return _crop(dist, nx, ny, P, W)
-
-
-@kernel
-def _dijkstra_settle(ok, dist, off, via1, via2, cost, hd, hc, size):  # noqa: ANN001, ANN202
-    """grid_dijkstra's loop: settle cells until the queue is empty (returns 0) or might overflow (its size)."""
-    k = len(off)
-    cap = len(hd)
-    while size > 0:
-        if size + k > cap:
-            return size
-        d = hd[0]
-        c = hc[0]
-        size = _dpop(hd, hc, size)
-        if d > dist[c]:
-            continue
-        for t in range(k):
-            a = c + off[t]
-            if not ok[a]:
-                continue
-            if t >= 8 and (not ok[c + via1[t]] or not ok[c + via2[t]]):
-                continue
-            nd = d + cost[t]
-            if nd < dist[a]:
-                dist[a] = nd
-                size = _dpush(hd, hc, size, nd, a)
-    return 0
-
-
-@kernel
-def _crop(dist, nx, ny, P, W):  # noqa: ANN001, ANN202
-    out = np.empty((nx, ny))
-    for i in range(nx):
-        base = (i + P) * W + P
-        for j in range(ny):
-            out[i, j] = dist[base + j]
-    return out
-
-
-@kernel(inline=True)
-def _dpush(hd, hc, size, d, c):  # noqa: ANN001, ANN202
-    i = size
-    while i > 0:
-        p = (i - 1) >> 1
-        if d < hd[p]:
-            hd[i] = hd[p]
-            hc[i] = hc[p]
-            i = p
-        else:
-            break
-    hd[i] = d
-    hc[i] = c
-    return size + 1
-
-
-@kernel(inline=True)
-def _dpop(hd, hc, size):  # noqa: ANN001, ANN202
-    size -= 1
-    d = hd[size]
-    c = hc[size]
-    i = 0
-    while True:
-        ch = 2 * i + 1
-        if ch >= size:
-            break
-        if ch + 1 < size and hd[ch + 1] < hd[ch]:
-            ch += 1
-        if hd[ch] < d:
-            hd[i] = hd[ch]
-            hc[i] = hc[ch]
-            i = ch
-        else:
-            break
-    # (also when the heap is now empty: the slot is past its end)
-    hd[i] = d
-    hc[i] = c
-    return size

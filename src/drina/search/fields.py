@@ -1,7 +1,8 @@
 """The heuristic's distance fields, computed in steps that a deadline can stop.
 
-:func:`distance_field` is :func:`drina.search.fast_kernels.grid_dijkstra`
-(the same cells, the same order of settling, the same distances) run in
+:func:`distance_field` is a Dijkstra over the grid (the tests compare it with
+their reference, ``tests/search/reference_dijkstra.py``: the same cells, the same order of settling, the same
+distances) run in
 turns of :data:`POPS_PER_TURN` settled cells, with the deadline checked
 between turns: on a 20 m x 20 m map at 1 cm a field takes over a second, and
 a time limit must hold within half of one.  (Its kernels live apart from
@@ -17,7 +18,6 @@ import numpy as np
 from numpy.typing import NDArray
 
 from drina.compiled import kernel
-from drina.search.fast_kernels import _crop, _dpop, _dpush
 
 #: Cells settled between two looks at the clock (about 0.05 to 0.1 s on the development machine).
 POPS_PER_TURN = 1 << 18
@@ -135,3 +135,53 @@ def _settle(ok, dist, off, via1, via2, cost, hd, hc, size, max_pops, limit):  # 
                 dist[a] = nd
                 size = _dpush(hd, hc, size, nd, a)
     return 0
+
+
+@kernel
+def _crop(dist, nx, ny, P, W):  # noqa: ANN001, ANN202
+    out = np.empty((nx, ny))
+    for i in range(nx):
+        base = (i + P) * W + P
+        for j in range(ny):
+            out[i, j] = dist[base + j]
+    return out
+
+
+@kernel(inline=True)
+def _dpush(hd, hc, size, d, c):  # noqa: ANN001, ANN202
+    i = size
+    while i > 0:
+        p = (i - 1) >> 1
+        if d < hd[p]:
+            hd[i] = hd[p]
+            hc[i] = hc[p]
+            i = p
+        else:
+            break
+    hd[i] = d
+    hc[i] = c
+    return size + 1
+
+
+@kernel(inline=True)
+def _dpop(hd, hc, size):  # noqa: ANN001, ANN202
+    size -= 1
+    d = hd[size]
+    c = hc[size]
+    i = 0
+    while True:
+        ch = 2 * i + 1
+        if ch >= size:
+            break
+        if ch + 1 < size and hd[ch + 1] < hd[ch]:
+            ch += 1
+        if hd[ch] < d:
+            hd[i] = hd[ch]
+            hc[i] = hc[ch]
+            i = ch
+        else:
+            break
+    # (also when the heap is now empty: the slot is past its end)
+    hd[i] = d
+    hc[i] = c
+    return size

@@ -38,17 +38,8 @@ from numpy.typing import NDArray
 
 from drina.compiled import kernel
 from drina.search.fast_kernels import COST_TRAVEL
-from drina.world.fast_geometry import (
-    I_N,
-    I_T,
-    centres_of,
-    cumulative,
-    fk,
-    fk_centres,
-    parent_bounds,
-    state_clear,
-    step_clear,
-)
+from drina.world.fast_geometry import I_N, I_T, cumulative, fk, fk_centres
+from drina.world.fast_validity import centres_of, parent_bounds, state_clear, step_clear
 
 #: Partial shortcuts (some dimensions made direct, the others kept) are tried over at most this many steps.
 PARTIAL_SPAN = 10

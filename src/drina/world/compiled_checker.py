@@ -35,18 +35,8 @@ from numpy.typing import ArrayLike, NDArray
 
 from drina.compiled import kernel
 from drina.robot import JOINT_SLACK, Robot
-from drina.world.fast_geometry import (
-    F_STEP,
-    I_N,
-    Geo,
-    build_geo,
-    centres_of,
-    fk,
-    make_work,
-    parent_bounds,
-    state_clear,
-    step_clear,
-)
+from drina.world.fast_geometry import F_STEP, I_N, Geo, build_geo, fk, make_work
+from drina.world.fast_validity import centres_of, parent_bounds, state_clear, step_clear
 from drina.world.map import Map
 
 #: Largest angle sub-step of a motion, degrees (the reference's apex points need a turn below 180 degrees).

@@ -1,0 +1,62 @@
+"""The fast engine's compiled data layout: node flags, counters, the search state and the spec, as numba tuples.
+
+:class:`SearchState` holds everything the search loop reads and writes,
+:class:`Spec` what it only reads; the constants name their slots.
+"""
+
+from __future__ import annotations
+
+from collections import namedtuple
+
+import numpy as np
+
+# node flags
+CHECKED, VALID, CLOSED, INCONS, UNVERIFIED, HAVE, EAGER, EXPANDED = 1, 2, 4, 8, 16, 32, 64, 128
+# (CLOSED: expanded in this ARA* iteration; EXPANDED: in any iteration, so its own path is checked)
+# ctr slots
+C_NODES, C_HEAP, C_EXP, C_GEN, C_GOAL, C_NINC, C_STATUS, C_HEAP2, C_QUEUES, C_STATE_TESTS, C_STEP_TESTS, C_BLOCKED = \
+    range(12)
+# (C_BLOCKED: hash entries of BLOCKED states)
+#: The hash table's node for a state its module centres alone show blocked: such a state gets no node, only its
+#: entry (which the table's spare slots hold; a rehash forgets them, and a state forgotten is tested again).
+BLOCKED = -2
+# fv slots
+V_WEIGHT, V_BEST_H, V_GOAL_G, V_PRUNE = range(4)
+# return codes
+RUNNING, SOLVED, EXHAUSTED, NEED_ROOM, CHUNK_DONE = range(5)
+#: short_of_room's answers
+ROOM_OK, ROOM_NODES, ROOM_HASH, ROOM_QUEUE = range(4)
+# heuristic and cost kinds
+H_PAPER, H_MODULES = 0, 1
+COST_PAPER, COST_TRAVEL = 0, 1
+
+#: Everything the loop reads and writes (grown by Python when the loop returns NEED_ROOM).
+SearchState = namedtuple(
+    "SearchState",
+    ["nkey", "ng", "nh", "npar", "nflag", "htab", "heap_f", "heap_g", "heap_n", "incons", "ctr", "fv",
+     "nh2", "heap2_f", "heap2_g", "heap2_n", "ncen", "nmove"],
+)
+
+#: What the loop only reads: the moves, the lattice's bounds, the goal, the heuristic's fields.
+Spec = namedtuple(
+    "Spec",
+    ["moves", "move_lin", "move_cost", "lo", "size", "stride", "goal", "goal_key", "hkind", "ckind",
+     "field4", "mfields", "fparams", "shape_k", "tube_c", "tube_h"],
+)
+# Spec.tube_c, tube_h (nx, ny, n): a tube about a path (see in_tube), or arrays of shape (1, 1, n): no tube
+# Spec.fparams slots
+P_X0, P_Y0, P_RES, P_ANGLE_COEF, P_SHAPE_COEF, P_ALIGN, P_SIDE, P_REVERSE = range(8)
+# (P_REVERSE: 1 when the search runs from the goal to the start; each step is then tested from the child to
+# the parent, the direction the robot will drive it, since the execution model is not symmetric in time)
+
+
+def new_state(nodes: int, heap: int, hash_slots: int, weight: float, queues: int = 1, modules: int = 2) -> SearchState:
+    heap2 = heap if queues > 1 else 1
+    return SearchState(
+        np.zeros(nodes, dtype=np.int64), np.full(nodes, np.inf), np.zeros(nodes), np.full(nodes, -1, dtype=np.int64),
+        np.zeros(nodes, dtype=np.uint8), np.full((hash_slots, 2), -1, dtype=np.int64),
+        np.zeros(heap), np.zeros(heap), np.zeros(heap, dtype=np.int64), np.zeros(nodes, dtype=np.int64),
+        np.array([0, 0, 0, 0, -1, 0, RUNNING, 0, queues, 0, 0, 0], dtype=np.int64), np.array([weight, np.inf, np.inf, np.inf]),
+        np.zeros(nodes), np.zeros(heap2), np.zeros(heap2), np.zeros(heap2, dtype=np.int64),
+        np.zeros((nodes, modules, 2)), np.full(nodes, -1, dtype=np.int64),
+    )
