@@ -80,6 +80,15 @@ def read_robot(r: Any) -> Robot:
     return Robot(n, side, tuple(hinges))
 
 
+def _entry(item: Any, field: str, keys: tuple[str, ...], shape: str) -> None:
+    """A list entry of a plan file must be a mapping holding ``keys``; else the error names the first missing one."""
+    if not isinstance(item, dict):
+        raise _err(f"must be a mapping {shape}", field)
+    for key in keys:
+        if key not in item:
+            raise _err("missing required field", f"{field}.{key}")
+
+
 def read_states(states: Any, n: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """``xs``, ``ys``, ``qs`` of the plan's states (each ``{x, y, q: [n angles], ...}``)."""
     if not isinstance(states, list):
@@ -87,11 +96,7 @@ def read_states(states: Any, n: int) -> tuple[np.ndarray, np.ndarray, np.ndarray
     xs, ys, qs = np.empty(len(states)), np.empty(len(states)), np.empty((len(states), n))
     for i, s in enumerate(states):
         f = f"states[{i}]"
-        if not isinstance(s, dict):
-            raise _err("must be a mapping {x, y, q, modules}", f)
-        for key in ("x", "y", "q"):
-            if key not in s:
-                raise _err("missing required field", f"{f}.{key}")
+        _entry(s, f, ("x", "y", "q"), "{x, y, q, modules}")
         xs[i] = _real(s["x"], f"{f}.x", COORDINATE)
         ys[i] = _real(s["y"], f"{f}.y", COORDINATE)
         q = s["q"]
@@ -109,11 +114,7 @@ def read_segments(segments: Any, n_states: int) -> list[tuple[int, int, int]]:
     last = max(n_states - 1, 0)
     for i, seg in enumerate(segments):
         f = f"segments[{i}]"
-        if not isinstance(seg, dict):
-            raise _err("must be a mapping {goal, first_state, last_state}", f)
-        for key in ("goal", "first_state", "last_state"):
-            if key not in seg:
-                raise _err("missing required field", f"{f}.{key}")
+        _entry(seg, f, ("goal", "first_state", "last_state"), "{goal, first_state, last_state}")
         if not n_states:
             raise _err("a plan without states has no segments", f)
         goal = _index(seg["goal"], f"{f}.goal", 0, 10**9)

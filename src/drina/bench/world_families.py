@@ -9,21 +9,14 @@ a limit counts with its time); travel ratios are medians over solved runs.
 
 from __future__ import annotations
 
-import math
 from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
 
+from drina.bench.report import _num
+
 PERCENTILES = (50, 90, 99)
-
-
-def _num(v: Any) -> float | None:
-    try:
-        x = float(v)
-    except (TypeError, ValueError):
-        return None
-    return x if math.isfinite(x) else None
 
 
 def _median(values: Sequence[float]) -> float | None:
