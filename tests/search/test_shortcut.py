@@ -11,12 +11,12 @@ import drina
 from drina.problem import Limits, Pose, Problem
 from drina.robot import Robot
 from drina.search.fast import COSTS, FastEngine
-from drina.search.fast_checker import FastChecker
 from drina.search.lattice import Lattice
 from drina.search.shortcut import _direct, _partial, shortcut
 from drina.validate import validate_plan
 from drina.world.fast_geometry import build_geo, make_work
 from drina.world.map import Map
+from tests.world.kernels import FastChecker
 
 
 def _moves_ok(path: np.ndarray, T: int, diagonal: bool = False) -> bool:

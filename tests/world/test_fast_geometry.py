@@ -11,12 +11,12 @@ from shapely.geometry import Polygon, box
 from drina.kinematics import module_corners
 from drina.problem import Pose
 from drina.robot import ADJACENT, DIAGONAL, Robot
-from drina.search.fast_checker import FastChecker
 from drina.search.lattice import Lattice, paper_moves
 from drina.world.collision import CollisionChecker
-from drina.world.fast_primitives import clip_area, convex_hull, sat_penetration, seg_seg_dist
+from drina.world.fast_primitives import convex_hull, sat_penetration, seg_seg_dist
 from drina.world.fast_validity import centres_blocked
 from drina.world.map import Map
+from tests.world.kernels import FastChecker, clip_area
 
 SETTINGS = settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 

@@ -120,48 +120,6 @@ def convex_hull(pts, k, out):  # noqa: ANN001, ANN201
 
 
 @kernel
-def clip_area(poly, k, sq, buf_a, buf_b):  # noqa: ANN001, ANN201
-    """Area of the intersection of a convex polygon (k vertices) with a convex ccw quadrilateral."""
-    cnt = k
-    for i in range(k):
-        buf_a[i, 0] = poly[i, 0]
-        buf_a[i, 1] = poly[i, 1]
-    src = buf_a
-    dst = buf_b
-    for e in range(4):
-        f = e + 1 if e < 3 else 0
-        ax, ay = sq[e, 0], sq[e, 1]
-        bx, by = sq[f, 0], sq[f, 1]
-        out = 0
-        for i in range(cnt):
-            j = i + 1 if i + 1 < cnt else 0
-            px, py = src[i, 0], src[i, 1]
-            qx, qy = src[j, 0], src[j, 1]
-            dp = _orient(ax, ay, bx, by, px, py)
-            dq = _orient(ax, ay, bx, by, qx, qy)
-            if dp >= 0.0:
-                dst[out, 0] = px
-                dst[out, 1] = py
-                out += 1
-            if (dp >= 0.0) != (dq >= 0.0):
-                t = dp / (dp - dq)
-                dst[out, 0] = px + t * (qx - px)
-                dst[out, 1] = py + t * (qy - py)
-                out += 1
-        cnt = out
-        if cnt < 3:
-            return 0.0
-        tmp = src
-        src = dst
-        dst = tmp
-    a = 0.0
-    for i in range(cnt):
-        j = i + 1 if i + 1 < cnt else 0
-        a += src[i, 0] * src[j, 1] - src[j, 0] * src[i, 1]
-    return 0.5 * abs(a)
-
-
-@kernel
 def hull_meets_inset_square(hull, k, sq, L):  # noqa: ANN001, ANN201
     """Whether a convex ccw polygon (k vertices) meets the square shrunk by EPS on every side (touching counts).
 

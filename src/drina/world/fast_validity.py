@@ -10,8 +10,6 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
-
 from drina.compiled import kernel
 from drina.world.collision import EPS
 from drina.world.fast_geometry import (
@@ -553,43 +551,3 @@ def step_clear(geo, w, xa, ya, ma, corners_a, cen_a, xb, yb, dk):  # noqa: ANN00
             h0[i, 1] = h1[i, 1]
         have_h0 = True
     return True
-
-
-# -- batch entry points (for tests and tools) -------------------------------------
-@kernel
-def states_clear_batch(geo, xs, ys, ms):  # noqa: ANN001, ANN201
-    n = geo.ip[I_N]
-    out = np.zeros(len(xs), dtype=np.bool_)
-    corners = np.zeros((n, 4, 2))
-    hinges = np.zeros((n, 2))
-    cen = np.zeros((n, 2))
-    for t in range(len(xs)):
-        fk(geo, xs[t], ys[t], ms[t], corners, hinges)
-        centres_of(corners, cen)
-        out[t] = state_clear(geo, corners, cen)
-    return out
-
-
-@kernel
-def steps_clear_batch(geo, w, xa, ya, ma, xb, yb, dks):  # noqa: ANN001, ANN201
-    n = geo.ip[I_N]
-    out = np.zeros(len(xa), dtype=np.bool_)
-    corners = np.zeros((n, 4, 2))
-    hinges = np.zeros((n, 2))
-    cen = np.zeros((n, 2))
-    for t in range(len(xa)):
-        fk(geo, xa[t], ya[t], ma[t], corners, hinges)
-        centres_of(corners, cen)
-        parent_bounds(geo, w, corners, cen, hinges)
-        out[t] = step_clear(geo, w, xa[t], ya[t], ma[t], corners, cen, xb[t], yb[t], dks[t])
-    return out
-
-
-@kernel
-def corners_batch(geo, xs, ys, ms):  # noqa: ANN001, ANN201
-    n = geo.ip[I_N]
-    out = np.zeros((len(xs), n, 4, 2))
-    hinges = np.zeros((n, 2))
-    for t in range(len(xs)):
-        fk(geo, xs[t], ys[t], ms[t], out[t], hinges)
-    return out
