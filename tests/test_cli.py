@@ -85,11 +85,12 @@ def test_bad_engine_options_exit_2(tmp_path, args, says):
     assert not (tmp_path / "p.json").exists()
 
 
-@pytest.mark.parametrize("option,field", [("angle_weight: abc", "planner.angle_weight"),
-                                          ("straight_queue: maybe", "planner.straight_queue"),
-                                          ("lazy_steps: 3", "planner.lazy_steps"),
+@pytest.mark.parametrize("option,field", [("weight: abc", "planner.weight"),
+                                          ("anytime: maybe", "planner.anytime"),
+                                          ("shortcut: 3", "planner.shortcut"),
                                           ("max_memory_gb: 0", "planner.max_memory_gb"),
-                                          ("refine: sometimes", "planner.refine"),
+                                          ("successors: sometimes", "planner.successors"),
+                                          ("refine: true", "planner.refine"),
                                           ("engine: paper, weight: -2", "planner.weight"),
                                           ("engine: paper, weight: abc", "planner.weight")])
 def test_bad_engine_options_in_a_scenario_name_the_file_and_field(tmp_path, option, field):

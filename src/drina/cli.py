@@ -101,7 +101,7 @@ def add_planning_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--anytime", action="store_true",
                    help="keep improving the plan until the time limit (the fast engine's anytime mode)")
     p.add_argument("--set", dest="engine_options", metavar="KEY=VALUE", action="append", type=engine_option,
-                   default=[], help="an engine option, e.g. --set successors=diagonal --set refine=true "
+                   default=[], help="an engine option, e.g. --set successors=diagonal --set weight=2 "
                                     "(repeatable; overrides the scenario's planner options)")
 
 

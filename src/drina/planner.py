@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import inspect
 import time
 from collections.abc import Callable
@@ -17,6 +18,7 @@ from drina.problem import Limits, Pose, Problem
 from drina.robot import Robot
 from drina.search.base import LIMIT_REACHED, NO_PATH, SOLVED, Budget, ProgressCallback, SegmentResult
 from drina.search.lattice import Lattice
+from drina.search.options import option_names
 from drina.search.paper import PaperEngine
 from drina.snap import nearest_note, snapped
 from drina.world.collision import CollisionChecker, explain_state
@@ -65,6 +67,9 @@ def register_engine(name: str, factory: Callable[..., Engine]) -> None:
 def accepted_options(factory: Callable[..., Engine] | None) -> set[str] | None:
     """The keyword options an engine factory takes, or None when it takes any (``**options``) or cannot tell.
 
+    An engine class that declares its options (an ``Options`` dataclass, see
+    :mod:`drina.search.options`) takes those; otherwise its signature says.
+
     A factory that only forwards its options may name what it makes as its
     ``options_of`` attribute (a function returning the engine class), whose
     signature is then read instead.
@@ -74,6 +79,9 @@ def accepted_options(factory: Callable[..., Engine] | None) -> set[str] | None:
     options_of = getattr(factory, "options_of", None)
     if options_of is not None:
         factory = options_of()
+    declared = getattr(factory, "Options", None)
+    if declared is not None and dataclasses.is_dataclass(declared):
+        return option_names(declared)
     try:
         params = inspect.signature(factory).parameters.values()
     except (TypeError, ValueError):

@@ -113,5 +113,5 @@ def test_a_spec_option_its_engine_does_not_take_fails_before_any_run() -> None:
         commands.choose_specs(["fast", "fast:a=true,frobnicate=1"], False, [])
     with pytest.raises(InputError, match="engine 'paper' takes no option anytime"):
         commands.choose_specs(["paper:a=true"], False, [])
-    assert [s.text for s in commands.choose_specs(["fast:a=true,refine=true", "paper:w=2"], False, [])] == \
-        ["fast:a=true,refine=true", "paper:w=2"]
+    assert [s.text for s in commands.choose_specs(["fast:a=true,shortcut=false", "paper:w=2"], False, [])] == \
+        ["fast:a=true,shortcut=false", "paper:w=2"]

@@ -16,9 +16,9 @@ from drina.errors import InputError
 from drina.problem import Limits, Pose, Problem
 from drina.robot import Robot
 from drina.search import fast_kernels as K
-from drina.search.fast import FastEngine, _grow, _nbytes, admissible, next_weight, path_tube
+from drina.search.fast import FastEngine, _grow, _nbytes, admissible, next_weight
 from drina.search.heuristics import module_travel_lower_bound
-from drina.search.lattice import Lattice, diagonal_moves, local_moves, paper_moves, single_joint_moves, successor_moves
+from drina.search.lattice import diagonal_moves, local_moves, paper_moves, single_joint_moves, successor_moves
 from drina.validate import validate_plan
 from drina.world.collision import CollisionChecker
 from drina.world.map import Map
@@ -55,12 +55,11 @@ def small_problems(draw: st.DrawFn) -> Problem:
 
 
 @settings(max_examples=8, deadline=None, suppress_health_check=[HealthCheck.filter_too_much, HealthCheck.too_slow])
-@given(small_problems(), st.booleans())
-def test_both_engines_find_the_same_optimal_cost(problem: Problem, lazy: bool) -> None:
-    """Same cost model (eq. 6), weight 1, the consistent eq. (8) heuristic: equal optimal costs (eager or lazy steps)."""
+@given(small_problems())
+def test_both_engines_find_the_same_optimal_cost(problem: Problem) -> None:
+    """Same cost model (eq. 6), weight 1, the consistent eq. (8) heuristic: equal optimal costs."""
     paper = drina.plan(problem, engine="paper", weight=1.0)
-    fast = drina.plan(problem, engine="fast", weight=1.0, heuristic="paper", cost="paper", successors="paper",
-                      lazy_steps=lazy)
+    fast = drina.plan(problem, engine="fast", weight=1.0, heuristic="paper", cost="paper", successors="paper")
     # agreement is only defined when both searches ran to the end (a loaded machine can stop either)
     assume(paper.status != "limit_reached" and fast.status != "limit_reached")
     assert fast.status == paper.status
@@ -86,11 +85,10 @@ def test_engines_agree_on_a_case_with_a_wall() -> None:
 
 
 # -- confined cases at 1 cm and 5 degrees ------------------------------------------------
-@pytest.mark.parametrize(("name", "lazy"), [("case1-like", False), ("case1-like", True), ("five-module", False),
-                                            ("eight-module", False)])
-def test_confined_cases_are_solved_with_valid_plans(name: str, lazy: bool) -> None:
+@pytest.mark.parametrize("name", ["case1-like", "five-module", "eight-module"])
+def test_confined_cases_are_solved_with_valid_plans(name: str) -> None:
     problem = drina.load_scenario(SCENARIOS / f"{name}.yaml")
-    plan = drina.plan(problem, lazy_steps=lazy)
+    plan = drina.plan(problem)
     assert plan.solved, plan.message
     # (the validator samples each step; 2 mm apart keeps this test short, the compiled
     # step tests themselves are compared with the reference in tests/world/test_fast_geometry.py)
@@ -346,98 +344,6 @@ def test_loading_the_compiled_kernels_does_not_count_against_the_time_limit() ->
     assert float(took) < 0.5
 
 
-# -- tube refinement -----------------------------------------------------------------------
-@settings(max_examples=30, deadline=None)
-@given(st.lists(st.tuples(st.integers(-1, 1), st.integers(-1, 1), st.integers(-1, 1), st.integers(-1, 1)),
-                min_size=1, max_size=40), st.integers(0, 3), st.integers(0, 3))
-def test_a_path_lies_in_its_tube_and_far_states_do_not(moves: list, radius: int, halfwidth: int) -> None:
-    robot = Robot(2, 6.0)
-    world = Map(60.0, 40.0, (), resolution=2.0, inflation=1.0)
-    start = Pose(30.0, 20.0, (0.0, 0.0))
-    lattice = Lattice(robot, world, start, 30.0)
-    T = lattice.heading_steps
-    row = np.array(lattice.key_of(start, field="start"), dtype=np.int64)
-    rows = [row.copy()]
-    for m in moves:
-        row = row + np.array(m)
-        row[2] %= T
-        row[3] = min(max(row[3], lattice.k_min[0]), lattice.k_max[0])
-        row[:2] = np.clip(row[:2], [lattice.ix_min, lattice.iy_min],
-                          [lattice.ix_min + lattice.grid_shape[0] - 1, lattice.iy_min + lattice.grid_shape[1] - 1])
-        rows.append(row.copy())
-    keys = np.array(rows, dtype=np.int64)
-    engine = FastEngine()
-    spec, _ = engine._spec(lattice, engine._prepare(lattice), tuple(int(v) for v in keys[-1]))
-    tube_c, tube_h = path_tube(lattice, keys, radius, halfwidth)
-    tspec = spec._replace(tube_c=tube_c, tube_h=tube_h)
-    for r in keys:
-        assert K.in_tube(tspec, r, T)
-        far = r.copy()
-        far[3] = r[3] + 2 * halfwidth + 42  # beyond every covering state's hinge angle by more than the width
-        assert not K.in_tube(tspec, far, T)
-    # a cell farther than the radius from every path state is outside
-    ix, iy = keys[:, 0], keys[:, 1]
-    for i in range(lattice.grid_shape[0]):
-        for j in range(lattice.grid_shape[1]):
-            near = np.any((np.abs(ix - lattice.ix_min - i) <= radius) & (np.abs(iy - lattice.iy_min - j) <= radius))
-            assert (tube_h[i, j, 0] >= 0) == near
-    assert K.in_tube(spec, keys[0] + np.array([5, 5, 0, 9]), T)  # no tube: everything is in
-
-
-def test_refinement_keeps_a_valid_plan_and_accounts_for_its_work() -> None:
-    problem = drina.load_scenario(SCENARIOS / "five-module.yaml").with_settings(limits=Limits(8.0, 10**8))
-    plan = drina.plan(problem, anytime=True, refine=True)
-    assert plan.solved and validate_plan(plan, problem, sample_mm=2.0) == []
-    seg = plan.stats["segments"][0]
-    ref = seg["refine"]
-    assert ref["rounds"], "the refinement had time for at least one round"
-    assert ref["cost_after"] <= ref["cost_before"] + 1e-9
-    assert math.isclose(ref["cost_after"], plan.cost["module_travel"], rel_tol=1e-6)
-    assert ref["expansions"] == sum(r["expansions"] for r in ref["rounds"])
-    assert plan.stats["expansions"] >= ref["expansions"] + seg["improvements"][-1]["expansions"]
-    with pytest.raises(InputError):
-        FastEngine(refine="yes")
-
-
-# -- split re-planning ---------------------------------------------------------------------------
-def test_split_replans_both_halves_from_the_middle_and_counts_all_work() -> None:
-    problem = drina.load_scenario(SCENARIOS / "five-module.yaml").with_settings(limits=Limits(6.0, 10**8))
-    plan = drina.plan(problem, anytime=True, split=True)
-    assert plan.solved and validate_plan(plan, problem, sample_mm=2.0) == []
-    seg = plan.stats["segments"][0]
-    split = seg["split"]
-    assert 0 < split["state"] < split["states"] - 1
-    assert [h["direction"] for h in split["halves"]] == ["reverse", "forward"][:len(split["halves"])]
-    # the halves' expansions count in the plan's, and the plan is never dearer than the path it split
-    assert split["expansions"] == sum(h["expansions"] for h in split["halves"]) > 0
-    assert plan.stats["expansions"] >= split["expansions"] + seg["improvements"][-1]["expansions"]
-    assert plan.cost["module_travel"] == pytest.approx(split["cost_after"], abs=1e-6)
-    assert split["cost_after"] <= split["cost_before"] + 1e-9
-    if "joined_cost" in split:
-        # the halves meet at the split state: joined (and shortcut), they cost at most their sum
-        assert split["cost_after"] <= split["joined_cost"] + 1e-9
-        assert split["joined_cost"] <= sum(h["cost"] for h in split["halves"]) + 1e-6
-    # only in the anytime mode
-    assert "split" not in drina.plan(problem, split=True).stats["segments"][0]
-
-
-def test_split_respects_the_expansion_limit() -> None:
-    problem = drina.load_scenario(SCENARIOS / "case1-like.yaml")
-    first = drina.plan(problem, anytime=False)
-    for extra in (50, 400, 2000):
-        limit = first.stats["expansions"] + extra
-        plan = drina.plan(problem.with_settings(limits=Limits(30.0, limit)), anytime=True, split=True)
-        assert plan.stats["expansions"] <= limit
-        if plan.solved:
-            assert validate_plan(plan, problem, sample_mm=2.0) == []
-
-
-def test_split_is_checked() -> None:
-    with pytest.raises(InputError) as err:
-        FastEngine(split="yes")
-    assert err.value.field == "planner.split"
-
-
 # -- the searches of a segment: from the start and from the goal, interleaved -------------------
 @settings(max_examples=8, deadline=None, suppress_health_check=[HealthCheck.filter_too_much, HealthCheck.too_slow])
 @given(small_problems())
@@ -516,10 +422,9 @@ def test_a_diagonal_anytime_search_starts_from_a_paper_path_and_counts_its_work(
     costs = [imp["cost"] for imp in seg["improvements"]]
     assert costs == sorted(costs, reverse=True)
     assert plan.cost["module_travel"] <= seed["cost_after_shortcut"] + 1e-6
-    # paper_seed false, or a search that is not anytime, searches the diagonal set from the start
-    for options in ({"anytime": True, "paper_seed": False}, {"anytime": False}):
-        plain = drina.plan(problem, successors="diagonal", **options)
-        assert plain.solved and "seed" not in plain.stats["segments"][0]
+    # a search that is not anytime searches the diagonal set from the start
+    plain = drina.plan(problem, successors="diagonal")
+    assert plain.solved and "seed" not in plain.stats["segments"][0]
 
 
 def test_a_seeded_search_respects_the_expansion_limit() -> None:
@@ -530,19 +435,14 @@ def test_a_seeded_search_respects_the_expansion_limit() -> None:
     assert plan.stats["expansions"] <= limit
     if plan.solved:
         assert validate_plan(plan, problem, sample_mm=2.0) == []
-    # paper_seed without the anytime mode: the seed's path, shortcut on diagonal moves, is the plan
-    plan = drina.plan(problem, successors="diagonal", paper_seed=True)
-    assert plan.solved and validate_plan(plan, problem, sample_mm=2.0) == []
-    assert plan.stats["segments"][0]["seed"]["expansions"] == plan.stats["expansions"]
 
 
-def test_paper_seed_is_checked() -> None:
+@pytest.mark.parametrize("removed", ["paper_seed", "refine", "split", "lazy_steps", "straight_queue",
+                                     "straight_weight", "align_weight", "angle_weight", "direction"])
+def test_removed_options_are_refused_with_the_options_there_are(removed: str) -> None:
     with pytest.raises(InputError) as err:
-        FastEngine(paper_seed="yes")
-    assert err.value.field == "planner.paper_seed"
-    with pytest.raises(InputError) as err:
-        FastEngine(paper_seed=True, successors="paper")
-    assert err.value.field == "planner.paper_seed" and "diagonal" in str(err.value)
+        FastEngine(**{removed: True})
+    assert err.value.field == f"planner.{removed}" and "weight, heuristic, cost" in str(err.value)
 
 
 def test_a_seed_that_runs_out_ends_the_segment_with_its_limit() -> None:

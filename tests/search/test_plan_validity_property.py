@@ -58,16 +58,14 @@ def test_every_returned_plan_is_valid(problem, engine):
 
 @settings(max_examples=10, deadline=None,
           suppress_health_check=[HealthCheck.filter_too_much, HealthCheck.too_slow, HealthCheck.data_too_large])
-@given(problems(), st.sampled_from(["modules", "paper"]), st.booleans(), st.sampled_from(["paper", "diagonal"]),
-       st.sampled_from([None, False]), st.booleans())
-def test_anytime_and_shortcut_plans_are_valid(problem, heuristic, lazy, successors, paper_seed, split):
-    """The fast engine's anytime mode re-parents states after the first solution, and shortcutting rewrites
-    the path (with diagonal steps too); the search from the goal, when it wins, has its path turned round;
-    split re-planning joins a reverse search's half to a forward one's: the returned plan must still pass the
-    independent check, at the cost it reports, within the expansion limit."""
+@given(problems(), st.sampled_from(["modules", "paper"]), st.sampled_from(["paper", "diagonal"]))
+def test_anytime_and_shortcut_plans_are_valid(problem, heuristic, successors):
+    """The fast engine's anytime mode re-parents states after the first solution (checking their steps when
+    offered), seeds the diagonal set with a path of the paper's moves, and shortcutting rewrites the path
+    (with diagonal steps too); the search from the goal, when it wins, has its path turned round: the returned
+    plan must still pass the independent check, at the cost it reports, within the expansion limit."""
     problem = problem.with_settings(limits=Limits(1.0, 3000))
-    plan = drina.plan(problem, engine="fast", weight=3.0, heuristic=heuristic, anytime=True, lazy_steps=lazy,
-                      successors=successors, paper_seed=paper_seed, split=split)
+    plan = drina.plan(problem, engine="fast", weight=3.0, heuristic=heuristic, anytime=True, successors=successors)
     event(plan.status)
     for seg in plan.stats["segments"]:
         event(f"won by the search {seg.get('search', 'none')}")
@@ -77,30 +75,3 @@ def test_anytime_and_shortcut_plans_are_valid(problem, heuristic, lazy, successo
         for seg in plan.stats["segments"]:
             if "shortcut" in seg:
                 assert seg["shortcut"]["cost_after"] <= seg["shortcut"]["cost_before"] + 1e-9
-            if "split" in seg:
-                event("split: halves joined" if "joined_cost" in seg["split"] else "split: no join")
-                assert seg["split"]["cost_after"] <= seg["split"]["cost_before"] + 1e-9
-
-
-@settings(max_examples=10, deadline=None,
-          suppress_health_check=[HealthCheck.filter_too_much, HealthCheck.too_slow, HealthCheck.data_too_large])
-@given(problems(), st.sampled_from(["paper", "diagonal"]))
-def test_split_plans_are_valid_and_never_dearer(problem, successors):
-    """Split re-planning joins two searches' halves (the first planned backwards from the middle state): the
-    joined plan must pass the independent check at the cost it reports, cost no more than the path it split,
-    and stay within the expansion limit.  The module heuristic claims no optimality, so every solved segment
-    with time left is split."""
-    problem = problem.with_settings(limits=Limits(2.0, 20000))
-    plan = drina.plan(problem, engine="fast", weight=3.0, heuristic="modules", anytime=True, split=True,
-                      successors=successors)
-    assert plan.stats["expansions"] <= problem.limits.max_expansions
-    event(plan.status)
-    if not plan.solved:
-        return
-    assert validate_plan(plan, problem) == []
-    for seg in plan.stats["segments"]:
-        if "split" in seg:
-            split = seg["split"]
-            event("split: halves joined" if "joined_cost" in split else "split: no join")
-            assert split["cost_after"] <= split["cost_before"] + 1e-9
-            assert split["expansions"] == sum(h["expansions"] for h in split["halves"])

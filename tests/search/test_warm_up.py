@@ -36,12 +36,13 @@ SCRIPT = textwrap.dedent("""
 """)
 
 #: plans that use the growth of the hash table (paper-fig5c), the shortcut, the bound of an optimal search
-#: (paper-case5 with the paper's heuristic and cost at weight 1), the anytime mode with tube refinement, and
+#: (paper-case5 with the paper's heuristic and cost at weight 1), the anytime mode (and its seed search on the diagonal set), and
 #: the other successor sets
 CASES = [
     ("paper-fig5c", {}),
     ("paper-case5", {"heuristic": "paper", "cost": "paper", "weight": 1}),
-    ("narrow-gap", {"anytime": True, "refine": True}),
+    ("narrow-gap", {"anytime": True}),
+    ("paper-fig6-n2", {"anytime": True, "successors": "diagonal"}),
     ("paper-case1", {"successors": "diagonal"}),
     ("paper-case1", {"successors": "local"}),
     ("paper-case1", {"successors": "single"}),

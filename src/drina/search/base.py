@@ -2,15 +2,12 @@
 
 from __future__ import annotations
 
-import math
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
 from numpy.typing import NDArray
-
-from drina.errors import InputError
 
 SOLVED = "solved"
 NO_PATH = "no_path"
@@ -68,22 +65,3 @@ class SegmentResult:
     generated: int
     message: str = ""
     stats: dict = field(default_factory=dict)
-
-
-#: The largest engine option value taken (a weight of 1e308 makes every f infinite).
-MAX_OPTION = 1e6
-
-
-def check_number(value: object, field: str, *, zero: bool = True, most: float = MAX_OPTION) -> float:
-    """An engine option that must be a number in [0, most] ((0, most] unless ``zero``), as a float; else InputError."""
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or value > most or value < 0 \
-            or not math.isfinite(value) or (value == 0 and not zero):
-        what = f"a number in [0, {most:g}]" if zero else f"a positive number of at most {most:g}"
-        shown = f"an integer of {len(str(value))} digits" if isinstance(value, int) and len(str(value)) > 20 else repr(value)
-        raise InputError(f"must be {what}, got {shown}", field=field)
-    return float(value)
-
-
-def check_weight(weight: object, *, zero: bool = False) -> float:
-    """An engine's heuristic weight (``planner.weight``): a number in (0, 1e6], or [0, 1e6] with ``zero`` (Dijkstra)."""
-    return check_number(weight, "planner.weight", zero=zero)

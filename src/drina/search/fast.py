@@ -1,61 +1,26 @@
 """The fast engine: the paper's search space, compiled, with better heuristics and an anytime mode.
 
 Same robot, map, lattice, successors (by default the paper's), goal test and
-plan as :mod:`drina.search.paper`; what changes is how the work is done:
+plan as :mod:`drina.search.paper`; what changes is how the work is done
+(docs/engines.md describes the design):
 
 * everything that depends only on the map and the goal is computed once per
-  segment: the heuristic's distance fields, the obstacle clearance field, the
+  goal: the heuristic's distance fields, the obstacle clearance field, the
   bucketed obstacle edges, the angle tables of the kinematics;
 * the search loop, the collision tests and the heuristic run compiled
-  (numba, cached on disk), states are single ``int64`` keys in an
-  open-addressing hash table, and each state's validity and ``h`` are
-  computed once, when it is first generated;
+  (numba, cached on disk; :mod:`drina.search.fast_kernels`), states are
+  single ``int64`` keys in an open-addressing hash table, and each state's
+  validity and ``h`` are computed once;
 * a segment whose goal a single module cannot reach (the relaxation behind
   the paper's inner A*) ends at once with ``no_path``;
 * every segment is searched from its start and from its goal at once, in
   alternating turns of a fixed amount of work; the first path wins
   (:meth:`FastEngine._interleaved`).  A search from the goal tests each step
-  the way the robot will drive it, and its path is turned round.
+  the way the robot will drive it, and its path is turned round;
+* the anytime mode's ARA* iterations (:mod:`drina.search.fast_anytime`)
+  and the shortcutting of the found path (:mod:`drina.search.shortcut`).
 
-Options (all keyword arguments of :class:`FastEngine`, and fields of a
-scenario's ``planner:`` section; ``docs/engines.md`` has the details):
-
-``weight`` (default 5)
-    ``f = g + weight * h``.
-``heuristic`` (default ``modules``)
-    ``paper``: equation (8), module 1's 4-connected free-space distance to its
-    goal cell plus ``L * sum |dq|`` (radians).  ``modules``: the sum over all
-    modules of each centre's free-space distance to its goal centre (one
-    Dijkstra field per module) plus the same angle term.
-``cost`` (default ``travel``)
-    ``paper``: equation (6).  ``travel``: module travel, the distance moved by
-    all module centres.
-``successors`` (default ``auto``: ``paper`` up to five modules, ``local`` above)
-    ``paper``: the 5 * 3^n - 1 moves; ``diagonal``: those and the diagonal
-    linear moves, 9 * 3^n - 1; ``local``: 30 n - 16 moves; ``single``: 4 + 10 n
-    moves that change at most one hinge (see :mod:`drina.search.lattice`).
-``anytime`` (default False)
-    After the first solution, lower the weight and continue (ARA*) until the
-    time limit; each improvement is reported in the stats with the bound it
-    proves when the heuristic is admissible for the cost.
-``shortcut`` (default True)
-    Replace stretches of the found path by cheaper direct lattice paths
-    (:mod:`drina.search.shortcut`; paper and diagonal successor sets).
-``refine`` (default False)
-    In the anytime mode: half of the improvement time goes to searches
-    inside a tube about the best path (:func:`path_tube`), each result
-    shortcut and kept when cheaper.
-``split`` (default False)
-    In the anytime mode: half of the improvement time goes to planning the
-    best path's two halves again, each from the state in the middle of the
-    path outwards (see :meth:`FastEngine._split_halves`); the joined path is
-    kept when cheaper.
-``paper_seed`` (default unset)
-    True: find the first path on the paper's moves (a subset of the
-    diagonal set's, so a path of the diagonal lattice), shortcut it on
-    diagonal moves, and let the diagonal search improve on it (pruned by its
-    cost); unset: so for ``successors="diagonal"`` in the anytime mode;
-    False: never.
+The options are declared in :class:`drina.search.fast_options.FastOptions`.
 """
 
 from __future__ import annotations
@@ -65,7 +30,7 @@ import dataclasses
 import math
 import time
 from collections.abc import Generator
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
@@ -76,56 +41,42 @@ from drina.costs import module_travel, paper_g
 from drina.errors import InputError
 from drina.kinematics import module_centres
 from drina.robot import Robot
+from drina.search import fast_anytime as A
 from drina.search import fast_kernels as K
-from drina.search.base import LIMIT_REACHED, NO_PATH, SOLVED, Budget, Progress, SegmentResult, check_number, check_weight
-from drina.search.fast_improve import REFINE_SHARE, SPLIT_SHARE, Improvements
+from drina.search.base import LIMIT_REACHED, NO_PATH, SOLVED, Budget, Progress, SegmentResult
+from drina.search.fast_anytime import admissible, next_weight  # noqa: F401 - part of this module's interface
+from drina.search.fast_cells import _goal_labels, lattice_cell
+from drina.search.fast_options import ALIGN_WEIGHT, ANGLE_WEIGHT, CAPABILITIES, STRAIGHT_WEIGHT, FastOptions
+from drina.search.fast_pair import both_ways
 from drina.search.fast_state import (  # noqa: F401 - _nbytes and _grow are used by the tests through here
-    _compacted,
     _grow,
     _nbytes,
     _Paused,
-    _rehash,
     _resume,
     _reversed,
     _short_of_room,
     _start_search,
     _work,
 )
-from drina.search.fast_tube import _goal_labels, _grid_position, lattice_cell, path_tube  # noqa: F401
+from drina.search.fast_warm import warm_up
 from drina.search.goal_fields import FieldCache, GoalFields, OutOfTime, check_time
 from drina.search.lattice import Lattice, successor_moves
+from drina.search.options import validated
 from drina.search.shortcut import shortcut
+from drina.search.stats import SegmentStats
 from drina.world.collision import EPS, CollisionChecker
 from drina.world.fast_geometry import Geo, build_geo, grid_clearance, make_work
 
 HEURISTICS = {"paper": K.H_PAPER, "modules": K.H_MODULES}
 COSTS = {"paper": K.COST_PAPER, "travel": K.COST_TRAVEL}
 
-#: (heuristic, cost) pairs whose heuristic is consistent (hence admissible) for that cost model.
-CONSISTENT = {("paper", "paper")}
-
-DEFAULTS: dict[str, Any] = {
-    "weight": 5.0,
-    "heuristic": "modules",
-    "cost": "travel",
-    "successors": "auto",
-    "anytime": False,
-}
-
-#: Lazy step checks are dropped for the rest of a search when, after this many expansions, ...
+#: Steps are checked lazily (when their state leaves the queue) until, at a multiple of this many expansions, ...
 LAZY_PROBATION = 2000
-#: ... they have cost more than this many step tests per expansion (repairs of blocked states).
+#: ... they have cost more than this many step tests per expansion (repairs of blocked states): then when generated.
 LAZY_MAX_STEPS_PER_EXPANSION = 30
-
-#: The anytime mode stops improving this share of its time (at most SHORTCUT_RESERVE_MAX_S) before its
-#: deadline, for shortcutting the final path.
-SHORTCUT_RESERVE = 0.05
-SHORTCUT_RESERVE_MAX_S = 1.0
 
 #: The successor sets whose paths are shortcut (by direct lattice paths of the same set).
 SHORTCUT_SETS = ("paper", "diagonal")
-
-
 
 #: The searches' turns (see FastEngine._interleaved), in state and step tests (the loop's main cost, counted, so
 #: that a search's course never depends on the machine's speed): about half a second on the development machine.
@@ -133,20 +84,8 @@ SLICE = 60_000
 #: (a work limit that never stops the loop)
 NO_WORK_LIMIT = 1 << 62
 
-
 #: With ``successors="auto"``: the paper's set up to this many modules (1,214 moves for five), else ``local``.
 AUTO_PAPER_MAX_MODULES = 5
-
-
-def admissible(heuristic: str, cost: str) -> bool:
-    """Whether ``heuristic`` never overestimates the remaining ``cost`` (and is consistent)."""
-    return (heuristic, cost) in CONSISTENT
-
-
-def next_weight(w: float) -> float:
-    """The anytime mode's weight schedule: halve the excess over 1, then 1."""
-    nxt = 1.0 + (w - 1.0) / 2.0
-    return 1.0 if nxt < 1.1 else nxt
 
 
 @dataclass
@@ -160,71 +99,72 @@ class _Prepared:
     labels4: NDArray[np.int32]
 
 
-class FastEngine(Improvements):
-    """The compiled DRiNA* engine (see the module doc for the options)."""
+@dataclass
+class _Run:
+    """One direction's search in progress: what its set-up, its loop and its result share."""
+
+    lattice: Lattice
+    spec: K.Spec
+    geo: Geo
+    work: Any
+    stats: SegmentStats
+    t0: float
+    #: the expansions this search may still make, and its memory cap (bytes)
+    limit: int
+    cap: float
+    seg_deadline: float
+    first_deadline: float | None
+    reverse: bool
+    segment: int
+    #: pause at the first solution (and, ``sliced``, at each turn) for FastEngine._interleaved
+    pause: bool
+    sliced: bool
+    start_c: NDArray[np.int64]
+    s_centres: NDArray[np.float64]
+    h0: float
+    queues: int
+    st: K.SearchState | None = None
+    weight: float = 1.0
+    improvements: list[dict[str, Any]] = field(default_factory=list)
+    completed: list[float] = field(default_factory=list)  # weights whose iteration finished
+    best_path: NDArray[np.int64] | None = None  # node keys (the seed's: encoded)
+    improving: bool = False  # in the anytime mode's improvement phase
+    lazy: bool = True
+    status: str = NO_PATH
+    message: str = "the search space was exhausted"
+    t_loop: float = 0.0
+    #: the seed search's work (when the first path comes from the paper's moves)
+    seed_exp: int = 0
+    seed_gen: int = 0
+    seed_loop: float = 0.0
+
+
+class FastEngine:
+    """The compiled DRiNA* engine (options: :class:`FastOptions`)."""
 
     name = "fast"
+    Options = FastOptions
+    capabilities = CAPABILITIES
 
-    def __init__(
-        self,
-        weight: float = DEFAULTS["weight"],
-        heuristic: str = DEFAULTS["heuristic"],
-        cost: str = DEFAULTS["cost"],
-        successors: str = DEFAULTS["successors"],
-        anytime: bool = DEFAULTS["anytime"],
-        angle_weight: float = 1.0,
-        straight_queue: bool | None = None,
-        straight_weight: float = 25.0,
-        align_weight: float = 5.0,
-        lazy_steps: bool = True,
-        max_memory_gb: float = 1.5,
-        shortcut: bool = True,
-        refine: bool = False,
-        split: bool = False,
-        paper_seed: bool | None = None,
-    ) -> None:
-        check_weight(weight)
-        if heuristic not in HEURISTICS:
-            raise InputError(f"unknown heuristic {heuristic!r} (known: {', '.join(HEURISTICS)})", field="planner.heuristic")
-        if cost not in COSTS:
-            raise InputError(f"unknown cost {cost!r} (known: {', '.join(COSTS)})", field="planner.cost")
-        for name, value in (("anytime", anytime), ("shortcut", shortcut), ("refine", refine), ("split", split),
-                            ("lazy_steps", lazy_steps)):
-            if not isinstance(value, bool):
-                raise InputError(f"must be true or false, got {value!r}", field=f"planner.{name}")
-        if paper_seed is not None and not isinstance(paper_seed, bool):
-            raise InputError(f"must be true, false or unset, got {paper_seed!r}", field="planner.paper_seed")
-        if paper_seed and successors != "diagonal":
-            raise InputError("paper_seed needs successors: diagonal (the paper's moves are a subset of those only)",
-                             field="planner.paper_seed")
-        if straight_queue is not None and not isinstance(straight_queue, bool):
-            raise InputError(f"must be true, false or unset, got {straight_queue!r}", field="planner.straight_queue")
-        for name, value in (("angle_weight", angle_weight), ("straight_weight", straight_weight),
-                            ("align_weight", align_weight)):
-            check_number(value, f"planner.{name}")
-        check_number(max_memory_gb, "planner.max_memory_gb", zero=False)
-        if successors != "auto":
-            successor_moves(successors, 2)  # validates the name
-        self.weight = float(weight)
-        self.heuristic = heuristic
-        self.cost = cost
-        self.successors = successors
-        self.anytime = anytime
-        self.angle_weight = float(angle_weight)
-        self.straight_queue = straight_queue
-        self.straight_weight = float(straight_weight)
-        self.align_weight = float(align_weight)
-        self.lazy_steps = bool(lazy_steps)
-        self.max_memory = float(max_memory_gb) * 1e9
-        self.shortcut = shortcut
-        self.refine = refine
-        self.split = split
-        self.paper_seed = paper_seed
+    def __init__(self, **options: Any) -> None:
+        self._set(validated(FastOptions, options))
         self._prepared: dict[int, tuple[Lattice, _Prepared]] = {}
         self._field_cache = FieldCache()  # shared with the copies that seed searches make
         # before any budget starts: compiling (first run after installing) or loading the kernels
         # from numba's disk cache must not eat the caller's time limit
         warm_up()
+
+    def _set(self, options: FastOptions) -> None:
+        self.options = options
+        self.weight, self.heuristic, self.cost = options.weight, options.heuristic, options.cost
+        self.successors, self.anytime, self.shortcut = options.successors, options.anytime, options.shortcut
+        self.max_memory = options.max_memory_gb * 1e9
+
+    def _variant(self, **changes: Any) -> FastEngine:
+        """This engine with some options changed, sharing its preparation (which depends on the map only)."""
+        eng = copy.copy(self)
+        eng._set(dataclasses.replace(self.options, **changes))
+        return eng
 
     # -- preparation (once per lattice, then once per goal) --------------------------
     def _prepare(self, lattice: Lattice, budget: Budget | None = None, segment: int = 0) -> _Prepared:
@@ -297,7 +237,7 @@ class FastEngine(Improvements):
         straight = straight_shape(robot)
         if straight is not None:
             shape_k = np.round((np.asarray(straight[1:]) - lattice.q0[1:]) / lattice.angle_step).astype(np.int64)
-        fparams = np.array([x0, y0, res, coef, robot.side * step_rad * self.straight_weight, self.align_weight, robot.side,
+        fparams = np.array([x0, y0, res, coef, robot.side * step_rad * STRAIGHT_WEIGHT, ALIGN_WEIGHT, robot.side,
                             1.0 if reverse else 0.0])
         no_tube = np.zeros((1, 1, n), dtype=np.int64)
         spec = K.Spec(moves, move_lin, move_cost, lo, size, stride, goal_c, goal_key, HEURISTICS[self.heuristic],
@@ -314,86 +254,7 @@ class FastEngine(Improvements):
         budget: Budget,
         segment: int = 0,
     ) -> SegmentResult:
-        return self._interleaved(lattice, start, goal, budget, segment)
-
-    def _interleaved(self, lattice: Lattice, start: tuple[int, ...], goal: tuple[int, ...], budget: Budget,
-                     segment: int) -> SegmentResult:
-        """Search from the start and from the goal at once, in turns of SLICE state and step tests each.
-
-        Each search keeps its own state and half the memory cap.  The first
-        path found wins, and in the anytime mode its search goes on improving
-        it with the rest of the time; a search that exhausts its space, or
-        finds a module that cannot reach its goal, proves that there is no
-        path.  A confined start and a confined goal are each hard for the
-        search that begins there and easy for the one that ends there (a
-        weighted search's heuristic pulls every module towards its goal with
-        no regard for how the start's shape must change), so the pair turns
-        each direction's slow cases into the other's quick ones, at about
-        twice the work of the better one.  Every expansion of both counts
-        against the limits.
-        """
-        cap = self.max_memory / 2
-        ends = ((start, goal), (goal, start))
-        runs: list = [None, None]  # each made when it first runs, so that it starts with the other's work counted
-        spent = [0, 0]  # each search's expansions as of its last pause
-        owed = [0, 0]  # the other's expansions since this one last ran
-        started = [False, False]
-        ended: list[SegmentResult | None] = [None, None]
-        turn = 0
-        while True:
-            i = turn if ended[turn] is None else 1 - turn
-            turn = 1 - i
-            try:
-                if not started[i]:
-                    runs[i] = self._search(lattice, *ends[i], budget, segment, reverse=i == 1, pause=self.anytime,
-                                           sliced=True, mem_cap=cap, spent_before=owed[i])
-                got = runs[i].send(owed[i]) if started[i] else next(runs[i])
-            except StopIteration as stop:
-                res = ended[i] = stop.value
-                self._owe(owed, i, res.expansions - spent[i])
-                spent[i] = res.expansions
-                if res.status != LIMIT_REACHED or not res.message.startswith("memory") or ended[1 - i] is not None:
-                    return self._winner(runs, i, res, spent, ended, budget)
-                continue  # out of its memory share: the other goes on alone
-            started[i] = True
-            owed[i] = 0
-            self._owe(owed, i, got.expansions - spent[i])
-            spent[i] = got.expansions
-            if got.keys is not None:  # the first path (anytime mode): improve it, the other search dropped
-                self._drop(runs, 1 - i, spent, ended, budget, lattice.dims)
-                return self._winner(runs, i, _resume(runs[i], owed[i]), spent, ended, budget)
-
-    @staticmethod
-    def _drop(runs: list, t: int, spent: list[int], ended: list[SegmentResult | None], budget: Budget,
-              dims: int) -> None:
-        """Close search ``t`` (if still running) and take its expansions off the budget (a paused search has not)."""
-        if ended[t] is None:
-            if runs[t] is not None:
-                runs[t].close()
-            budget.expansions -= spent[t]
-            ended[t] = SegmentResult("stopped", np.zeros((0, dims), dtype=np.int64), spent[t], 0)
-
-    @staticmethod
-    def _owe(owed: list[int], i: int, n: int) -> None:
-        """Search ``i`` made ``n`` more expansions: each other search takes them off its limit when it next runs."""
-        for t in range(len(owed)):
-            if t != i:
-                owed[t] += n
-
-    def _winner(self, runs: list, i: int, res: SegmentResult, spent: list[int], ended: list[SegmentResult | None],
-                budget: Budget) -> SegmentResult:
-        """The segment's result from search ``i``'s, with the other's work counted (and its search closed)."""
-        j = 1 - i
-        self._drop(runs, j, spent, ended, budget, res.path.shape[1] if res.path.ndim == 2 else 2)
-        other = ended[j]
-        assert other is not None
-        names = ("forward", "reverse")
-        res.stats["search"] = names[i]
-        res.stats["searches"] = {names[i]: {"expansions": res.expansions, "ended": res.status, "won": True},
-                                 names[j]: {"expansions": other.expansions, "ended": other.status}}
-        res.expansions += other.expansions
-        res.generated += other.generated
-        return _reversed(res) if i == 1 else res
+        return both_ways(self, lattice, start, goal, budget, segment)
 
     def _shortcuts(self, lattice: Lattice, keys: NDArray[np.int64]) -> bool:
         """Whether a path of ``keys`` gets shortcut (the option, a successor set with direct paths, a stretch)."""
@@ -413,7 +274,7 @@ class FastEngine(Improvements):
         mem_cap: float | None = None,
         sliced: bool = False,
     ) -> Generator[_Paused, int, SegmentResult]:
-        """One direction's search (a generator: with ``pause``, it yields once, at its first solution).
+        """One direction's search (a generator: with ``pause``, it yields at its first solution).
 
         With ``reverse`` the search runs from ``start`` (the segment's goal) to
         ``goal`` (the segment's start), testing each step in the direction the
@@ -421,268 +282,273 @@ class FastEngine(Improvements):
 
         ``first_deadline`` ends the search if no path is found by then;
         ``spent_before`` expansions of the limit are someone else's; ``mem_cap``
-        replaces the engine's memory cap.  Resumed with ``send(n)``, it takes
-        ``n`` more expansions off its limit (spent by the other direction).
+        replaces the engine's memory cap; with ``sliced`` it also yields at
+        each turn of SLICE tests.  Resumed with ``send(n)``, it takes ``n``
+        more expansions off its limit (spent by the other direction).
         """
+        run = self._begin(lattice, start, goal, budget, segment, reverse, first_deadline, spent_before,
+                          self.max_memory if mem_cap is None else mem_cap, pause, sliced)
+        if isinstance(run, SegmentResult):
+            return run
+        seeded = self._seeds(lattice.robot.modules)
+        if seeded:
+            ended = yield from self._seed(run, start, goal, budget, spent_before)
+            if ended is not None:
+                return ended
+        run.st = _start_search(run.spec, run.geo, run.work, run.start_c, run.s_centres, run.h0, self.weight,
+                               run.queues)
+        if seeded and A.prunes(self.heuristic, self.cost):
+            run.st.fv[K.V_PRUNE] = run.improvements[-1]["cost"]
+        run.t_loop = time.perf_counter()
+        if not seeded or self.anytime:
+            yield from self._iterations(run, budget)
+        return self._finish(run, budget)
+
+    def _begin(self, lattice: Lattice, start: tuple[int, ...], goal: tuple[int, ...], budget: Budget, segment: int,
+               reverse: bool, first_deadline: float | None, spent_before: int, cap: float, pause: bool,
+               sliced: bool) -> _Run | SegmentResult:
+        """A search's set-up: preparation, the start's h, the single-module test; or the result that ends it."""
         t0 = time.perf_counter()
         robot = lattice.robot
-        n = robot.modules
         queues = 2 if self._use_straight_queue(robot) else 1
+        empty = np.zeros((0, lattice.dims), dtype=np.int64)
         try:
             prep = self._prepare(lattice, budget, segment)
             spec, goal_centres = self._spec(lattice, prep, goal, need_fields=self.heuristic == "modules" or queues > 1,
                                             reverse=reverse, budget=budget, segment=segment, start=start)
         except OutOfTime as stop:
-            return SegmentResult(LIMIT_REACHED, np.zeros((0, lattice.dims), dtype=np.int64), 0, 0,
-                                 f"time limit reached while preparing ({stop})",
+            return SegmentResult(LIMIT_REACHED, empty, 0, 0, f"time limit reached while preparing ({stop})",
                                  {"prepare_s": round(time.perf_counter() - t0, 6)})
-        geo = prep.geo
-        work = make_work(n)
-        stats: dict[str, Any] = {
-            "weight": self.weight,
-            "heuristic": self.heuristic,
-            "cost": self.cost,
-            "successors": self.successor_set(n),
-            "moves": int(len(spec.moves)),
-            "anytime": self.anytime,
+        stats: SegmentStats = {
+            "weight": self.weight, "heuristic": self.heuristic, "cost": self.cost,
+            "successors": self.successor_set(robot.modules), "moves": int(len(spec.moves)), "anytime": self.anytime,
             "admissible": admissible(self.heuristic, self.cost),
         }
         start_c = np.asarray(start, dtype=np.int64)
         sx, sy, sq = lattice.states(start_c[None, :])
         s_centres = module_centres(robot, sx[0], sy[0], sq[0])
-        start_key = int(K.encode(spec, start_c))
-        h0 = float(K.heuristic(spec, start_c, s_centres, lattice.heading_steps)) if start_key != spec.goal_key else 0.0
+        at_goal = int(K.encode(spec, start_c)) == spec.goal_key
+        h0 = 0.0 if at_goal else float(K.heuristic(spec, start_c, s_centres, lattice.heading_steps))
         stats["h_start"] = h0
         # a single module's relaxation: no path for it means no path for the robot
         blocked = self._unreachable(lattice, spec, prep, s_centres, goal_centres)
         stats["prepare_s"] = round(time.perf_counter() - t0, 6)
-        empty = np.zeros((0, lattice.dims), dtype=np.int64)
         if blocked:
             return SegmentResult(NO_PATH, empty, 0, 0, f"a single module cannot reach the goal: {blocked}", stats)
         stats["queues"] = queues
-        limit = budget.expansions - spent_before
-        cap = self.max_memory if mem_cap is None else mem_cap
+        return _Run(lattice, spec, prep.geo, make_work(robot.modules), stats, t0, budget.expansions - spent_before,
+                    cap, budget.deadline, first_deadline, reverse, segment, pause, sliced, start_c, s_centres, h0,
+                    queues, weight=self.weight)
+
+    def _seed(self, run: _Run, start: tuple[int, ...], goal: tuple[int, ...], budget: Budget,
+              spent_before: int) -> Generator[_Paused, int, SegmentResult | None]:
+        """The first path on the paper's moves (a subset of this set's): the incumbent this set's search improves.
+
+        Returns the segment's result if the seed search ends it (no path, or a limit).
+        """
+        lattice = run.lattice
+        sres = self._seed_search(lattice, start, goal, budget, run.segment, run.reverse, run.first_deadline,
+                                 spent_before, run.cap)
+        run.seed_exp, run.seed_gen = sres.expansions, sres.generated
+        run.seed_loop = float(sres.stats.get("loop_s", 0.0))
+        seed: dict[str, Any] = {"successors": "paper", "moves": sres.stats.get("moves"), "status": sres.status,
+                                "expansions": run.seed_exp, "search_s": sres.stats.get("search_s"),
+                                "loop_s": run.seed_loop}
+        if sres.status != SOLVED:
+            budget.expansions -= run.seed_exp
+            return SegmentResult(sres.status, np.zeros((0, lattice.dims), dtype=np.int64), run.seed_exp,
+                                 run.seed_gen, sres.message, {**sres.stats, **run.stats, "seed": seed})
+        keys0 = sres.path
+        cost0 = seed["cost"] = self._path_cost(lattice, None, keys0)
+        if self.anytime and self._shortcuts(lattice, keys0):
+            # on this set's direct paths: the incumbent that prunes the search
+            keys0 = self._shortcut(lattice, run.geo, run.work, keys0, {}, budget.deadline, run.reverse)
+            cost0 = seed["cost_after_shortcut"] = self._path_cost(lattice, None, keys0)
+        run.stats["seed"] = seed
+        run.best_path = np.array([K.encode(run.spec, row) for row in keys0], dtype=np.int64)
+        run.improvements.append({"time_s": round(time.perf_counter() - run.t0, 6), "weight": self.weight,
+                                 "cost": cost0, "bound": None, "expansions": run.seed_exp, "successors": "paper"})
+        run.status, run.message = SOLVED, ""
+        run.limit -= run.seed_exp
+        if self.anytime:
+            run.improving = True
+            if run.pause:
+                run.limit -= yield _Paused(keys0, run.seed_exp, run.seed_gen, 0, run.seed_loop)
+            run.seg_deadline = A.improvement_deadline(budget, time.perf_counter(), self.shortcut)
+            if A.drop_angle_term(run.spec, self.heuristic):
+                run.h0 = float(K.heuristic(run.spec, run.start_c, run.s_centres, lattice.heading_steps))
+        return None
+
+    def _iterations(self, run: _Run, budget: Budget) -> Generator[_Paused, int, None]:
+        """The loop in chunks, to the first path and (anytime mode) through ARA*'s iterations; pauses as asked."""
         chunk = 256
         slice_end = SLICE
-        improvements: list[dict[str, Any]] = []
-        completed: list[float] = []  # weights whose iteration finished
-        weight = self.weight
-        best_path: NDArray[np.int64] | None = None
-        seg_deadline = budget.deadline
-        lazy = self.lazy_steps
-        refine_deadline: float | None = None
-        split_deadline: float | None = None
-        status, message = NO_PATH, "the search space was exhausted"
-        improving = False  # in the anytime mode's improvement phase
-        seeded = self._seeds(n)
-        seed_exp = seed_gen = 0
-        seed_loop = 0.0
-        if seeded:
-            # the first path on the paper's moves (a subset of this set's), then this set's search improves on it
-            sres = self._seed_search(lattice, start, goal, budget, segment, reverse, first_deadline, spent_before, cap)
-            seed_exp, seed_gen = sres.expansions, sres.generated
-            seed_loop = float(sres.stats.get("loop_s", 0.0))
-            seed_stats: dict[str, Any] = {"successors": "paper", "moves": sres.stats.get("moves"),
-                                          "status": sres.status, "expansions": seed_exp,
-                                          "search_s": sres.stats.get("search_s"), "loop_s": seed_loop}
-            if sres.status != SOLVED:
-                # no path (a module cannot reach its goal) or a limit: the seed's outcome is the segment's
-                budget.expansions -= seed_exp
-                return SegmentResult(sres.status, empty, seed_exp, seed_gen, sres.message,
-                                     {**sres.stats, **stats, "seed": seed_stats})
-            keys0 = sres.path
-            cost0 = seed_stats["cost"] = self._path_cost(lattice, None, keys0)
-            if self.anytime and self._shortcuts(lattice, keys0):
-                # on this set's direct paths: the incumbent that prunes the search below
-                keys0 = self._shortcut(lattice, geo, work, keys0, {}, budget.deadline, reverse)
-                cost0 = seed_stats["cost_after_shortcut"] = self._path_cost(lattice, None, keys0)
-            stats["seed"] = seed_stats
-            best_path = np.array([K.encode(spec, row) for row in keys0], dtype=np.int64)
-            improvements.append({"time_s": round(time.perf_counter() - t0, 6), "weight": self.weight, "cost": cost0,
-                                 "bound": None, "expansions": seed_exp, "successors": "paper"})
-            status, message = SOLVED, ""
-            limit -= seed_exp
-            if self.anytime:
-                improving = True
-                if pause:
-                    limit -= yield _Paused(keys0, seed_exp, seed_gen, 0, seed_loop)
-                seg_deadline, refine_deadline, split_deadline = self._improvement_deadlines(budget, time.perf_counter())
-                if self._drop_angle_term(spec):
-                    h0 = float(K.heuristic(spec, start_c, s_centres, lattice.heading_steps))
-        st = _start_search(spec, geo, work, start_c, s_centres, h0, self.weight, queues)
-        if seeded and self._prunes():
-            st.fv[K.V_PRUNE] = improvements[-1]["cost"]
         last_report = time.perf_counter()
-        t_loop = time.perf_counter()
-        while not seeded or self.anytime:
+        while True:
+            st = run.st
+            assert st is not None
             now = time.perf_counter()
-            if now >= seg_deadline or (first_deadline is not None and best_path is None and now >= first_deadline):
-                status, message = LIMIT_REACHED, "time limit reached"
-                break
-            if st.ctr[K.C_EXP] >= limit:
-                status, message = LIMIT_REACHED, "expansion limit reached"
-                break
+            stop = self._stop_reason(run, now)
+            if stop:
+                run.status, run.message = LIMIT_REACHED, stop
+                return
             if budget.on_progress is not None and now - last_report >= budget.progress_every:
                 last_report = now
-                best = f"best cost {improvements[-1]['cost']:.1f}" if improving and improvements else ""
-                budget.on_progress(Progress(int(st.ctr[K.C_EXP]), int(st.ctr[K.C_GEN]), float(st.fv[K.V_BEST_H]),
-                                            now - budget.started, segment,
-                                            phase="improving" if improving else "searching", detail=best))
+                self._report(run, budget, now)
             before = int(st.ctr[K.C_EXP])
-            slicing = sliced and best_path is None
+            slicing = run.sliced and run.best_path is None
             if slicing and _work(st) >= slice_end:
                 # another search's turn (see _interleaved); resumed, its expansions come off the limit
-                limit -= yield _Paused(None, before, int(st.ctr[K.C_GEN]), _nbytes(st), time.perf_counter() - t_loop)
+                run.limit -= yield _Paused(None, before, int(st.ctr[K.C_GEN]), _nbytes(st),
+                                           time.perf_counter() - run.t_loop)
                 slice_end = _work(st) + SLICE
                 continue
-            stop_at = min(limit, before + chunk)
-            if lazy and not completed:
-                # the lazy steps' probation is judged at whole multiples of it, whatever the chunks' timing
-                if before >= LAZY_PROBATION and before % LAZY_PROBATION == 0 and \
-                        st.ctr[K.C_STEP_TESTS] > LAZY_MAX_STEPS_PER_EXPANSION * before:
-                    lazy = False  # repairs cost more than the lazy checks save here: check steps when generated
-                    stats["lazy_steps_dropped_at"] = before
-                stop_at = min(stop_at, (before // LAZY_PROBATION + 1) * LAZY_PROBATION)
+            stop_at = self._lazy_probation(run, before, min(run.limit, before + chunk))
             # lazy step checks until the first solution; the anytime mode's later iterations re-parent states
             # whose descendants may lie on the returned path, so they check every step when they offer it
-            code, grown, chunk = self._chunk(st, spec, geo, work, stop_at, chunk, self.anytime,
-                                             lazy and not completed, cap, slice_end if slicing else NO_WORK_LIMIT)
+            code, grown, chunk = self._chunk(st, run.spec, run.geo, run.work, stop_at, chunk, self.anytime,
+                                             run.lazy and not run.completed, run.cap,
+                                             slice_end if slicing else NO_WORK_LIMIT)
             if code == K.NEED_ROOM:
                 if grown is None:
-                    status, message = LIMIT_REACHED, f"memory limit ({cap / 1e9:g} GB) reached"
-                    break
-                st = grown
+                    run.status, run.message = LIMIT_REACHED, f"memory limit ({run.cap / 1e9:g} GB) reached"
+                    return
+                run.st = grown
                 continue
             if code != K.SOLVED and code != K.EXHAUSTED:
                 continue
-            if code == K.EXHAUSTED and best_path is None:
-                break
+            if code == K.EXHAUSTED and run.best_path is None:
+                return
             # an iteration is over: a solution, or (after one) nothing cheaper than the incumbent
-            completed.append(weight)
-            bound = self._bound(st, weight, float(st.fv[K.V_GOAL_G]) if code == K.SOLVED
-                                else improvements[-1]["cost"]) if stats["admissible"] else None
-            if code == K.SOLVED:
-                path = K.path_nodes(st, int(st.ctr[K.C_GOAL]))
-                # the path's own cost: an ancestor improved after the goal was reached makes it cheaper than g
-                cost = min(float(st.fv[K.V_GOAL_G]), self._path_cost(lattice, spec, path))
-            else:
-                path, cost = best_path, improvements[-1]["cost"]
-            if not improvements or cost < improvements[-1]["cost"] - 1e-9 or (
-                    bound is not None and bound < (improvements[-1]["bound"] or math.inf)):
-                best_path = path
-                improvements.append({
-                    "time_s": round(time.perf_counter() - t0, 6),
-                    "weight": weight,
-                    "cost": cost,
-                    "bound": bound,
-                    "expansions": int(st.ctr[K.C_EXP]),
-                })
-            status, message = SOLVED, ""
-            if not self.anytime or weight <= 1.0 or bound == 1.0:
-                break
-            if not improving:
-                improving = True
-                if pause:
+            path, bound = self._iteration_over(run, code)
+            if not self.anytime or run.weight <= 1.0 or bound == 1.0:
+                return
+            if not run.improving:
+                run.improving = True
+                if run.pause:
                     # hand over (see _interleaved); resumed, the other search's expansions come off the limit
-                    limit -= yield _Paused(K.decode_many(spec, path), int(st.ctr[K.C_EXP]), int(st.ctr[K.C_GEN]),
-                                           _nbytes(st), time.perf_counter() - t_loop)
-                    now = time.perf_counter()
-                seg_deadline, refine_deadline, split_deadline = self._improvement_deadlines(budget, now)
-                if self._drop_angle_term(spec):
-                    K.recompute_h(st, spec, geo)
-            if self._prunes():
+                    run.limit -= yield _Paused(K.decode_many(run.spec, path), int(st.ctr[K.C_EXP]),
+                                               int(st.ctr[K.C_GEN]), _nbytes(st), time.perf_counter() - run.t_loop)
+                run.seg_deadline = A.improvement_deadline(budget, time.perf_counter(), self.shortcut)
+                if A.drop_angle_term(run.spec, self.heuristic):
+                    K.recompute_h(st, run.spec, run.geo)
+            if A.prunes(self.heuristic, self.cost):
                 # no state whose g + h reaches the incumbent's cost can lead to a cheaper path
-                st.fv[K.V_PRUNE] = improvements[-1]["cost"]
-            weight = next_weight(weight)
-            K.ara_restart(st, weight)
-        if status == LIMIT_REACHED and best_path is not None:
+                st.fv[K.V_PRUNE] = run.improvements[-1]["cost"]
+            run.weight = next_weight(run.weight)
+            K.ara_restart(st, run.weight)
+
+    @staticmethod
+    def _stop_reason(run: _Run, now: float) -> str:
+        """What limit, if any, stops the search now ('' for none)."""
+        if now >= run.seg_deadline or (run.first_deadline is not None and run.best_path is None
+                                       and now >= run.first_deadline):
+            return "time limit reached"
+        assert run.st is not None
+        return "expansion limit reached" if run.st.ctr[K.C_EXP] >= run.limit else ""
+
+    @staticmethod
+    def _report(run: _Run, budget: Budget, now: float) -> None:
+        st = run.st
+        assert st is not None and budget.on_progress is not None
+        best = f"best cost {run.improvements[-1]['cost']:.1f}" if run.improving and run.improvements else ""
+        budget.on_progress(Progress(int(st.ctr[K.C_EXP]), int(st.ctr[K.C_GEN]), float(st.fv[K.V_BEST_H]),
+                                    now - budget.started, run.segment,
+                                    phase="improving" if run.improving else "searching", detail=best))
+
+    @staticmethod
+    def _lazy_probation(run: _Run, before: int, stop_at: int) -> int:
+        """Drop the lazy step checks where repairs cost more than they save; the chunk's end (at a probation mark)."""
+        if not run.lazy or run.completed:
+            return stop_at
+        st = run.st
+        assert st is not None
+        # the lazy steps' probation is judged at whole multiples of it, whatever the chunks' timing
+        if before >= LAZY_PROBATION and before % LAZY_PROBATION == 0 and \
+                st.ctr[K.C_STEP_TESTS] > LAZY_MAX_STEPS_PER_EXPANSION * before:
+            run.lazy = False  # check steps when generated from now on
+            run.stats["lazy_steps_dropped_at"] = before
+        return min(stop_at, (before // LAZY_PROBATION + 1) * LAZY_PROBATION)
+
+    def _iteration_over(self, run: _Run, code: int) -> tuple[NDArray[np.int64], float | None]:
+        """Record an ended iteration (its path if cheaper, the bound it proves); (its path, the bound)."""
+        st = run.st
+        assert st is not None
+        run.completed.append(run.weight)
+        bound = None
+        if run.stats["admissible"]:
+            bound = A.bound_of(st, run.weight, float(st.fv[K.V_GOAL_G]) if code == K.SOLVED
+                               else run.improvements[-1]["cost"])
+        if code == K.SOLVED:
+            path = K.path_nodes(st, int(st.ctr[K.C_GOAL]))
+            # the path's own cost: an ancestor improved after the goal was reached makes it cheaper than g
+            cost = min(float(st.fv[K.V_GOAL_G]), self._path_cost(run.lattice, run.spec, path))
+        else:
+            assert run.best_path is not None
+            path, cost = run.best_path, run.improvements[-1]["cost"]
+        if A.improved(run.improvements, cost, bound):
+            run.best_path = path
+            run.improvements.append({"time_s": round(time.perf_counter() - run.t0, 6), "weight": run.weight,
+                                     "cost": cost, "bound": bound, "expansions": int(st.ctr[K.C_EXP])})
+        run.status, run.message = SOLVED, ""
+        return path, bound
+
+    def _finish(self, run: _Run, budget: Budget) -> SegmentResult:
+        """The search's result: its work taken off the budget, its stats, its path shortcut."""
+        st, stats = run.st, run.stats
+        assert st is not None
+        if run.status == LIMIT_REACHED and run.best_path is not None:
             # what ended the improvements: "time limit", "expansion limit" or "memory limit"
-            stats["stopped"] = "memory limit" if message.startswith("memory") else \
-                "time limit" if message.startswith("time") else "expansion limit"
-            status, message = SOLVED, ""
-        stats["loop_s"] = round(time.perf_counter() - t_loop + seed_loop, 6)
-        expansions = int(st.ctr[K.C_EXP]) + seed_exp
+            stats["stopped"] = "memory limit" if run.message.startswith("memory") else \
+                "time limit" if run.message.startswith("time") else "expansion limit"
+            run.status, run.message = SOLVED, ""
+        stats["loop_s"] = round(time.perf_counter() - run.t_loop + run.seed_loop, 6)
+        expansions = int(st.ctr[K.C_EXP]) + run.seed_exp
+        generated = int(st.ctr[K.C_GEN]) + run.seed_gen
         budget.expansions -= expansions
         stats["nodes"] = int(st.ctr[K.C_NODES])
         stats["state_tests"] = int(st.ctr[K.C_STATE_TESTS])
         stats["step_tests"] = int(st.ctr[K.C_STEP_TESTS])
         stats["memory_mb"] = round(_nbytes(st) / 1e6, 1)
-        stats["search_s"] = round(time.perf_counter() - t0, 6)
-        if improvements:
-            final = improvements[-1]
+        stats["search_s"] = round(time.perf_counter() - run.t0, 6)
+        stats["optimal"] = False
+        if run.improvements:
+            final = run.improvements[-1]
             stats["final_weight"] = final["weight"]
             stats["cost_value"] = final["cost"]
             stats["bound"] = final["bound"]
-            stats["optimal"] = bool(stats["admissible"] and ((completed and min(completed) <= 1.0)
+            stats["optimal"] = bool(stats["admissible"] and ((run.completed and min(run.completed) <= 1.0)
                                                              or final["bound"] == 1.0))
             if self.anytime:
-                stats["improvements"] = improvements
-                stats["weights_completed"] = completed
-        else:
-            stats["optimal"] = False
-        if status != SOLVED or best_path is None:
-            return SegmentResult(status, empty, expansions, int(st.ctr[K.C_GEN]) + seed_gen, message, stats)
-        keys = K.decode_many(spec, best_path)
-        if self._shortcuts(lattice, keys):
-            keys = self._shortcut(lattice, geo, work, keys, stats, budget.deadline, reverse)
-        generated = int(st.ctr[K.C_GEN]) + seed_gen
-        if refine_deadline is not None and not stats["optimal"] and len(keys) > 2:
-            st = grown = None  # the tube searches get the memory cap to themselves
-            keys = self._refine(lattice, spec, geo, work, keys, stats, refine_deadline, budget)
-            # the tube searches' expansions and loop time count with the first search's
-            expansions += stats["refine"]["expansions"]
-            stats["loop_s"] = round(stats["loop_s"] + stats["refine"]["loop_s"], 6)
-        if split_deadline is not None and not stats["optimal"] and len(keys) > 2:
-            st = grown = None  # the halves' searches get the memory cap to themselves
-            keys = self._split_halves(lattice, keys, stats, split_deadline, budget, segment, reverse)
-            expansions += stats["split"]["expansions"]
-            generated += stats["split"]["generated"]
-            stats["loop_s"] = round(stats["loop_s"] + stats["split"]["loop_s"], 6)
-        return SegmentResult(SOLVED, keys, expansions, generated, "", stats)
-
-    def _improvement_deadlines(self, budget: Budget, now: float) -> tuple[float, float | None, float | None]:
-        """When the anytime mode's ARA* iterations, its tube refinement and its split re-planning (if on) must stop."""
-        # the improvement phase gets this segment's share of the remaining time
-        seg_deadline = now + budget.share_left(now)
-        if self.shortcut:
-            # leave the shortcutting of the final path some of that time
-            seg_deadline -= min(SHORTCUT_RESERVE_MAX_S, SHORTCUT_RESERVE * (seg_deadline - now))
-        split_deadline = None
-        if self.split:
-            # the split re-planning gets the last share of it
-            split_deadline, seg_deadline = seg_deadline, now + (1.0 - SPLIT_SHARE) * (seg_deadline - now)
-        if not self.refine:
-            return seg_deadline, None, split_deadline
-        # and the tube refinement its share of what is left
-        return now + (1.0 - REFINE_SHARE) * (seg_deadline - now), seg_deadline, split_deadline
-
-    def _drop_angle_term(self, spec: K.Spec) -> bool:
-        """For the improvement phase: the module heuristic's angle term overestimates module travel, so drop it.
-
-        Returns whether it was dropped (then h must be computed again)."""
-        if self.heuristic != "modules" or spec.fparams[K.P_ANGLE_COEF] <= 0:
-            return False
-        spec.fparams[K.P_ANGLE_COEF] = 0.0
-        return True
+                stats["improvements"] = run.improvements
+                stats["weights_completed"] = run.completed
+        if run.status != SOLVED or run.best_path is None:
+            return SegmentResult(run.status, np.zeros((0, run.lattice.dims), dtype=np.int64), expansions, generated,
+                                 run.message, dict(stats))
+        keys = K.decode_many(run.spec, run.best_path)
+        if self._shortcuts(run.lattice, keys):
+            keys = self._shortcut(run.lattice, run.geo, run.work, keys, stats, budget.deadline, run.reverse)
+        return SegmentResult(SOLVED, keys, expansions, generated, "", dict(stats))
 
     def _seeds(self, modules: int) -> bool:
-        """Whether the first path is sought on the paper's moves (option ``paper_seed``)."""
-        if self.paper_seed is None:
-            return self.anytime and self.successor_set(modules) == "diagonal"
-        return self.paper_seed
+        """Whether the first path is sought on the paper's moves: on the diagonal set, in the anytime mode.
+
+        The diagonal set's first path is slow on long chains (2,186 moves per
+        expansion for five modules); the paper's moves are a subset of its
+        own, so their path is one of its lattice's (docs/engines.md, "Seeding").
+        """
+        return self.anytime and self.successor_set(modules) == "diagonal"
 
     def _seed_search(self, lattice: Lattice, start: tuple[int, ...], goal: tuple[int, ...], budget: Budget,
                      segment: int, reverse: bool, first_deadline: float | None, spent_before: int,
                      mem_cap: float) -> SegmentResult:
-        """The first path on the paper's moves: this search without its anytime mode, shortcutting or refinement.
+        """The first path on the paper's moves: this search without its anytime mode or shortcutting.
 
         Same weight, heuristic, cost, queues, step checks and direction; its
         path is in the search's order.  Its expansions are left on ``budget``
         (the caller counts them with its own).
         """
-        eng = copy.copy(self)  # shares the map's preparation, which does not depend on the moves
-        eng.successors, eng.paper_seed, eng.max_memory = "paper", False, mem_cap
-        eng.anytime = eng.shortcut = eng.refine = eng.split = False
+        eng = self._variant(successors="paper", anytime=False, shortcut=False, max_memory_gb=mem_cap / 1e9)
         return _resume(eng._search(lattice, start, goal, dataclasses.replace(budget), segment, reverse=reverse,
                                    first_deadline=first_deadline, spent_before=spent_before))
 
@@ -709,7 +575,7 @@ class FastEngine(Improvements):
     def _angle_coef(self, lattice: Lattice) -> float:
         """The heuristics' angle-term coefficient (per angle step)."""
         step_rad = math.radians(lattice.angle_step)
-        return lattice.robot.side * step_rad * (self.angle_weight if self.heuristic == "modules" else 1.0)
+        return lattice.robot.side * step_rad * (ANGLE_WEIGHT if self.heuristic == "modules" else 1.0)
 
     def _shortcut(self, lattice: Lattice, geo: Geo, work: Any, keys: NDArray[np.int64], stats: dict[str, Any],
                   deadline: float, reverse: bool = False, partial: bool | None = None) -> NDArray[np.int64]:
@@ -747,23 +613,6 @@ class FastEngine(Improvements):
             return module_travel(lattice.robot, x, y, q)
         return paper_g(lattice.robot, x, y, q)
 
-    @staticmethod
-    def _bound(st: K.SearchState, weight: float, cost: float) -> float:
-        """The suboptimality bound that ARA*'s OPEN and INCONS prove for a path of ``cost`` (h consistent)."""
-        lb = float(K.lower_bound_open(st))
-        return 1.0 if lb >= cost else min(weight, cost / lb) if lb > 0 else weight
-
-    def _prunes(self) -> bool:
-        """Whether h (in the improvement phase) never overestimates the cost, so that states may be pruned by it.
-
-        The paper's pair is consistent; the module heuristic without its angle
-        term is the sum of each module's free-space distance to its goal, which
-        no path of the modules can beat, up to the field's discretisation (a
-        16-connected grid, interpolated bilinearly): so for module travel the
-        pruning is a close approximation, and the stats claim no bound for it.
-        """
-        return admissible(self.heuristic, self.cost) or (self.heuristic, self.cost) == ("modules", "travel")
-
     def successor_set(self, modules: int) -> str:
         """The successor set used for a robot of ``modules`` modules (resolves ``auto``)."""
         if self.successors != "auto":
@@ -771,12 +620,8 @@ class FastEngine(Improvements):
         return "paper" if modules <= AUTO_PAPER_MAX_MODULES else "local"
 
     def _use_straight_queue(self, robot: Robot) -> bool:
-        if straight_shape(robot) is None:
-            return False
-        if self.straight_queue is not None:
-            return bool(self.straight_queue)
-        # default: on, except where it would void an optimality claim
-        return not (admissible(self.heuristic, self.cost) and self.weight <= 1.0)
+        """Whether the second open list runs: for a robot with a straight shape, unless it would void optimality."""
+        return straight_shape(robot) is not None and not (admissible(self.heuristic, self.cost) and self.weight <= 1.0)
 
     def _unreachable(self, lattice: Lattice, spec: K.Spec, prep: _Prepared, centres: NDArray[np.float64],
                      goal_centres: NDArray[np.float64]) -> str:
@@ -800,49 +645,6 @@ class FastEngine(Improvements):
         return ""
 
 
-_WARM = False
-
-
-def warm_up() -> None:
-    """Compile, or load from numba's disk cache, every kernel of the engine: once per process.
-
-    Two tiny searches (two modules, three grid steps past a box), an anytime
-    one and an optimal one, run the search loop, its restarts, the heuristic
-    fields, the collision tests, the bound and the shortcutting; what growing
-    the search's arrays calls from Python is compiled on its own.  :class:`FastEngine` calls it when it is created, which
-    :func:`drina.plan` does before the mission's time limit starts: the first
-    plan after installing spends a few minutes compiling, later processes
-    about a second loading, and neither counts against the limit.
-    """
-    global _WARM
-    if _WARM:
-        return
-    _WARM = True  # first: the warm-up's own engine must not warm up again
-    from shapely.geometry import box
-
-    from drina.problem import Pose
-    from drina.world.map import Map
-
-    robot = Robot(2, 10.0)
-    world = Map(100.0, 60.0, (box(45.0, 0.0, 55.0, 15.0),), resolution=5.0, inflation=1.0)
-    start, goal = Pose(20.0, 30.0, (0.0, 0.0)), Pose(35.0, 30.0, (0.0, 0.0))
-    lattice = Lattice(robot, world, start, 90.0)
-    # The default search (two queues, anytime), and an optimal one (one queue, admissible heuristic: its bound).
-    for engine in (FastEngine(weight=2.0, anytime=True), FastEngine(weight=1.0, heuristic="paper", cost="paper")):
-        # No time limit: on a fresh cache, compiling takes minutes, and a search whose deadline passed while
-        # it compiled would stop before the kernels that run after its loop (shortcutting) were compiled.
-        res = engine.search(CollisionChecker(robot, world), lattice, lattice.key_of(start, field="start"),
-                            lattice.key_of(goal, field="goal"), Budget.of(math.inf, 100_000))
-        if res.status != SOLVED:  # pragma: no cover - the warm-up problem is solvable
-            raise RuntimeError(f"drina's warm-up search ended {res.status}: {res.message}")
-    # The search above is too small for its arrays to grow: compile what growing them calls from Python too
-    # (the room test, the rehash of a grown table, the compaction of full queues).
-    state = K.new_state(1, 1, 4, 1.0)
-    _short_of_room(state, 1)
-    K.rehash(state.htab, state.nkey, 1)
-    K.compact_queues(state)
-
-
 def straight_shape(robot: Robot) -> tuple[float, ...] | None:
     """The robot's straight (narrowest) shape: its 'I' if it has one, else all hinges at 0 if that is allowed."""
     if "I" in robot.shapes:
@@ -852,5 +654,4 @@ def straight_shape(robot: Robot) -> tuple[float, ...] | None:
         return robot.check_angles(q)
     except InputError:
         return None
-
 

@@ -20,22 +20,35 @@ import heapq
 import itertools
 import math
 import time
+from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
-from drina.search.base import LIMIT_REACHED, NO_PATH, SOLVED, Budget, Progress, SegmentResult, check_weight
+from drina.search.base import LIMIT_REACHED, NO_PATH, SOLVED, Budget, Progress, SegmentResult
 from drina.search.heuristics import InnerAStar, single_module_free
 from drina.search.lattice import Lattice, paper_moves
+from drina.search.options import Capabilities, option, validated
 from drina.world.collision import CollisionChecker
+
+
+@dataclass(frozen=True)
+class PaperOptions:
+    """The paper engine's one option."""
+
+    weight: float = option(1.0, "`f = g + weight * h`: 1 is the paper's optimal search, 0 Dijkstra's")
 
 
 class PaperEngine:
     """DRiNA* as in the paper: vectorised over each node's children, plain Python otherwise."""
 
     name = "paper"
+    Options = PaperOptions
+    capabilities = Capabilities(optimal_at_unit_weight=True, anytime=False, proves_no_path=True)
 
-    def __init__(self, weight: float = 1.0) -> None:
-        self.weight = check_weight(weight, zero=True)  # 0: Dijkstra
+    def __init__(self, **options: Any) -> None:
+        self.options = validated(PaperOptions, options)
+        self.weight = self.options.weight
 
     def search(
         self,
