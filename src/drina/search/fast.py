@@ -107,6 +107,7 @@ class _Run:
     spec: K.Spec
     geo: Geo
     work: Any
+    scratch: K.Scratch
     stats: SegmentStats
     t0: float
     #: the expansions this search may still make, and its memory cap (bytes)
@@ -237,11 +238,10 @@ class FastEngine:
         straight = straight_shape(robot)
         if straight is not None:
             shape_k = np.round((np.asarray(straight[1:]) - lattice.q0[1:]) / lattice.angle_step).astype(np.int64)
-        fparams = np.array([x0, y0, res, coef, robot.side * step_rad * STRAIGHT_WEIGHT, ALIGN_WEIGHT, robot.side,
-                            1.0 if reverse else 0.0])
-        no_tube = np.zeros((1, 1, n), dtype=np.int64)
+        frame = K.Frame(float(x0), float(y0), float(res), float(coef), float(robot.side * step_rad * STRAIGHT_WEIGHT),
+                        float(ALIGN_WEIGHT), float(robot.side), bool(reverse))
         spec = K.Spec(moves, move_lin, move_cost, lo, size, stride, goal_c, goal_key, HEURISTICS[self.heuristic],
-                      COSTS[self.cost], field4, mfields, fparams, shape_k, no_tube, no_tube)
+                      COSTS[self.cost], field4, mfields, frame, shape_k)
         return spec, centres
 
     # -- search ------------------------------------------------------------------------
@@ -336,7 +336,8 @@ class FastEngine:
         if blocked:
             return SegmentResult(NO_PATH, empty, 0, 0, f"a single module cannot reach the goal: {blocked}", stats)
         stats["queues"] = queues
-        return _Run(lattice, spec, prep.geo, make_work(robot.modules), stats, t0, budget.expansions - spent_before,
+        return _Run(lattice, spec, prep.geo, make_work(robot.modules), K.new_scratch(robot.modules, len(spec.moves)),
+                    stats, t0, budget.expansions - spent_before,
                     cap, budget.deadline, first_deadline, reverse, segment, pause, sliced, start_c, s_centres, h0,
                     queues, weight=self.weight)
 
@@ -375,7 +376,7 @@ class FastEngine:
             if run.pause:
                 run.limit -= yield _Paused(keys0, run.seed_exp, run.seed_gen, 0, run.seed_loop)
             run.seg_deadline = A.improvement_deadline(budget, time.perf_counter(), self.shortcut)
-            if A.drop_angle_term(run.spec, self.heuristic):
+            if self._drop_angle_term(run):
                 run.h0 = float(K.heuristic(run.spec, run.start_c, run.s_centres, lattice.heading_steps))
         return None
 
@@ -406,8 +407,7 @@ class FastEngine:
             stop_at = self._lazy_probation(run, before, min(run.limit, before + chunk))
             # lazy step checks until the first solution; the anytime mode's later iterations re-parent states
             # whose descendants may lie on the returned path, so they check every step when they offer it
-            code, grown, chunk = self._chunk(st, run.spec, run.geo, run.work, stop_at, chunk, self.anytime,
-                                             run.lazy and not run.completed, run.cap,
+            code, grown, chunk = self._chunk(run, stop_at, chunk, self.anytime, run.lazy and not run.completed,
                                              slice_end if slicing else NO_WORK_LIMIT)
             if code == K.NEED_ROOM:
                 if grown is None:
@@ -430,13 +430,21 @@ class FastEngine:
                     run.limit -= yield _Paused(K.decode_many(run.spec, path), int(st.ctr[K.C_EXP]),
                                                int(st.ctr[K.C_GEN]), _nbytes(st), time.perf_counter() - run.t_loop)
                 run.seg_deadline = A.improvement_deadline(budget, time.perf_counter(), self.shortcut)
-                if A.drop_angle_term(run.spec, self.heuristic):
+                if self._drop_angle_term(run):
                     K.recompute_h(st, run.spec, run.geo)
             if A.prunes(self.heuristic, self.cost):
                 # no state whose g + h reaches the incumbent's cost can lead to a cheaper path
                 st.fv[K.V_PRUNE] = run.improvements[-1]["cost"]
             run.weight = next_weight(run.weight)
             K.ara_restart(st, run.weight)
+
+    def _drop_angle_term(self, run: _Run) -> bool:
+        """For the improvement phase, the spec without the module heuristic's angle term; whether it changed."""
+        spec = A.without_angle_term(run.spec, self.heuristic)
+        if spec is None:
+            return False
+        run.spec = spec
+        return True
 
     @staticmethod
     def _stop_reason(run: _Run, now: float) -> str:
@@ -552,8 +560,9 @@ class FastEngine:
         return _resume(eng._search(lattice, start, goal, dataclasses.replace(budget), segment, reverse=reverse,
                                    first_deadline=first_deadline, spent_before=spent_before))
 
-    def _chunk(self, st: K.SearchState, spec: K.Spec, geo: Geo, work: Any, limit: int, chunk: int, anytime: bool,
-               lazy: bool, cap: float, work_limit: int = NO_WORK_LIMIT) -> tuple[int, K.SearchState | None, int]:
+    @staticmethod
+    def _chunk(run: _Run, limit: int, chunk: int, anytime: bool, lazy: bool,
+               work_limit: int = NO_WORK_LIMIT) -> tuple[int, K.SearchState | None, int]:
         """One call of the compiled loop, up to ``limit`` expansions and ``work_limit`` state and step tests in all;
         (its code, state, next chunk).
 
@@ -561,16 +570,18 @@ class FastEngine:
         room the state comes back grown, or None if that would pass the
         memory cap.
         """
+        st = run.st
+        assert st is not None
         t0 = time.perf_counter()
         before = int(st.ctr[K.C_EXP])
-        code = K.run(st, spec, geo, work, limit, anytime, lazy, work_limit)
+        code = K.run(st, run.spec, run.geo, run.work, run.scratch, limit, anytime, lazy, work_limit)
         took = time.perf_counter() - t0
         done = int(st.ctr[K.C_EXP]) - before
         if done and took > 0:
             chunk = int(min(max(64, done * 0.1 / took), 1 << 20))
         if code != K.NEED_ROOM:
             return code, st, chunk
-        return code, _grow(st, cap, len(spec.moves)), chunk
+        return code, _grow(st, run.cap, len(run.spec.moves)), chunk
 
     def _angle_coef(self, lattice: Lattice) -> float:
         """The heuristics' angle-term coefficient (per angle step)."""

@@ -62,14 +62,13 @@ def improvement_deadline(budget: Budget, now: float, shortcut: bool) -> float:
     return deadline
 
 
-def drop_angle_term(spec: K.Spec, heuristic: str) -> bool:
+def without_angle_term(spec: K.Spec, heuristic: str) -> K.Spec | None:
     """For the improvement phase: the module heuristic's angle term overestimates module travel, so drop it.
 
-    Returns whether it was dropped (then h must be computed again)."""
-    if heuristic != "modules" or spec.fparams[K.P_ANGLE_COEF] <= 0:
-        return False
-    spec.fparams[K.P_ANGLE_COEF] = 0.0
-    return True
+    Returns the spec without it, or None when there is none to drop (then h need not be computed again)."""
+    if heuristic != "modules" or spec.frame.angle_coef <= 0:
+        return None
+    return spec._replace(frame=spec.frame._replace(angle_coef=0.0))
 
 
 def improved(improvements: list[dict[str, Any]], cost: float, bound: float | None) -> bool:

@@ -7,7 +7,7 @@ import math
 import numpy as np
 
 from drina.compiled import kernel
-from drina.search.fast_layout import H_MODULES, H_PAPER, P_ALIGN, P_ANGLE_COEF, P_RES, P_SHAPE_COEF, P_SIDE, P_X0, P_Y0
+from drina.search.fast_layout import H_MODULES, H_PAPER
 
 
 # -- heuristics -------------------------------------------------------------------
@@ -48,21 +48,21 @@ def angle_term(goal, coef, comps, T):  # noqa: ANN001, ANN201
 
 
 @kernel(inline=True)
-def module_values(mfields, fp, cen, vals):  # noqa: ANN001, ANN201
+def module_values(mfields, frame, cen, vals):  # noqa: ANN001, ANN201
     """Each module centre's field distance to its goal centre into ``vals``; returns their sum (inf if one is inf).
 
-    ``mfields`` and ``fp`` are the spec's ``mfields`` and ``fparams``.  It
+    ``mfields`` and ``frame`` are the spec's.  It
     runs for every new state, so it is inlined (at numba's level) and takes
     arrays, not the spec (a call that passes the spec costs two atomic
     reference count updates per array in it; see docs/engines.md).
     """
-    res = fp[P_RES]
+    res = frame.res
     nx = mfields.shape[1]
     ny = mfields.shape[2]
     s = 0.0
     for i in range(cen.shape[0]):
-        gx = (cen[i, 0] - fp[P_X0]) / res
-        gy = (cen[i, 1] - fp[P_Y0]) / res
+        gx = (cen[i, 0] - frame.x0) / res
+        gy = (cen[i, 1] - frame.y0) / res
         ci = min(max(int(math.floor(gx)), 0), nx - 2)
         cj = min(max(int(math.floor(gy)), 0), ny - 2)
         v = _bilinear(mfields[i, ci, cj], mfields[i, ci + 1, cj], mfields[i, ci, cj + 1], mfields[i, ci + 1, cj + 1],
@@ -89,7 +89,7 @@ def heuristic_of(hkind, field4, lo, goal, coef, comps, msum, T):  # noqa: ANN001
 
 
 @kernel
-def shape_heuristic_of(shape_k, fp, comps, vals, msum):  # noqa: ANN001, ANN201
+def shape_heuristic_of(shape_k, frame, comps, vals, msum):  # noqa: ANN001, ANN201
     """The second queue's h: the module sum plus the distance of the hinge angles to the straight shape.
 
     With ``align_weight > 0`` it adds a penalty for neighbours whose distances
@@ -99,7 +99,7 @@ def shape_heuristic_of(shape_k, fp, comps, vals, msum):  # noqa: ANN001, ANN201
     d = 0.0
     for t in range(3, len(comps)):
         d += abs(comps[t] - shape_k[t - 3])
-    side = fp[P_SIDE]
+    side = frame.side
     pen = 0.0
     for i in range(1, len(vals)):
         gap = side - abs(vals[i] - vals[i - 1])
@@ -107,20 +107,20 @@ def shape_heuristic_of(shape_k, fp, comps, vals, msum):  # noqa: ANN001, ANN201
             pen += gap
     # (the penalty is summed also when its weight is 0: reading vals in one branch only would cost
     # reference count updates on every call)
-    return msum + fp[P_SHAPE_COEF] * d + fp[P_ALIGN] * pen
+    return msum + frame.shape_coef * d + frame.align * pen
 
 
 @kernel
 def heuristic(spec, comps, cen, T):  # noqa: ANN001, ANN201
     """h of a state (its lattice components and module centres), unweighted; inf when hopeless."""
     vals = np.empty(cen.shape[0])
-    msum = module_values(spec.mfields, spec.fparams, cen, vals) if spec.hkind == H_MODULES else 0.0
-    return heuristic_of(spec.hkind, spec.field4, spec.lo, spec.goal, spec.fparams[P_ANGLE_COEF], comps, msum, T)
+    msum = module_values(spec.mfields, spec.frame, cen, vals) if spec.hkind == H_MODULES else 0.0
+    return heuristic_of(spec.hkind, spec.field4, spec.lo, spec.goal, spec.frame.angle_coef, comps, msum, T)
 
 
 @kernel
 def shape_heuristic(spec, comps, cen):  # noqa: ANN001, ANN201
     """:func:`shape_heuristic_of` from the module centres."""
     vals = np.empty(cen.shape[0])
-    msum = module_values(spec.mfields, spec.fparams, cen, vals)
-    return shape_heuristic_of(spec.shape_k, spec.fparams, comps, vals, msum)
+    msum = module_values(spec.mfields, spec.frame, cen, vals)
+    return shape_heuristic_of(spec.shape_k, spec.frame, comps, vals, msum)

@@ -1,4 +1,5 @@
-"""Compiled (numba) parts of the fast engine: the A* loop, its hash table and heap, heuristic fields.
+"""The fast engine's A* loop, compiled (numba), in stages: pop, test the state, test its step or repair it,
+generate the children, relax each.
 
 States are integer keys (mixed radix over ``ix, iy, k1..kn``).  All memory
 lives in numpy arrays owned by Python (:class:`SearchState`), so that the
@@ -11,6 +12,12 @@ being reopened, and :func:`ara_restart` rebuilds the open list from OPEN and
 INCONS for the next, lower weight.  A weight iteration ends when the goal's
 ``g`` is at most the smallest ``f`` in the open list (for the first solution
 that is the usual "goal popped").
+
+The stages are inlined at numba's level (one compiled loop, no calls) and
+take the loop's tuples as the loop borrowed them (:func:`drina.compiled.borrowed`):
+reading an array out of a borrowed tuple makes no reference count update.
+The heuristic is :mod:`drina.search.fast_heuristics`, the open lists
+:mod:`drina.search.fast_heap`, the hash table :mod:`drina.search.fast_hash`.
 """
 
 from __future__ import annotations
@@ -20,16 +27,16 @@ import math
 import numpy as np
 
 from drina.compiled import borrowed, kernel
+from drina.search.fast_hash import _hash, _probe, hash_find, hash_put, rehash  # noqa: F401 - used through here
+from drina.search.fast_heap import compact_queues, heap_add, heap_pop, heap_push, push, push2  # noqa: F401
 from drina.search.fast_heuristics import (  # noqa: F401
-    _bilinear,
     angle_term,
     heuristic,
-    heuristic_of,
     module_values,
     shape_heuristic,
     shape_heuristic_of,
 )
-from drina.search.fast_keys import decode, decode_many, encode, in_tube  # noqa: F401
+from drina.search.fast_keys import decode, decode_many, encode  # noqa: F401
 from drina.search.fast_layout import (  # noqa: F401 - the layout, used here and through this module
     BLOCKED,
     C_BLOCKED,
@@ -57,14 +64,6 @@ from drina.search.fast_layout import (  # noqa: F401 - the layout, used here and
     HAVE,
     INCONS,
     NEED_ROOM,
-    P_ALIGN,
-    P_ANGLE_COEF,
-    P_RES,
-    P_REVERSE,
-    P_SHAPE_COEF,
-    P_SIDE,
-    P_X0,
-    P_Y0,
     ROOM_HASH,
     ROOM_NODES,
     ROOM_OK,
@@ -77,34 +76,19 @@ from drina.search.fast_layout import (  # noqa: F401 - the layout, used here and
     V_PRUNE,
     V_WEIGHT,
     VALID,
+    Frame,
+    Scratch,
     SearchState,
     Spec,
+    new_scratch,
     new_state,
 )
-from drina.search.fast_queues import _hash, _less, _probe, hash_find, hash_put, heap_pop, heap_push, rehash  # noqa: F401
-from drina.world.fast_geometry import I_N, I_T, cumulative, fk, fk_centres
-from drina.world.fast_validity import centres_blocked, centres_of, parent_bounds, state_clear, step_clear
+from drina.search.fast_pose import pose_of_key, travel
+from drina.world.fast_geometry import I_N, I_T, cumulative, fk_centres
+from drina.world.fast_validity import centres_blocked, parent_bounds, state_clear, step_clear
 
-
-@kernel
-def compact_queues(st):  # noqa: ANN001, ANN201
-    """Drop the queues' stale entries (closed nodes, and nodes queued again since with a lower g) in place.
-
-    A node whose g improves is queued again, and with two queues a node
-    expanded from one stays in the other: the entries that a pop would skip.
-    The queues are rebuilt from the others; entries equal in f and g may then
-    leave in another order.
-    """
-    for q in range(2 if st.ctr[C_QUEUES] > 1 else 1):
-        hf, hg, hn = (st.heap_f, st.heap_g, st.heap_n) if q == 0 else (st.heap2_f, st.heap2_g, st.heap2_n)
-        slot = C_HEAP if q == 0 else C_HEAP2
-        size = 0
-        for t in range(st.ctr[slot]):
-            f, g, u = hf[t], hg[t], hn[t]
-            if (st.nflag[u] & CLOSED) or g != st.ng[u]:
-                continue
-            size = heap_push(hf, hg, hn, size, f, g, u)  # writes below t + 1 only: entry t was read first
-        st.ctr[slot] = size
+#: _pop's answers besides SOLVED and EXHAUSTED: expand the node it popped, or look at the queues again
+EXPAND, AGAIN = -1, -2
 
 
 @kernel
@@ -124,23 +108,6 @@ def short_of_room(ctr, nodes, heap, heap2, hash_slots, m):  # noqa: ANN001, ANN2
     return ROOM_OK
 
 
-# -- the loop -----------------------------------------------------------------------
-@kernel(inline=True)
-def _heap_add(hf, hg, hn, ctr, slot, f, g, node):  # noqa: ANN001, ANN202
-    """Push onto the heap whose size is ``ctr[slot]`` (the loop's form of _push: arrays, not the state)."""
-    ctr[slot] = heap_push(hf, hg, hn, ctr[slot], f, g, node)
-
-
-@kernel
-def _push(st, f, g, node):  # noqa: ANN001, ANN202
-    _heap_add(st.heap_f, st.heap_g, st.heap_n, st.ctr, C_HEAP, f, g, node)
-
-
-@kernel
-def _push2(st, f, g, node):  # noqa: ANN001, ANN202
-    _heap_add(st.heap2_f, st.heap2_g, st.heap2_n, st.ctr, C_HEAP2, f, g, node)
-
-
 @kernel
 def add_start(st, spec, geo, w, start_key, h0, h2):  # noqa: ANN001, ANN201
     v, s = hash_find(st.htab, start_key)
@@ -153,55 +120,41 @@ def add_start(st, spec, geo, w, start_key, h0, h2):  # noqa: ANN001, ANN201
     st.npar[node] = -1
     st.nflag[node] = CHECKED | VALID | HAVE
     n = geo.ip[I_N]
-    comps = np.zeros(n + 2, dtype=np.int64)
-    decode(spec, start_key, comps)
-    m = np.zeros(n, dtype=np.int64)
-    cumulative(geo, comps, m)
-    corners = np.zeros((n, 4, 2))
-    hinges = np.zeros((n, 2))
-    fp = spec.fparams
-    fk(geo, fp[P_X0] + (comps[0] - spec.lo[0]) * fp[P_RES], fp[P_Y0] + (comps[1] - spec.lo[1]) * fp[P_RES], m, corners, hinges)
-    centres_of(corners, st.ncen[node])
+    pose_of_key(geo, spec, start_key, np.zeros(n + 2, dtype=np.int64), np.zeros(n, dtype=np.int64),
+                np.zeros((n, 4, 2)), np.zeros((n, 2)), st.ncen[node])
     st.fv[V_BEST_H] = h0
     st.nh2[node] = h2
-    _push(st, st.fv[V_WEIGHT] * h0, 0.0, node)
+    push(st, st.fv[V_WEIGHT] * h0, 0.0, node)
     if st.ctr[C_QUEUES] > 1 and h2 < math.inf:
-        _push2(st, st.fv[V_WEIGHT] * h2, 0.0, node)
+        push2(st, st.fv[V_WEIGHT] * h2, 0.0, node)
     if start_key == spec.goal_key:
         st.ctr[C_GOAL] = node
         st.fv[V_GOAL_G] = 0.0
 
 
 @kernel
-def _edge_ok(st, spec, geo, w, parent, child, mi, comps, m, corners, hinges, cen, dk):  # noqa: ANN001, ANN202
+def _edge_ok(st, spec, geo, w, sc, parent, child, mi):  # noqa: ANN001, ANN202
     """Whether the step between nodes ``parent`` and ``child`` (= parent + move ``mi``) is free along its motion.
 
     Tested from the parent, or from the child by the opposite move when the
-    search runs backwards (``P_REVERSE``): the robot drives the path the
-    other way round.
+    search runs backwards (``frame.reverse``): the robot drives the path the
+    other way round.  Uses the scratch's ``t_*`` arrays.
     """
-    n = geo.ip[I_N]
-    fp = spec.fparams
-    res = fp[P_RES]
-    back = fp[P_REVERSE] != 0.0
+    back = spec.frame.reverse
     sgn = -1 if back else 1
-    decode(spec, st.nkey[child if back else parent], comps)
-    x = fp[P_X0] + (comps[0] - spec.lo[0]) * res
-    y = fp[P_Y0] + (comps[1] - spec.lo[1]) * res
-    cumulative(geo, comps, m)
-    for i in range(n):
-        dk[i] = sgn * spec.moves[mi, 2 + i]
-    fk(geo, x, y, m, corners, hinges)
-    centres_of(corners, cen)
-    parent_bounds(geo, w, corners, cen, hinges)
+    x, y = pose_of_key(geo, spec, st.nkey[child if back else parent], sc.t_comps, sc.t_m, sc.t_corners, sc.t_hinges,
+                       sc.t_cen)
+    for i in range(geo.ip[I_N]):
+        sc.t_dk[i] = sgn * spec.moves[mi, 2 + i]
+    parent_bounds(geo, w, sc.t_corners, sc.t_cen, sc.t_hinges)
     st.ctr[C_STEP_TESTS] += 1
-    return step_clear(geo, w, x, y, m, corners, cen, x + sgn * spec.moves[mi, 0] * res,
-                      y + sgn * spec.moves[mi, 1] * res, dk)
+    res = spec.frame.res
+    return step_clear(geo, w, x, y, sc.t_m, sc.t_corners, sc.t_cen, x + sgn * spec.moves[mi, 0] * res,
+                      y + sgn * spec.moves[mi, 1] * res, sc.t_dk)
 
 
 @kernel
-def _repair(st, spec, geo, w, u, comps, cc, m, corners, hinges, cen, dk,  # noqa: ANN001, ANN202
-            cand_g, cand_p, cand_m, ucomps):  # noqa: ANN001
+def _repair(st, spec, geo, w, sc, u):  # noqa: ANN001, ANN202
     """Node u's (lazily accepted) edge is not free: give it its best free edge from an expanded state, if any.
 
     Expanded in any iteration, not only closed in this one: after an ARA*
@@ -213,13 +166,13 @@ def _repair(st, spec, geo, w, u, comps, cc, m, corners, hinges, cen, dk,  # noqa
     the new parent cannot close a cycle.
     """
     T = geo.ip[I_T]
-    dims = len(comps)
-    M = spec.moves.shape[0]
+    cc, ucomps, cand_g, cand_p, cand_m = sc.t_cc, sc.r_u, sc.r_g, sc.r_p, sc.r_m
+    dims = len(cc)
     bad_parent = st.npar[u]
     bad_move = st.nmove[u]
     decode(spec, st.nkey[u], ucomps)
     k = 0
-    for mi in range(M):
+    for mi in range(spec.moves.shape[0]):
         ok = True
         for t in range(dims):
             cc[t] = ucomps[t] - spec.moves[mi, t]
@@ -233,15 +186,7 @@ def _repair(st, spec, geo, w, u, comps, cc, m, corners, hinges, cen, dk,  # noqa
         p, _ = hash_find(st.htab, encode(spec, cc))
         if p < 0 or not (st.nflag[p] & EXPANDED) or (p == bad_parent and mi == bad_move):
             continue
-        if spec.ckind == COST_PAPER:
-            g = st.ng[p] + spec.move_cost[mi]
-        else:
-            g = st.ng[p]
-            for i in range(st.ncen.shape[1]):
-                ex = st.ncen[u, i, 0] - st.ncen[p, i, 0]
-                ey = st.ncen[u, i, 1] - st.ncen[p, i, 1]
-                g += math.sqrt(ex * ex + ey * ey)
-        cand_g[k] = g
+        cand_g[k] = st.ng[p] + (spec.move_cost[mi] if spec.ckind == COST_PAPER else travel(st.ncen[p], st.ncen[u]))
         cand_p[k] = p
         cand_m[k] = mi
         k += 1
@@ -254,7 +199,7 @@ def _repair(st, spec, geo, w, u, comps, cc, m, corners, hinges, cen, dk,  # noqa
         for t in range(k):
             if cand_p[t] >= 0 and (c < 0 or cand_g[t] < cand_g[c]):
                 c = t
-        if _edge_ok(st, spec, geo, w, cand_p[c], u, cand_m[c], comps, m, corners, hinges, cen, dk):
+        if _edge_ok(st, spec, geo, w, sc, cand_p[c], u, cand_m[c]):
             best = cand_g[c]
             bp = cand_p[c]
             bm = cand_m[c]
@@ -268,10 +213,10 @@ def _repair(st, spec, geo, w, u, comps, cc, m, corners, hinges, cen, dk,  # noqa
     st.nflag[u] |= EAGER
     if best < math.inf:
         weight = st.fv[V_WEIGHT]
-        _push(st, best + weight * st.nh[u], best, u)
+        push(st, best + weight * st.nh[u], best, u)
         if st.ctr[C_QUEUES] > 1:
             if st.nh2[u] < math.inf:
-                _push2(st, best + weight * st.nh2[u], best, u)
+                push2(st, best + weight * st.nh2[u], best, u)
     if st.nkey[u] == spec.goal_key:
         st.fv[V_GOAL_G] = best
 
@@ -293,302 +238,289 @@ def _new_node(htab, slot, key, nkey, ng, npar, nmove, nflag, ctr, flags):  # noq
     return v
 
 
+# -- the loop's stages ------------------------------------------------------------------
+@kernel(inline=True)
+def _step_ok_or_repaired(st, spec, geo, w, sc, u):  # noqa: ANN001, ANN202
+    """Test node u's lazily accepted step; if it is blocked, repair u (re-queued with its best free step)."""
+    if _edge_ok(st, spec, geo, w, sc, st.npar[u], u, st.nmove[u]):
+        st.nflag[u] &= ~np.uint8(UNVERIFIED)
+        return True
+    _repair(st, spec, geo, w, sc, u)
+    return False
+
+
+@kernel(inline=True)
+def _pop(st, spec, geo, w, sc):  # noqa: ANN001, ANN202
+    """The next node to expand, popped: (EXPAND, node, its g); or (AGAIN, ...), or (SOLVED or EXHAUSTED, ...).
+
+    Queue 1 (the heuristic asked for); with two queues, every other
+    expansion from queue 2.  Stale entries are dropped; a goal whose g is at
+    most the head's f ends the iteration, once its step is verified.
+    """
+    ctr, fv, nflag = st.ctr, st.fv, st.nflag
+    two = ctr[C_QUEUES] > 1
+    use2 = two and (ctr[C_EXP] & 1) == 1 and ctr[C_HEAP2] > 0
+    gl = ctr[C_GOAL]
+    if not use2 and ctr[C_HEAP] == 0:
+        if two and ctr[C_HEAP2] > 0:
+            use2 = True
+        elif gl >= 0 and fv[V_GOAL_G] < math.inf and (nflag[gl] & UNVERIFIED):
+            _step_ok_or_repaired(st, spec, geo, w, sc, gl)
+            return AGAIN, -1, 0.0
+        else:
+            return (SOLVED if gl >= 0 and fv[V_GOAL_G] < math.inf else EXHAUSTED), -1, 0.0
+    hf, hg, hn = (st.heap2_f, st.heap2_g, st.heap2_n) if use2 else (st.heap_f, st.heap_g, st.heap_n)
+    slot = C_HEAP2 if use2 else C_HEAP
+    u = hn[0]
+    fu = hf[0]
+    gu = hg[0]
+    if (nflag[u] & CLOSED) or gu != st.ng[u]:
+        ctr[slot] = heap_pop(hf, hg, hn, ctr[slot])
+        return AGAIN, -1, 0.0
+    if fv[V_GOAL_G] <= fu and fv[V_GOAL_G] < math.inf:
+        if nflag[gl] & UNVERIFIED:
+            _step_ok_or_repaired(st, spec, geo, w, sc, gl)
+            return AGAIN, -1, 0.0
+        return SOLVED, -1, 0.0
+    ctr[slot] = heap_pop(hf, hg, hn, ctr[slot])
+    return EXPAND, u, gu
+
+
+@kernel(inline=True)
+def _state_ok(st, spec, geo, sc, u):  # noqa: ANN001, ANN202
+    """Whether node u's state is free: tested the first time it leaves a queue (most generated states never do)."""
+    nflag = st.nflag
+    if not (nflag[u] & CHECKED):
+        nflag[u] |= CHECKED
+        st.ctr[C_STATE_TESTS] += 1
+        pose_of_key(geo, spec, st.nkey[u], sc.t_comps, sc.t_m, sc.t_corners, sc.t_hinges, sc.t_cen)
+        if not state_clear(geo, sc.t_corners, sc.t_cen):
+            return False
+        nflag[u] |= VALID
+        return True
+    return (nflag[u] & VALID) != 0  # (found invalid when it was popped before)
+
+
+@kernel(inline=True)
+def _close(st, spec, geo, w, sc, u):  # noqa: ANN001, ANN202
+    """Close and count node u; its pose into the scratch (``comps``, ``ma``, ``corners_a``, ``cen_a``) and the
+    step tests' bounds into ``w``; returns its position."""
+    st.nflag[u] |= CLOSED | EXPANDED
+    st.ctr[C_EXP] += 1
+    xa, ya = pose_of_key(geo, spec, st.nkey[u], sc.comps, sc.ma, sc.corners_a, sc.hinges, sc.cen_a)
+    parent_bounds(geo, w, sc.corners_a, sc.cen_a, sc.hinges)
+    return xa, ya
+
+
+@kernel(inline=True)
+def _children(st, spec, sc, T):  # noqa: ANN001, ANN202
+    """The expanded state's children in the lattice's bounds: their moves, keys, nodes and hash slots (scratch
+    ``c_*``); returns how many.  The keys and slots first, then the probes in a loop of their own: the probes
+    are cache misses, and in a short loop of their own they overlap."""
+    comps, cc, s_moves, s_lo, s_size = sc.comps, sc.cc, spec.moves, spec.lo, spec.size
+    dims = len(comps)
+    hmask = len(st.htab) - 1
+    nc = 0
+    for mi in range(s_moves.shape[0]):
+        ok = True
+        for t in range(dims):
+            cc[t] = comps[t] + s_moves[mi, t]
+        cc[2] = cc[2] % T
+        for t in range(dims):
+            if t != 2 and (cc[t] < s_lo[t] or cc[t] >= s_lo[t] + s_size[t]):
+                ok = False
+                break
+        if not ok:
+            continue
+        key = encode(spec, cc)
+        sc.c_mi[nc] = mi
+        sc.c_key[nc] = key
+        sc.c_slot[nc] = _hash(key, hmask)
+        nc += 1
+    for c in range(nc):
+        sc.c_v[c], sc.c_slot[c] = _probe(st.htab, sc.c_key[c], sc.c_slot[c], hmask)
+    return nc
+
+
+@kernel(inline=True)
+def _child_cost(st, spec, geo, sc, v, slot, key, gu, mi, xa, ya):  # noqa: ANN001, ANN202
+    """The child's g through the expanded state (inf: not better than it has, or blocked by its centres alone).
+
+    A child seen before has its centres cached; a new one's are computed
+    into ``cen_b`` (its angles into ``mb``), and one whose centres alone are
+    blocked is remembered in the hash table only, never queued.
+    """
+    ng, nflag = st.ng, st.nflag
+    gn = gu
+    if spec.ckind == COST_PAPER:
+        gn = gu + spec.move_cost[mi]
+        if v >= 0 and gn >= ng[v]:
+            return math.inf
+    if v >= 0 and (nflag[v] & HAVE):
+        if spec.ckind == COST_TRAVEL:
+            gn = gu + travel(sc.cen_a, st.ncen[v])
+            if gn >= ng[v]:
+                return math.inf
+        return gn
+    res = spec.frame.res
+    cumulative(geo, sc.cc, sc.mb)
+    fk_centres(geo, xa + spec.moves[mi, 0] * res, ya + spec.moves[mi, 1] * res, sc.mb, sc.cen_b)
+    if v < 0 and centres_blocked(geo.field, geo.fp, sc.cen_b):
+        st.ctr[C_STATE_TESTS] += 1
+        if st.htab[slot, 0] >= 0:
+            _, slot = hash_find(st.htab, key)  # a sibling took the slot since the probe
+        hash_put(st.htab, slot, key, BLOCKED)
+        st.ctr[C_BLOCKED] += 1
+        return math.inf
+    if spec.ckind == COST_TRAVEL:
+        gn = gu + travel(sc.cen_a, sc.cen_b)
+        if v >= 0 and gn >= ng[v]:
+            return math.inf
+    return gn
+
+
+@kernel(inline=True)
+def _first_sight(st, spec, sc, v, key, need_sum, two, T):  # noqa: ANN001, ANN202
+    """A child seen for the first time (its centres in ``cen_b``): cache its centres and h (and h2)."""
+    # the state test waits until the state leaves the queue; centres and h are needed now
+    st.nflag[v] |= HAVE
+    for i in range(sc.cen_b.shape[0]):
+        st.ncen[v, i, 0] = sc.cen_b[i, 0]
+        st.ncen[v, i, 1] = sc.cen_b[i, 1]
+    if key == spec.goal_key:
+        st.nflag[v] |= CHECKED | VALID  # the planner checked the goal
+        st.nh[v] = 0.0
+        st.nh2[v] = 0.0
+        return
+    cc, fr = sc.cc, spec.frame
+    msum = module_values(spec.mfields, fr, sc.cen_b, sc.mvals) if need_sum else 0.0
+    # heuristic_of, written out (called, its arrays' reference counts would be updated for every new state)
+    if spec.hkind == H_PAPER:
+        msum = spec.field4[cc[0] - spec.lo[0], cc[1] - spec.lo[1]]
+    st.nh[v] = msum + angle_term(spec.goal, fr.angle_coef, cc, T)
+    if two:
+        st.nh2[v] = shape_heuristic_of(spec.shape_k, fr, cc, sc.mvals, msum)
+
+
+@kernel(inline=True)
+def _accept(st, u, v, key, gn, mi, goal_key, weight, two):  # noqa: ANN001, ANN202
+    """Make u the parent of child v at cost ``gn``: queued, or (closed, anytime mode) put in INCONS."""
+    ctr, fv, nflag = st.ctr, st.fv, st.nflag
+    ctr[C_GEN] += 1
+    st.ng[v] = gn
+    st.npar[v] = u
+    st.nmove[v] = mi
+    hv = st.nh[v]
+    if hv < fv[V_BEST_H]:
+        fv[V_BEST_H] = hv
+    if key == goal_key:
+        ctr[C_GOAL] = v
+        fv[V_GOAL_G] = gn
+    if nflag[v] & CLOSED:
+        if not (nflag[v] & INCONS):
+            nflag[v] |= INCONS
+            st.incons[ctr[C_NINC]] = v
+            ctr[C_NINC] += 1
+        return
+    heap_add(st.heap_f, st.heap_g, st.heap_n, ctr, C_HEAP, gn + weight * hv, gn, v)
+    if two and st.nh2[v] < math.inf:
+        # (a state the second queue's guidance cannot place stays in the first queue only: an infinite f at
+        # the head of a queue would pass for "the goal is not worse than anything left")
+        heap_add(st.heap2_f, st.heap2_g, st.heap2_n, ctr, C_HEAP2, gn + weight * st.nh2[v], gn, v)
+
+
+@kernel(inline=True)
+def _relax(st, spec, geo, w, sc, c, u, gu, xa, ya, anytime, lazy, need_sum, two, T):  # noqa: ANN001, ANN202
+    """Child ``c`` of the expansion of u: its cost, h, step (now, or lazily when it leaves the queue), its g."""
+    mi, key, v, slot = sc.c_mi[c], sc.c_key[c], sc.c_v[c], sc.c_slot[c]
+    if v == BLOCKED:
+        return
+    cc, nflag = sc.cc, st.nflag
+    for t in range(len(cc)):
+        cc[t] = sc.comps[t] + spec.moves[mi, t]
+    cc[2] = cc[2] % T
+    if v >= 0 and (((nflag[v] & CHECKED) and not (nflag[v] & VALID)) or ((nflag[v] & CLOSED) and not anytime)):
+        return
+    gn = _child_cost(st, spec, geo, sc, v, slot, key, gu, mi, xa, ya)
+    if gn == math.inf:
+        return
+    if v < 0:
+        v = _new_node(st.htab, slot, key, st.nkey, st.ng, st.npar, st.nmove, nflag, st.ctr, 0)
+    if not (nflag[v] & HAVE):
+        _first_sight(st, spec, sc, v, key, need_sum, two, T)
+    hv = st.nh[v]
+    if hv == math.inf or gn + hv >= st.fv[V_PRUNE]:
+        # (V_PRUNE: an incumbent's cost, set by the engine when h never overestimates the cost)
+        return
+    if lazy and not (nflag[v] & (EAGER | CLOSED)):
+        # (a closed state improved in the anytime mode is checked at once: it is not popped again before a
+        # path through it may be returned)
+        nflag[v] |= UNVERIFIED
+    elif spec.frame.reverse:
+        # (from the child: it overwrites the parent's bounds in w, which only forward tests read)
+        if not _edge_ok(st, spec, geo, w, sc, u, v, mi):
+            return
+    else:
+        res = spec.frame.res
+        for i in range(len(sc.dk)):
+            sc.dk[i] = spec.moves[mi, 2 + i]
+        st.ctr[C_STEP_TESTS] += 1
+        if not step_clear(geo, w, xa, ya, sc.ma, sc.corners_a, sc.cen_a, xa + spec.moves[mi, 0] * res,
+                          ya + spec.moves[mi, 1] * res, sc.dk):
+            return
+    _accept(st, u, v, key, gn, mi, spec.goal_key, st.fv[V_WEIGHT], two)
+
+
+# -- the loop ---------------------------------------------------------------------------
 @kernel
-def run(st, spec, geo, w, exp_limit, anytime, lazy_steps, work_limit):  # noqa: ANN001, ANN201
+def run(st, spec, geo, w, sc, exp_limit, anytime, lazy_steps, work_limit):  # noqa: ANN001, ANN201
     """Expand until solved, exhausted, ``exp_limit`` total expansions, ``work_limit`` state and step tests, or out
     of room; returns the reason.
 
-    States are tested when they leave the queue (most generated states never
-    do); a state found invalid then is dropped.  With ``lazy_steps`` steps
-    are checked lazily too (except a step that improves an already closed
-    state, in the anytime mode; the engine passes ``lazy_steps`` only until
-    the first solution): a child is queued on
-    the strength of its state test, and the step that reached it is checked
-    when it comes out of the queue (or, for the goal, before it is accepted);
-    a node whose step is not free falls back to its best free step from an
-    already closed state (:func:`_repair`).  So only the steps of expanded
-    states are ever checked, and every path of parent pointers from a closed
-    state (or an accepted goal) consists of checked steps.
+    States are tested when they leave the queue; a state found invalid then
+    is dropped.  With ``lazy_steps`` steps are checked lazily too (except a
+    step that improves an already closed state, in the anytime mode; the
+    engine passes ``lazy_steps`` only until the first solution): a child is
+    queued on the strength of its state test, and the step that reached it
+    is checked when it comes out of the queue (or, for the goal, before it
+    is accepted); a node whose step is not free falls back to its best free
+    step from an already closed state (:func:`_repair`).  So only the steps
+    of expanded states are ever checked, and every path of parent pointers
+    from a closed state (or an accepted goal) consists of checked steps.
     """
-    lazy = lazy_steps
-    back = spec.fparams[P_REVERSE] != 0.0
-    # views without owners: the collision tests and _edge_ok, which take these tuples, then make no
-    # atomic reference count updates (see drina.compiled.borrowed); Python holds the arrays meanwhile
+    # views without owners: the stages, which take these tuples, then make no atomic reference count
+    # updates (see drina.compiled.borrowed); Python holds the arrays meanwhile
     st = borrowed(st)
     spec = borrowed(spec)
     geo = borrowed(geo)
     w = borrowed(w)
-    # the search state's and the spec's arrays as locals: reading a field of a tuple in the loop, or
-    # passing the tuple to a function, costs atomic reference count updates of its arrays (perf, gdb)
-    (nkey, ng, nh, npar, nflag, htab, heap_f, heap_g, heap_n, incons, ctr, fv, nh2, heap2_f, heap2_g, heap2_n,
-     ncen, nmove) = st
-    s_moves = spec.moves
-    move_cost = spec.move_cost
-    s_lo = spec.lo
-    s_size = spec.size
-    goal_key = spec.goal_key
-    ckind = spec.ckind
-    hkind = spec.hkind
-    field4 = spec.field4
-    s_goal = spec.goal
-    shape_k = spec.shape_k
-    n = geo.ip[I_N]
+    sc = borrowed(sc)
+    ctr = st.ctr
     T = geo.ip[I_T]
-    dims = n + 2
-    M = s_moves.shape[0]
-    comps = np.zeros(dims, dtype=np.int64)
-    cc = np.zeros(dims, dtype=np.int64)
-    ma = np.zeros(n, dtype=np.int64)
-    mb = np.zeros(n, dtype=np.int64)
-    dk = np.zeros(n, dtype=np.int64)
-    corners_a = np.zeros((n, 4, 2))
-    hinges = np.zeros((n, 2))
-    cen_a = np.zeros((n, 2))
-    cen_b = np.zeros((n, 2))
-    mvals = np.zeros(n)
-    t_comps = np.zeros(dims, dtype=np.int64)
-    t_cc = np.zeros(dims, dtype=np.int64)
-    t_m = np.zeros(n, dtype=np.int64)
-    t_corners = np.zeros((n, 4, 2))
-    t_hinges = np.zeros((n, 2))
-    t_cen = np.zeros((n, 2))
-    t_dk = np.zeros(n, dtype=np.int64)
-    c_mi = np.zeros(M, dtype=np.int64)
-    c_key = np.zeros(M, dtype=np.int64)
-    c_slot = np.zeros(M, dtype=np.int64)
-    c_v = np.zeros(M, dtype=np.int64)
-    # _repair's candidates (allocated once: it runs for every lazily accepted step found blocked)
-    r_g = np.zeros(M)
-    r_p = np.zeros(M, dtype=np.int64)
-    r_m = np.zeros(M, dtype=np.int64)
-    r_u = np.zeros(dims, dtype=np.int64)
-    fp = spec.fparams
-    g_field = geo.field
-    g_fp = geo.fp
-    mfields = spec.mfields
-    res = fp[P_RES]
-    angle_coef = fp[P_ANGLE_COEF]
-    weight = fv[V_WEIGHT]
-    N = len(nkey)
-    Q = len(heap_f)
-    H = len(htab)
-    hmask = H - 1
+    M = spec.moves.shape[0]
     # the module sum: for the module heuristic and the second queue (the paper's heuristic needs none)
-    need_sum = hkind == H_MODULES or ctr[C_QUEUES] > 1
-    tube = spec.tube_h.shape[0] > 1
+    need_sum = spec.hkind == H_MODULES or ctr[C_QUEUES] > 1
     while True:
         if ctr[C_EXP] >= exp_limit or ctr[C_STATE_TESTS] + ctr[C_STEP_TESTS] >= work_limit:
             return CHUNK_DONE
-        two = ctr[C_QUEUES] > 1
-        if short_of_room(ctr, N, Q, len(heap2_f), H, M) != ROOM_OK:
+        if short_of_room(ctr, len(st.nkey), len(st.heap_f), len(st.heap2_f), len(st.htab), M) != ROOM_OK:
             return NEED_ROOM
-        # queue 1 (the heuristic asked for); with two queues, every other expansion from queue 2
-        use2 = two and (ctr[C_EXP] & 1) == 1 and ctr[C_HEAP2] > 0
-        if not use2 and ctr[C_HEAP] == 0:
-            if two and ctr[C_HEAP2] > 0:
-                use2 = True
-            else:
-                gl = ctr[C_GOAL]
-                if gl >= 0 and fv[V_GOAL_G] < math.inf and (nflag[gl] & UNVERIFIED):
-                    if _edge_ok(st, spec, geo, w, npar[gl], gl, nmove[gl], t_comps, t_m, t_corners, t_hinges, t_cen, t_dk):
-                        nflag[gl] &= ~np.uint8(UNVERIFIED)
-                    else:
-                        _repair(st, spec, geo, w, gl, t_comps, t_cc, t_m, t_corners, t_hinges, t_cen, t_dk, r_g, r_p, r_m, r_u)
-                    continue
-                return SOLVED if gl >= 0 and fv[V_GOAL_G] < math.inf else EXHAUSTED
-        if use2:
-            u = heap2_n[0]
-            fu = heap2_f[0]
-            gu = heap2_g[0]
-        else:
-            u = heap_n[0]
-            fu = heap_f[0]
-            gu = heap_g[0]
-        if (nflag[u] & CLOSED) or gu != ng[u]:
-            if use2:
-                ctr[C_HEAP2] = heap_pop(heap2_f, heap2_g, heap2_n, ctr[C_HEAP2])
-            else:
-                ctr[C_HEAP] = heap_pop(heap_f, heap_g, heap_n, ctr[C_HEAP])
+        code, u, gu = _pop(st, spec, geo, w, sc)
+        if code == AGAIN:
             continue
-        if fv[V_GOAL_G] <= fu and fv[V_GOAL_G] < math.inf:
-            gl = ctr[C_GOAL]
-            if nflag[gl] & UNVERIFIED:
-                if _edge_ok(st, spec, geo, w, npar[gl], gl, nmove[gl], t_comps, t_m, t_corners, t_hinges, t_cen, t_dk):
-                    nflag[gl] &= ~np.uint8(UNVERIFIED)
-                else:
-                    _repair(st, spec, geo, w, gl, t_comps, t_cc, t_m, t_corners, t_hinges, t_cen, t_dk, r_g, r_p, r_m, r_u)
-                continue
-            return SOLVED
-        if use2:
-            ctr[C_HEAP2] = heap_pop(heap2_f, heap2_g, heap2_n, ctr[C_HEAP2])
-        else:
-            ctr[C_HEAP] = heap_pop(heap_f, heap_g, heap_n, ctr[C_HEAP])
-        if not (nflag[u] & CHECKED):
-            nflag[u] |= CHECKED
-            ctr[C_STATE_TESTS] += 1
-            decode(spec, nkey[u], t_comps)
-            cumulative(geo, t_comps, t_m)
-            fk(geo, fp[P_X0] + (t_comps[0] - s_lo[0]) * res, fp[P_Y0] + (t_comps[1] - s_lo[1]) * res, t_m,
-               t_corners, t_hinges)
-            centres_of(t_corners, t_cen)
-            if not state_clear(geo, t_corners, t_cen):
-                continue
-            nflag[u] |= VALID
-        elif not (nflag[u] & VALID):
-            continue  # tested (and found invalid) when it was popped before
-        if nflag[u] & UNVERIFIED:
-            if _edge_ok(st, spec, geo, w, npar[u], u, nmove[u], t_comps, t_m, t_corners, t_hinges, t_cen, t_dk):
-                nflag[u] &= ~np.uint8(UNVERIFIED)
-            else:
-                _repair(st, spec, geo, w, u, t_comps, t_cc, t_m, t_corners, t_hinges, t_cen, t_dk, r_g, r_p, r_m, r_u)
-                continue
-        nflag[u] |= CLOSED | EXPANDED
-        ctr[C_EXP] += 1
-        decode(spec, nkey[u], comps)
-        xa = fp[P_X0] + (comps[0] - s_lo[0]) * res
-        ya = fp[P_Y0] + (comps[1] - s_lo[1]) * res
-        cumulative(geo, comps, ma)
-        fk(geo, xa, ya, ma, corners_a, hinges)
-        centres_of(corners_a, cen_a)
-        parent_bounds(geo, w, corners_a, cen_a, hinges)
-        # The children's keys and hash slots first, then their probes in a loop of their own, then the
-        # children: the probes are cache misses, and in a short loop of their own they overlap.
-        nc = 0
-        for mi in range(M):
-            ok = True
-            for t in range(dims):
-                cc[t] = comps[t] + s_moves[mi, t]
-            cc[2] = cc[2] % T
-            for t in range(dims):
-                if t != 2 and (cc[t] < s_lo[t] or cc[t] >= s_lo[t] + s_size[t]):
-                    ok = False
-                    break
-            if not ok or (tube and not in_tube(spec, cc, T)):
-                continue
-            key = encode(spec, cc)
-            c_mi[nc] = mi
-            c_key[nc] = key
-            c_slot[nc] = _hash(key, hmask)
-            nc += 1
-        for c in range(nc):
-            c_v[c], c_slot[c] = _probe(htab, c_key[c], c_slot[c], hmask)
-        for c in range(nc):
-            mi = c_mi[c]
-            key = c_key[c]
-            v = c_v[c]
-            slot = c_slot[c]
-            if v == BLOCKED:
-                continue
-            for t in range(dims):
-                cc[t] = comps[t] + s_moves[mi, t]
-            cc[2] = cc[2] % T
-            if v >= 0:
-                fl = nflag[v]
-                if (fl & CHECKED) and not (fl & VALID):
-                    continue
-                if (fl & CLOSED) and not anytime:
-                    continue
-            gn = gu
-            if ckind == COST_PAPER:
-                gn = gu + move_cost[mi]
-                if v >= 0 and gn >= ng[v]:
-                    continue
-            xb = xa + s_moves[mi, 0] * res
-            yb = ya + s_moves[mi, 1] * res
-            for i in range(n):
-                dk[i] = s_moves[mi, 2 + i]
-            known = v >= 0 and (nflag[v] & HAVE)
-            if known:
-                # a valid state seen before: its centres and h are cached, no kinematics needed
-                if ckind == COST_TRAVEL:
-                    tr = 0.0
-                    for i in range(n):
-                        ex = ncen[v, i, 0] - cen_a[i, 0]
-                        ey = ncen[v, i, 1] - cen_a[i, 1]
-                        tr += math.sqrt(ex * ex + ey * ey)
-                    gn = gu + tr
-                    if gn >= ng[v]:
-                        continue
-            else:
-                cumulative(geo, cc, mb)
-                fk_centres(geo, xb, yb, mb, cen_b)
-                if v < 0 and centres_blocked(g_field, g_fp, cen_b):
-                    # blocked, by the centres alone: remembered in the hash table only, never queued
-                    ctr[C_STATE_TESTS] += 1
-                    if htab[slot, 0] >= 0:
-                        _, slot = hash_find(htab, key)  # a sibling took the slot since the probe
-                    hash_put(htab, slot, key, BLOCKED)
-                    ctr[C_BLOCKED] += 1
-                    continue
-                if ckind == COST_TRAVEL:
-                    tr = 0.0
-                    for i in range(n):
-                        ex = cen_b[i, 0] - cen_a[i, 0]
-                        ey = cen_b[i, 1] - cen_a[i, 1]
-                        tr += math.sqrt(ex * ex + ey * ey)
-                    gn = gu + tr
-                    if v >= 0 and gn >= ng[v]:
-                        continue
-            if v < 0:
-                v = _new_node(htab, slot, key, nkey, ng, npar, nmove, nflag, ctr, 0)
-            if not (nflag[v] & HAVE):
-                # the state test waits until the state leaves the queue; centres and h are needed now
-                nflag[v] |= HAVE
-                if key == goal_key:
-                    nflag[v] |= CHECKED | VALID  # the planner checked the goal
-                for i in range(n):
-                    ncen[v, i, 0] = cen_b[i, 0]
-                    ncen[v, i, 1] = cen_b[i, 1]
-                if key == goal_key:
-                    nh[v] = 0.0
-                    nh2[v] = 0.0
-                else:
-                    msum = module_values(mfields, fp, cen_b, mvals) if need_sum else 0.0
-                    # heuristic_of, written out (see there)
-                    if hkind == H_PAPER:
-                        msum = field4[cc[0] - s_lo[0], cc[1] - s_lo[1]]
-                    nh[v] = msum + angle_term(s_goal, angle_coef, cc, T)
-                    if two:
-                        nh2[v] = shape_heuristic_of(shape_k, fp, cc, mvals, msum)
-            hv = nh[v]
-            if hv == math.inf or gn + hv >= fv[V_PRUNE]:
-                # (V_PRUNE: an incumbent's cost, set by the engine when h never overestimates the cost)
-                continue
-            if lazy and not (nflag[v] & (EAGER | CLOSED)):
-                # (a closed state improved in the anytime mode is checked at once: it is not popped again
-                # before a path through it may be returned)
-                nflag[v] |= UNVERIFIED
-            else:
-                if back:
-                    # (from the child: it overwrites the parent's bounds in w, which only forward tests read)
-                    if not _edge_ok(st, spec, geo, w, u, v, mi, t_comps, t_m, t_corners, t_hinges, t_cen, t_dk):
-                        continue
-                else:
-                    ctr[C_STEP_TESTS] += 1
-                    if not step_clear(geo, w, xa, ya, ma, corners_a, cen_a, xb, yb, dk):
-                        continue
-            ctr[C_GEN] += 1
-            ng[v] = gn
-            npar[v] = u
-            nmove[v] = mi
-            if hv < fv[V_BEST_H]:
-                fv[V_BEST_H] = hv
-            if key == goal_key:
-                ctr[C_GOAL] = v
-                fv[V_GOAL_G] = gn
-            if nflag[v] & CLOSED:
-                if not (nflag[v] & INCONS):
-                    nflag[v] |= INCONS
-                    incons[ctr[C_NINC]] = v
-                    ctr[C_NINC] += 1
-            else:
-                _heap_add(heap_f, heap_g, heap_n, ctr, C_HEAP, gn + weight * hv, gn, v)
-                if two and nh2[v] < math.inf:
-                    # (a state the second queue's guidance cannot place stays in the first queue only: an
-                    # infinite f at the head of a queue would pass for "the goal is not worse than anything left")
-                    _heap_add(heap2_f, heap2_g, heap2_n, ctr, C_HEAP2, gn + weight * nh2[v], gn, v)
+        if code != EXPAND:
+            return code
+        if not _state_ok(st, spec, geo, sc, u):
+            continue
+        if (st.nflag[u] & UNVERIFIED) and not _step_ok_or_repaired(st, spec, geo, w, sc, u):
+            continue
+        xa, ya = _close(st, spec, geo, w, sc, u)
+        two = ctr[C_QUEUES] > 1
+        for c in range(_children(st, spec, sc, T)):
+            _relax(st, spec, geo, w, sc, c, u, gu, xa, ya, anytime, lazy_steps, need_sum, two, T)
 
 
+# -- between the loop's calls -------------------------------------------------------------
 @kernel
 def lower_bound_open(st):  # noqa: ANN001, ANN201
     """min over OPEN and INCONS of g + h (unweighted): a lower bound on the optimal cost if h is admissible."""
@@ -626,7 +558,7 @@ def ara_restart(st, weight):  # noqa: ANN001, ANN201
     for u in range(st.ctr[C_NODES]):
         st.nflag[u] &= ~np.uint8(CLOSED | INCONS)
         if keep[u]:
-            _push(st, st.ng[u] + weight * st.nh[u], st.ng[u], u)
+            push(st, st.ng[u] + weight * st.nh[u], st.ng[u], u)
 
 
 @kernel
@@ -639,15 +571,10 @@ def recompute_h(st, spec, geo):  # noqa: ANN001, ANN201
     corners = np.zeros((n, 4, 2))
     hinges = np.zeros((n, 2))
     cen = np.zeros((n, 2))
-    fp = spec.fparams
-    res = fp[P_RES]
     for u in range(st.ctr[C_NODES]):
         if ((st.nflag[u] & CHECKED) and not (st.nflag[u] & VALID)) or st.nkey[u] == spec.goal_key:
             continue
-        decode(spec, st.nkey[u], comps)
-        cumulative(geo, comps, m)
-        fk(geo, fp[P_X0] + (comps[0] - spec.lo[0]) * res, fp[P_Y0] + (comps[1] - spec.lo[1]) * res, m, corners, hinges)
-        centres_of(corners, cen)
+        pose_of_key(geo, spec, st.nkey[u], comps, m, corners, hinges, cen)
         st.nh[u] = heuristic(spec, comps, cen, T)
 
 
@@ -664,4 +591,3 @@ def path_nodes(st, node):  # noqa: ANN001, ANN201
         out[t] = st.nkey[u]
         u = st.npar[u]
     return out
-

@@ -37,17 +37,44 @@ SearchState = namedtuple(
      "nh2", "heap2_f", "heap2_g", "heap2_n", "ncen", "nmove"],
 )
 
-#: What the loop only reads: the moves, the lattice's bounds, the goal, the heuristic's fields.
+#: The lattice's frame and the heuristics' coefficients (read-only scalars):
+#: ``x0, y0`` the position of grid index ``lo``, ``res`` the grid step, ``angle_coef`` the angle term's factor per
+#: angle step, ``shape_coef`` and ``align`` the second queue's terms, ``side`` the module side; ``reverse``: the
+#: search runs from the goal to the start, so each step is tested from the child to the parent, the direction the
+#: robot will drive it (the execution model is not symmetric in time).
+Frame = namedtuple("Frame", ["x0", "y0", "res", "angle_coef", "shape_coef", "align", "side", "reverse"])
+
+#: What the loop only reads: the moves, the lattice's bounds, the goal, the heuristic's fields, the frame.
 Spec = namedtuple(
     "Spec",
     ["moves", "move_lin", "move_cost", "lo", "size", "stride", "goal", "goal_key", "hkind", "ckind",
-     "field4", "mfields", "fparams", "shape_k", "tube_c", "tube_h"],
+     "field4", "mfields", "frame", "shape_k"],
 )
-# Spec.tube_c, tube_h (nx, ny, n): a tube about a path (see in_tube), or arrays of shape (1, 1, n): no tube
-# Spec.fparams slots
-P_X0, P_Y0, P_RES, P_ANGLE_COEF, P_SHAPE_COEF, P_ALIGN, P_SIDE, P_REVERSE = range(8)
-# (P_REVERSE: 1 when the search runs from the goal to the start; each step is then tested from the child to
-# the parent, the direction the robot will drive it, since the execution model is not symmetric in time)
+
+#: The loop's scratch arrays, made once per search (Python holds them, so that the loop may borrow them):
+#: the expanded state's components, angles, corners, hinges and centres (``comps``, ``ma``, ``corners_a``,
+#: ``hinges``, ``cen_a``), a child's (``cc``, ``mb``, ``cen_b``, ``dk``, ``mvals``), the tests' own (``t_*``),
+#: the children's moves, keys, hash slots and nodes (``c_*``) and the repair's candidates (``r_*``).
+Scratch = namedtuple(
+    "Scratch",
+    ["comps", "cc", "ma", "mb", "dk", "corners_a", "hinges", "cen_a", "cen_b", "mvals",
+     "t_comps", "t_cc", "t_m", "t_corners", "t_hinges", "t_cen", "t_dk",
+     "c_mi", "c_key", "c_slot", "c_v", "r_g", "r_p", "r_m", "r_u"],
+)
+
+
+def new_scratch(modules: int, moves: int) -> Scratch:
+    """Scratch arrays for a robot of ``modules`` modules and a successor set of ``moves`` moves."""
+    n, dims = modules, modules + 2
+
+    def ints(*shape: int) -> np.ndarray:
+        return np.zeros(shape, dtype=np.int64)
+
+    return Scratch(ints(dims), ints(dims), ints(n), ints(n), ints(n), np.zeros((n, 4, 2)), np.zeros((n, 2)),
+                   np.zeros((n, 2)), np.zeros((n, 2)), np.zeros(n),
+                   ints(dims), ints(dims), ints(n), np.zeros((n, 4, 2)), np.zeros((n, 2)), np.zeros((n, 2)), ints(n),
+                   ints(moves), ints(moves), ints(moves), ints(moves), np.zeros(moves), ints(moves), ints(moves),
+                   ints(dims))
 
 
 def new_state(nodes: int, heap: int, hash_slots: int, weight: float, queues: int = 1, modules: int = 2) -> SearchState:

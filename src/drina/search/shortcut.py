@@ -38,6 +38,7 @@ from numpy.typing import NDArray
 
 from drina.compiled import kernel
 from drina.search.fast_kernels import COST_TRAVEL
+from drina.search.fast_pose import travel
 from drina.world.fast_geometry import I_N, I_T, cumulative, fk, fk_centres
 from drina.world.fast_validity import centres_of, parent_bounds, state_clear, step_clear
 
@@ -164,17 +165,6 @@ def _partial(P, i, j, T, lo, hi, out, diagonal):  # noqa: ANN001, ANN202
 
 
 @kernel
-def _travel_step(cen, s0, s1):  # noqa: ANN001, ANN202
-    """module_travel of the step from state s0 to s1 (rows of ``cen``, the module centres)."""
-    c = 0.0
-    for i in range(cen.shape[1]):
-        ex = cen[s1, i, 0] - cen[s0, i, 0]
-        ey = cen[s1, i, 1] - cen[s0, i, 1]
-        c += math.sqrt(ex * ex + ey * ey)
-    return c
-
-
-@kernel
 def _paper_step(P, s0, s1, T, res, ang_cost):  # noqa: ANN001, ANN202
     """The paper's cost (equation (6)) of the step from state s0 to s1 (rows of ``P``)."""
     c = res * (abs(P[s1, 0] - P[s0, 0]) + abs(P[s1, 1] - P[s0, 1]))
@@ -194,7 +184,7 @@ def _step_cost(ckind, cen, P, s0, s1, T, res, ang_cost):  # noqa: ANN001, ANN202
     reading its array on every path: making a view, or reading an array in
     one branch only, costs atomic reference count updates on every call.
     """
-    return _travel_step(cen, s0, s1) if ckind == COST_TRAVEL else _paper_step(P, s0, s1, T, res, ang_cost)
+    return travel(cen[s0], cen[s1]) if ckind == COST_TRAVEL else _paper_step(P, s0, s1, T, res, ang_cost)
 
 
 @kernel
