@@ -23,7 +23,8 @@ import itertools
 import math
 import time
 from collections import deque
-from typing import NamedTuple
+from dataclasses import dataclass
+from typing import Any, NamedTuple
 
 import numpy as np
 import shapely
@@ -37,6 +38,7 @@ from drina.robot import Robot
 from drina.search.base import LIMIT_REACHED, NO_PATH, SOLVED, Budget, Progress, SegmentResult
 from drina.search.heuristics import single_module_free
 from drina.search.lattice import Lattice
+from drina.search.options import Capabilities, option, validated
 from drina.world.collision import CollisionChecker
 from drina.world.map import Map
 
@@ -301,22 +303,28 @@ def grid_distance(free: NDArray[np.bool_], goal: tuple[int, int]) -> NDArray[np.
     return dist
 
 
-class BaselineEngine:
-    """The predefined-pattern planner, as an engine of :func:`drina.plan`.
+@dataclass(frozen=True)
+class BaselineOptions:
+    """The baseline's options."""
 
-    ``cost`` is what the search minimises: ``'paper'`` (equation (6), as
-    DRiNA* does) or ``'travel'`` (the module travel, closer to an energy
-    objective).  ``heading_step`` is the rigid turn in degrees (default 90:
-    the compared methods move axis-aligned tetromino shapes on a grid).
-    """
+    cost: str = option("paper", "what the search minimises: `paper` (equation (6), as DRiNA* does) or `travel` "
+                                "(module travel, closer to an energy objective)", choices=OBJECTIVES)
+    heading_step: float = option(90.0, "the rigid turn in degrees (90: axis-aligned tetromino shapes on a grid)",
+                                 low=0.0, high=360.0, open_low=True)
+
+
+class BaselineEngine:
+    """The predefined-pattern planner, as an engine of :func:`drina.plan` (options: :class:`BaselineOptions`)."""
 
     name = "baseline"
+    Options = BaselineOptions
+    #: optimal over its own pattern space, which is not the lattice's: its no_path proves nothing for DRiNA*
+    capabilities = Capabilities(optimal_at_unit_weight=True, anytime=False, proves_no_path=False)
 
-    def __init__(self, cost: str = "paper", heading_step: float = 90.0) -> None:
-        if cost not in OBJECTIVES:
-            raise InputError(f"must be one of {', '.join(OBJECTIVES)}, got {cost!r}", field="planner.cost")
-        self.cost = cost
-        self.heading_step = float(heading_step)
+    def __init__(self, **options: Any) -> None:
+        self.options = validated(BaselineOptions, options)
+        self.cost = self.options.cost
+        self.heading_step = self.options.heading_step
 
     def search(
         self,

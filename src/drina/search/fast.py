@@ -84,6 +84,11 @@ SLICE = 60_000
 #: (a work limit that never stops the loop)
 NO_WORK_LIMIT = 1 << 62
 
+#: The loop's first chunk, in expansions, for a successor set of up to FIRST_CHUNK_MOVES moves (five modules' paper
+#: set); later chunks are sized to take about 0.1 s.  A larger set's chunks are at most 1/16 of as many children.
+FIRST_CHUNK = 256
+FIRST_CHUNK_MOVES = 1214
+
 #: With ``successors="auto"``: the paper's set up to this many modules (1,214 moves for five), else ``local``.
 AUTO_PAPER_MAX_MODULES = 5
 
@@ -382,7 +387,11 @@ class FastEngine:
 
     def _iterations(self, run: _Run, budget: Budget) -> Generator[_Paused, int, None]:
         """The loop in chunks, to the first path and (anytime mode) through ARA*'s iterations; pauses as asked."""
-        chunk = 256
+        # the deadline is looked at between chunks only, and one expansion of a large set can cost a lot (eight
+        # modules' paper set, 32,804 children: up to 0.7 s), so the chunks of such a search are kept short
+        cap = max(1, FIRST_CHUNK * FIRST_CHUNK_MOVES // len(run.spec.moves) // 16) \
+            if len(run.spec.moves) > FIRST_CHUNK_MOVES else 1 << 20
+        chunk = min(FIRST_CHUNK, cap)
         slice_end = SLICE
         last_report = time.perf_counter()
         while True:
@@ -409,6 +418,7 @@ class FastEngine:
             # whose descendants may lie on the returned path, so they check every step when they offer it
             code, grown, chunk = self._chunk(run, stop_at, chunk, self.anytime, run.lazy and not run.completed,
                                              slice_end if slicing else NO_WORK_LIMIT)
+            chunk = min(chunk, cap)
             if code == K.NEED_ROOM:
                 if grown is None:
                     run.status, run.message = LIMIT_REACHED, f"memory limit ({run.cap / 1e9:g} GB) reached"
@@ -578,7 +588,7 @@ class FastEngine:
         took = time.perf_counter() - t0
         done = int(st.ctr[K.C_EXP]) - before
         if done and took > 0:
-            chunk = int(min(max(64, done * 0.1 / took), 1 << 20))
+            chunk = int(min(max(1, done * 0.1 / took), 1 << 20))
         if code != K.NEED_ROOM:
             return code, st, chunk
         return code, _grow(st, run.cap, len(run.spec.moves)), chunk
