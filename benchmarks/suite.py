@@ -1,7 +1,7 @@
 """The generated benchmark suite: 500 worlds over every family, from fixed seeds.
 
     python benchmarks/suite.py build [--out benchmarks/suite]      # about 10 min on 2 cores; not committed
-    python benchmarks/suite.py quick [--out ...] [--set KEY=VALUE ...] [--time-limit 10] [--only FAMILY]
+    python benchmarks/suite.py quick [--out ...] [--set KEY=VALUE ...] [--time-limit 10] [--only FAMILY] [--every N]
 
 ``build`` writes the worlds with ``drina generate`` (one family per process).
 ``quick`` plans every world in one process (no per-run process, no peak
@@ -41,16 +41,20 @@ def build(out: Path, jobs: int) -> None:
             print(line, flush=True)
 
 
-def worlds(out: Path, only: str | None = None) -> list[Path]:
-    return sorted(p for p in out.glob("*/*.yaml") if only is None or p.parent.name == only)
+def worlds(out: Path, only: str | None = None, every: int = 1) -> list[Path]:
+    """The suite's worlds (of one family with ``only``), every ``every``-th of each family (a fixed sample)."""
+    found = sorted(p for p in out.glob("*/*.yaml") if only is None or p.parent.name == only)
+    return [p for fam in sorted({p.parent for p in found})
+            for i, p in enumerate(q for q in found if q.parent == fam) if i % every == 0]
 
 
-def quick(out: Path, options: dict, time_limit: float, only: str | None, csv_path: Path | None) -> None:
+def quick(out: Path, options: dict, time_limit: float, only: str | None, csv_path: Path | None,
+          every: int = 1) -> None:
     import drina
     from drina.validate import validate_plan
 
     rows = []
-    for path in worlds(out, only):
+    for path in worlds(out, only, every):
         problem = drina.load_scenario(path).with_settings(limits=drina.Limits(time_limit, 10**9))
         t0 = time.perf_counter()
         plan = drina.plan(problem, **options)
@@ -91,6 +95,7 @@ def main(argv: list[str]) -> int:
     p.add_argument("--time-limit", type=float, default=10.0)
     p.add_argument("--only", help="one family")
     p.add_argument("--csv", type=Path)
+    p.add_argument("--every", type=int, default=1, help="plan every N-th world of each family (a fixed sample)")
     args = p.parse_args(argv)
     if args.what == "build":
         build(args.out, args.jobs)
@@ -98,7 +103,7 @@ def main(argv: list[str]) -> int:
     from drina.cli import option_value
 
     options = {k: option_value(v) for k, _, v in (o.partition("=") for o in args.options)}
-    quick(args.out, options, args.time_limit, args.only, args.csv)
+    quick(args.out, options, args.time_limit, args.only, args.csv, args.every)
     return 0
 
 
