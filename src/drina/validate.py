@@ -79,6 +79,55 @@ def _angles_equal(a: float, b: float, tol: float = 1e-6) -> bool:
     return abs((a - b + 180.0) % 360.0 - 180.0) <= tol
 
 
+def _ends_problems(data: dict[str, Any], problem: Problem, states: list[dict[str, Any]], solved: bool) -> list[str]:
+    """What is wrong with the plan's start, goals and segments."""
+    errors: list[str] = []
+    st = problem.start
+    s0 = states[0]
+    if abs(s0["x"] - st.x) > 1e-6 or abs(s0["y"] - st.y) > 1e-6 or not all(
+        _angles_equal(a, b) for a, b in zip(s0["q"], st.q)
+    ):
+        errors.append("the first state is not the scenario's start")
+    segs = data.get("segments", [])
+    if solved and len(segs) != len(problem.goals):
+        errors.append(f"{len(segs)} segments for {len(problem.goals)} goals")
+    if not solved and len(segs) >= len(problem.goals):
+        errors.append(f"a plan that is not solved has {len(segs)} segments for {len(problem.goals)} goals")
+    for i, (seg, goal) in enumerate(zip(segs, problem.goals)):
+        last = seg["last_state"]
+        if not (0 <= last < len(states)):
+            errors.append(f"segment {i}: last_state {last} is out of range")
+            continue
+        g = states[last]
+        if abs(g["x"] - goal.x) > 1e-6 or abs(g["y"] - goal.y) > 1e-6 or not all(
+            _angles_equal(a, b) for a, b in zip(g["q"], goal.q)
+        ):
+            errors.append(f"segment {i}: state {last} is not goal {i}")
+        if i > 0 and seg["first_state"] != segs[i - 1]["last_state"]:
+            errors.append(f"segment {i}: first_state is not the previous segment's last_state")
+    if segs and (segs[0]["first_state"] != 0 or segs[-1]["last_state"] != len(states) - 1):
+        errors.append("the segments do not span the states from first to last")
+
+    return errors
+
+
+def _cost_problems(data: dict[str, Any], states: list[dict[str, Any]], side: float) -> list[str]:
+    """What is wrong with the plan's reported costs, recomputed from the listed squares and the states."""
+    errors: list[str] = []
+    centres = np.array([[np.mean(np.asarray(m), axis=0) for m in s["modules"]] for s in states])
+    travel = float(np.linalg.norm(np.diff(centres, axis=0), axis=-1).sum()) if len(states) > 1 else 0.0
+    pg = 0.0
+    for a, b in zip(states, states[1:]):
+        dq = [(qb - qa + 180.0) % 360.0 - 180.0 if j == 0 else qb - qa for j, (qa, qb) in enumerate(zip(a["q"], b["q"]))]
+        pg += abs(b["x"] - a["x"]) + abs(b["y"] - a["y"]) + side * sum(abs(math.radians(v)) for v in dq)
+    cost = data.get("cost", {})
+    if abs(cost.get("module_travel", math.nan) - travel) > 1e-4 * max(1.0, travel):
+        errors.append(f"reported module_travel {cost.get('module_travel')} != recomputed {travel:.6f}")
+    if abs(cost.get("paper_g", math.nan) - pg) > 1e-4 * max(1.0, pg):
+        errors.append(f"reported paper_g {cost.get('paper_g')} != recomputed {pg:.6f}")
+    return errors
+
+
 def validate_plan(plan: Plan | dict[str, Any], problem: Problem, *, sample_mm: float = 0.5) -> list[str]:
     """Everything wrong with a plan, or ``[]``.
 
@@ -162,45 +211,8 @@ def validate_plan(plan: Plan | dict[str, Any], problem: Problem, *, sample_mm: f
             errors.append("... (stopped after 20 problems)")
             return errors
 
-    # start, goals, segments
-    st = problem.start
-    s0 = states[0]
-    if abs(s0["x"] - st.x) > 1e-6 or abs(s0["y"] - st.y) > 1e-6 or not all(
-        _angles_equal(a, b) for a, b in zip(s0["q"], st.q)
-    ):
-        errors.append("the first state is not the scenario's start")
-    segs = data.get("segments", [])
-    if solved and len(segs) != len(problem.goals):
-        errors.append(f"{len(segs)} segments for {len(problem.goals)} goals")
-    if not solved and len(segs) >= len(problem.goals):
-        errors.append(f"a plan that is not solved has {len(segs)} segments for {len(problem.goals)} goals")
-    for i, (seg, goal) in enumerate(zip(segs, problem.goals)):
-        last = seg["last_state"]
-        if not (0 <= last < len(states)):
-            errors.append(f"segment {i}: last_state {last} is out of range")
-            continue
-        g = states[last]
-        if abs(g["x"] - goal.x) > 1e-6 or abs(g["y"] - goal.y) > 1e-6 or not all(
-            _angles_equal(a, b) for a, b in zip(g["q"], goal.q)
-        ):
-            errors.append(f"segment {i}: state {last} is not goal {i}")
-        if i > 0 and seg["first_state"] != segs[i - 1]["last_state"]:
-            errors.append(f"segment {i}: first_state is not the previous segment's last_state")
-    if segs and (segs[0]["first_state"] != 0 or segs[-1]["last_state"] != len(states) - 1):
-        errors.append("the segments do not span the states from first to last")
-
-    # costs, recomputed from the listed squares and the states
-    centres = np.array([[np.mean(np.asarray(m), axis=0) for m in s["modules"]] for s in states])
-    travel = float(np.linalg.norm(np.diff(centres, axis=0), axis=-1).sum()) if len(states) > 1 else 0.0
-    pg = 0.0
-    for a, b in zip(states, states[1:]):
-        dq = [(qb - qa + 180.0) % 360.0 - 180.0 if j == 0 else qb - qa for j, (qa, qb) in enumerate(zip(a["q"], b["q"]))]
-        pg += abs(b["x"] - a["x"]) + abs(b["y"] - a["y"]) + side * sum(abs(math.radians(v)) for v in dq)
-    cost = data.get("cost", {})
-    if abs(cost.get("module_travel", math.nan) - travel) > 1e-4 * max(1.0, travel):
-        errors.append(f"reported module_travel {cost.get('module_travel')} != recomputed {travel:.6f}")
-    if abs(cost.get("paper_g", math.nan) - pg) > 1e-4 * max(1.0, pg):
-        errors.append(f"reported paper_g {cost.get('paper_g')} != recomputed {pg:.6f}")
+    errors.extend(_ends_problems(data, problem, states, solved))
+    errors.extend(_cost_problems(data, states, side))
     return errors
 
 

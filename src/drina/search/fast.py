@@ -353,8 +353,7 @@ class FastEngine:
         Returns the segment's result if the seed search ends it (no path, or a limit).
         """
         lattice = run.lattice
-        sres = self._seed_search(lattice, start, goal, budget, run.segment, run.reverse, run.first_deadline,
-                                 spent_before, run.cap)
+        sres = yield from self._seed_search(run, start, goal, budget, spent_before)
         run.seed_exp, run.seed_gen = sres.expansions, sres.generated
         run.seed_loop = float(sres.stats.get("loop_s", 0.0))
         seed: dict[str, Any] = {"successors": "paper", "moves": sres.stats.get("moves"), "status": sres.status,
@@ -557,18 +556,27 @@ class FastEngine:
         """
         return self.anytime and self.successor_set(modules) == "diagonal"
 
-    def _seed_search(self, lattice: Lattice, start: tuple[int, ...], goal: tuple[int, ...], budget: Budget,
-                     segment: int, reverse: bool, first_deadline: float | None, spent_before: int,
-                     mem_cap: float) -> SegmentResult:
+    def _seed_search(self, run: _Run, start: tuple[int, ...], goal: tuple[int, ...], budget: Budget,
+                     spent_before: int) -> Generator[_Paused, int, SegmentResult]:
         """The first path on the paper's moves: this search without its anytime mode or shortcutting.
 
-        Same weight, heuristic, cost, queues, step checks and direction; its
-        path is in the search's order.  Its expansions are left on ``budget``
-        (the caller counts them with its own).
+        Same weight, heuristic, cost, queues, step checks, direction and turns
+        (a sliced search pauses at each, so that the other direction runs
+        meanwhile); its path is in the search's order.  Its expansions are
+        left on ``budget`` (the caller counts them with its own); what the
+        other direction spent during its turns comes off ``run.limit``.
         """
-        eng = self._variant(successors="paper", anytime=False, shortcut=False, max_memory_gb=mem_cap / 1e9)
-        return _resume(eng._search(lattice, start, goal, dataclasses.replace(budget), segment, reverse=reverse,
-                                   first_deadline=first_deadline, spent_before=spent_before))
+        eng = self._variant(successors="paper", anytime=False, shortcut=False, max_memory_gb=run.cap / 1e9)
+        gen = eng._search(run.lattice, start, goal, dataclasses.replace(budget), run.segment, reverse=run.reverse,
+                          first_deadline=run.first_deadline, spent_before=spent_before, sliced=run.sliced)
+        try:
+            got = next(gen)
+            while True:
+                owed = yield got
+                run.limit -= owed
+                got = gen.send(owed)
+        except StopIteration as stop:
+            return stop.value
 
     @staticmethod
     def _chunk(run: _Run, limit: int, chunk: int, anytime: bool, lazy: bool,

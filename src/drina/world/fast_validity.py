@@ -391,25 +391,13 @@ def parent_bounds(geo, w, corners_a, cen_a, hinges_a):  # noqa: ANN001, ANN201
             w.rad[i, j] = math.sqrt(r2)
 
 
-@kernel
-def step_clear(geo, w, xa, ya, ma, corners_a, cen_a, xb, yb, dk):  # noqa: ANN001, ANN201
-    """The step from state a (with its corners and centres) to b = a + move is free along its motion.
-
-    ``ma`` are a's cumulative angle indices, ``dk`` the move's hinge steps
-    (k_1 .. k_n); b's position is (xb, yb).  Follows
-    :meth:`drina.world.collision.CollisionChecker.steps_valid`.
-    """
-    field = geo.field
-    hf = geo.fp[F_HF]
+@kernel(inline=True)
+def _bounds_show_free(geo, w, cen_a, dk, dx, dy):  # noqa: ANN001, ANN202
+    """The cheap whole-step bound: every point of module i stays within rho_i of where it starts (translation
+    length plus arc lengths), and so do all the reference's hull points; a module is safe when its start
+    clearance exceeds rho_i (see parent_bounds).  Sets ``w.rho`` and ``w.safe``; True when the whole step
+    is free by the bounds alone (every module safe, no two modules that could meet)."""
     n = geo.ip[I_N]
-    T = geo.ip[I_T]
-    pts = w.pts
-    hull = w.hull
-    dx = xb - xa
-    dy = yb - ya
-    # Cheap whole-step bound: every point of module i stays within rho_i of where it starts
-    # (translation length plus arc lengths), so do all the reference's hull points; the module
-    # is safe when its start clearance exceeds rho_i (see parent_bounds).
     thr = geo.fp[F_OBS_THR]
     wthr = geo.fp[F_WALL_THR]
     rc = geo.fp[F_RCIRC]
@@ -426,54 +414,134 @@ def step_clear(geo, w, xa, ya, ma, corners_a, cen_a, xb, yb, dk):  # noqa: ANN00
         w.safe[i] = ok
         if not ok:
             all_safe = False
-    if all_safe:
-        pairs_safe = True
-        for j in range(1, n):
-            if dk[j] == 0:
-                continue
-            for a in range(j):
-                for b in range(max(j, a + 2), n):
-                    ex = cen_a[a, 0] - cen_a[b, 0]
-                    ey = cen_a[a, 1] - cen_a[b, 1]
-                    lim = 2.0 * rc + w.rho[a] + w.rho[b]
-                    if ex * ex + ey * ey < lim * lim:
-                        pairs_safe = False
-                        break
-                if not pairs_safe:
-                    break
-            if not pairs_safe:
-                break
-        if pairs_safe:
-            return True
+    if not all_safe:
+        return False
+    for j in range(1, n):
+        if dk[j] == 0:
+            continue
+        for a in range(j):
+            for b in range(max(j, a + 2), n):
+                ex = cen_a[a, 0] - cen_a[b, 0]
+                ey = cen_a[a, 1] - cen_a[b, 1]
+                lim = 2.0 * rc + w.rho[a] + w.rho[b]
+                if ex * ex + ey * ey < lim * lim:
+                    return False
+    return True
+
+
+@kernel(inline=True)
+def _translation_clear(geo, w, corners_a, cen_a, dx, dy):  # noqa: ANN001, ANN202
+    """The linear move: each module not safe by the bounds sweeps the hull of its corners before and after.
+    Leaves the corners after it in ``w.c0``."""
+    n = geo.ip[I_N]
+    pts = w.pts
     c0 = w.c0
     for i in range(n):
         for v in range(4):
             c0[i, v, 0] = corners_a[i, v, 0] + dx
             c0[i, v, 1] = corners_a[i, v, 1] + dy
-    if dx != 0.0 or dy != 0.0:
-        for i in range(n):
-            if w.safe[i]:
-                continue
-            for v in range(4):
-                pts[v, 0] = corners_a[i, v, 0]
-                pts[v, 1] = corners_a[i, v, 1]
-                pts[4 + v, 0] = c0[i, v, 0]
-                pts[4 + v, 1] = c0[i, v, 1]
-            if not _wall_clear(geo, pts, 8):
-                return False
-            fv, d = _field_near(field, hf, cen_a[i, 0] + 0.5 * dx, cen_a[i, 1] + 0.5 * dy)
-            if fv - d - geo.fp[F_RCIRC] - 0.5 * math.sqrt(dx * dx + dy * dy) >= geo.fp[F_OBS_THR]:
-                continue
-            if not _poly_obstacles_clear(geo, pts, 8, False, hull):
-                return False
+    if dx == 0.0 and dy == 0.0:
+        return True
+    for i in range(n):
+        if w.safe[i]:
+            continue
+        for v in range(4):
+            pts[v, 0] = corners_a[i, v, 0]
+            pts[v, 1] = corners_a[i, v, 1]
+            pts[4 + v, 0] = c0[i, v, 0]
+            pts[4 + v, 1] = c0[i, v, 1]
+        if not _wall_clear(geo, pts, 8):
+            return False
+        fv, d = _field_near(geo.field, geo.fp[F_HF], cen_a[i, 0] + 0.5 * dx, cen_a[i, 1] + 0.5 * dy)
+        if fv - d - geo.fp[F_RCIRC] - 0.5 * math.sqrt(dx * dx + dy * dy) >= geo.fp[F_OBS_THR]:
+            continue
+        if not _poly_obstacles_clear(geo, w.pts, 8, False, w.hull):
+            return False
+    return True
+
+
+@kernel(inline=True)
+def _turn_points(pts, c0, c1, i, ccx, ccy, scale):  # noqa: ANN001, ANN202
+    """The 12 points whose hull module i sweeps in one hinge's turn: its corners before and after, and the
+    apex points of their arcs about the centre (ccx, ccy)."""
+    for v in range(4):
+        pts[v, 0] = c0[i, v, 0]
+        pts[v, 1] = c0[i, v, 1]
+        pts[4 + v, 0] = c1[i, v, 0]
+        pts[4 + v, 1] = c1[i, v, 1]
+        pts[8 + v, 0] = ccx + (0.5 * (c0[i, v, 0] + c1[i, v, 0]) - ccx) * scale
+        pts[8 + v, 1] = ccy + (0.5 * (c0[i, v, 1] + c1[i, v, 1]) - ccy) * scale
+
+
+@kernel(inline=True)
+def _turn_misses_fixed(geo, w, cen_a, c0, c1, i, j, ccx, ccy, scale):  # noqa: ANN001, ANN202
+    """Whether module i's sweep in hinge j's turn (its 12 points in ``w.pts``) misses every fixed module a < j."""
+    pts = w.pts
+    rc = geo.fp[F_RCIRC]
+    # bounding disc of the 12 points (before hull_clear reorders them)
+    bx = 0.0
+    by = 0.0
+    for v in range(12):
+        bx += pts[v, 0]
+        by += pts[v, 1]
+    bx /= 12.0
+    by /= 12.0
+    r2 = 0.0
+    for v in range(12):
+        ex = pts[v, 0] - bx
+        ey = pts[v, 1] - by
+        r2 = max(r2, ex * ex + ey * ey)
+    rb = math.sqrt(r2)
+    if not w.safe[i] and not hull_clear(geo, pts, 12, w.hull):
+        return False
+    hk = -1
+    for a in range(0, j):
+        if i <= a + 1:
+            continue
+        ex = cen_a[a, 0] - cen_a[i, 0]
+        ey = cen_a[a, 1] - cen_a[i, 1]
+        lim = 2.0 * rc + w.rho[a] + w.rho[i]
+        if ex * ex + ey * ey >= lim * lim:
+            continue
+        ax = 0.25 * (c0[a, 0, 0] + c0[a, 1, 0] + c0[a, 2, 0] + c0[a, 3, 0])
+        ay = 0.25 * (c0[a, 0, 1] + c0[a, 1, 1] + c0[a, 2, 1] + c0[a, 3, 1])
+        ex = ax - bx
+        ey = ay - by
+        if ex * ex + ey * ey >= (rc + rb) * (rc + rb):
+            continue
+        if hk < 0:
+            # rebuild the 12 points (hull_clear may have sorted them) and their hull
+            _turn_points(pts, c0, c1, i, ccx, ccy, scale)
+            hk = convex_hull(pts, 12, w.hull)
+        if hull_meets_inset_square(w.hull, hk, c0[a], geo.fp[F_SIDE]):
+            return False
+    return True
+
+
+@kernel
+def step_clear(geo, w, xa, ya, ma, corners_a, cen_a, xb, yb, dk):  # noqa: ANN001, ANN201
+    """The step from state a (with its corners and centres) to b = a + move is free along its motion.
+
+    ``ma`` are a's cumulative angle indices, ``dk`` the move's hinge steps
+    (k_1 .. k_n); b's position is (xb, yb).  Follows
+    :meth:`drina.world.collision.CollisionChecker.steps_valid`: the cheap
+    bounds first, then the linear move, then each changed hinge in chain
+    order (the modules it carries sweep their corners' hull with the arcs'
+    apex points; against the obstacles and the fixed modules).
+    """
+    n = geo.ip[I_N]
+    T = geo.ip[I_T]
+    dx = xb - xa
+    dy = yb - ya
+    if _bounds_show_free(geo, w, cen_a, dk, dx, dy):
+        return True
+    if not _translation_clear(geo, w, corners_a, cen_a, dx, dy):
+        return False
     m = w.m
     for i in range(n):
         m[i] = ma[i]
-    c1 = w.c1
-    h0 = w.h0
-    h1 = w.h1
+    c0, c1, h0, h1 = w.c0, w.c1, w.h0, w.h1
     have_h0 = False
-    L = geo.fp[F_SIDE]
     for j in range(n):
         s = dk[j]
         if s == 0:
@@ -481,67 +549,16 @@ def step_clear(geo, w, xa, ya, ma, corners_a, cen_a, xb, yb, dk):  # noqa: ANN00
         if j > 0 and not have_h0:
             fk(geo, xb, yb, m, c1, h0)  # hinge points of the current configuration
             have_h0 = True
-        if j == 0:
-            ccx = xb
-            ccy = yb
-        else:
-            ccx = h0[j, 0]
-            ccy = h0[j, 1]
+        ccx = xb if j == 0 else h0[j, 0]
+        ccy = yb if j == 0 else h0[j, 1]
         for i in range(j, n):
             m[i] = (m[i] + s) % T
         fk(geo, xb, yb, m, c1, h1)
         scale = geo.apex_scale[abs(s)]
         for i in range(j, n):
-            for v in range(4):
-                pts[v, 0] = c0[i, v, 0]
-                pts[v, 1] = c0[i, v, 1]
-                pts[4 + v, 0] = c1[i, v, 0]
-                pts[4 + v, 1] = c1[i, v, 1]
-                pts[8 + v, 0] = ccx + (0.5 * (c0[i, v, 0] + c1[i, v, 0]) - ccx) * scale
-                pts[8 + v, 1] = ccy + (0.5 * (c0[i, v, 1] + c1[i, v, 1]) - ccy) * scale
-            # bounding disc of the 12 points (before hull_clear reorders them)
-            bx = 0.0
-            by = 0.0
-            for v in range(12):
-                bx += pts[v, 0]
-                by += pts[v, 1]
-            bx /= 12.0
-            by /= 12.0
-            r2 = 0.0
-            for v in range(12):
-                ex = pts[v, 0] - bx
-                ey = pts[v, 1] - by
-                r2 = max(r2, ex * ex + ey * ey)
-            rb = math.sqrt(r2)
-            if not w.safe[i] and not hull_clear(geo, pts, 12, hull):
+            _turn_points(w.pts, c0, c1, i, ccx, ccy, scale)
+            if not _turn_misses_fixed(geo, w, cen_a, c0, c1, i, j, ccx, ccy, scale):
                 return False
-            hk = -1
-            for a in range(0, j):
-                if i <= a + 1:
-                    continue
-                ex = cen_a[a, 0] - cen_a[i, 0]
-                ey = cen_a[a, 1] - cen_a[i, 1]
-                lim = 2.0 * rc + w.rho[a] + w.rho[i]
-                if ex * ex + ey * ey >= lim * lim:
-                    continue
-                ax = 0.25 * (c0[a, 0, 0] + c0[a, 1, 0] + c0[a, 2, 0] + c0[a, 3, 0])
-                ay = 0.25 * (c0[a, 0, 1] + c0[a, 1, 1] + c0[a, 2, 1] + c0[a, 3, 1])
-                ex = ax - bx
-                ey = ay - by
-                if ex * ex + ey * ey >= (rc + rb) * (rc + rb):
-                    continue
-                if hk < 0:
-                    # rebuild the 12 points (hull_clear may have sorted them) and their hull
-                    for v in range(4):
-                        pts[v, 0] = c0[i, v, 0]
-                        pts[v, 1] = c0[i, v, 1]
-                        pts[4 + v, 0] = c1[i, v, 0]
-                        pts[4 + v, 1] = c1[i, v, 1]
-                        pts[8 + v, 0] = ccx + (0.5 * (c0[i, v, 0] + c1[i, v, 0]) - ccx) * scale
-                        pts[8 + v, 1] = ccy + (0.5 * (c0[i, v, 1] + c1[i, v, 1]) - ccy) * scale
-                    hk = convex_hull(pts, 12, hull)
-                if hull_meets_inset_square(hull, hk, c0[a], L):
-                    return False
         # the configuration after this phase becomes the next phase's start
         for i in range(n):
             for v in range(4):
