@@ -404,37 +404,18 @@ def test_direction_is_no_option_any_more() -> None:
     assert "direction" in str(err.value)
 
 
-# -- seeding the diagonal set with the paper's moves -------------------------------------------
-def test_a_diagonal_anytime_search_starts_from_a_paper_path_and_counts_its_work() -> None:
-    """The paper's moves are a subset of the diagonal set's: its first path (found on the smaller set) is a
-    path of the diagonal lattice, shortcut on diagonal moves, and the diagonal search improves on it."""
-    problem = drina.load_scenario(SCENARIOS / "case1-like.yaml").with_settings(limits=Limits(4.0, 10**8))
-    plan = drina.plan(problem, successors="diagonal", anytime=True)
-    assert plan.solved and validate_plan(plan, problem, sample_mm=2.0) == []
-    seg = plan.stats["segments"][0]
-    seed = seg["seed"]
-    assert seed["successors"] == "paper" and seed["status"] == "solved" and seed["moves"] < seg["moves"]
-    assert seed["cost_after_shortcut"] <= seed["cost"]
-    first = seg["improvements"][0]
-    assert first["successors"] == "paper" and first["cost"] == seed["cost_after_shortcut"]
-    # the seed's expansions count in the segment's, and every later improvement is cheaper
-    assert plan.stats["expansions"] >= seed["expansions"]
-    costs = [imp["cost"] for imp in seg["improvements"]]
-    assert costs == sorted(costs, reverse=True)
-    assert plan.cost["module_travel"] <= seed["cost_after_shortcut"] + 1e-6
-    # a search that is not anytime searches the diagonal set from the start
-    plain = drina.plan(problem, successors="diagonal")
-    assert plain.solved and "seed" not in plain.stats["segments"][0]
-
-
-def test_a_seeded_search_respects_the_expansion_limit() -> None:
+# -- the diagonal set in the anytime mode ---------------------------------------------------------
+def test_a_diagonal_anytime_search_improves_its_own_first_path_within_the_limits() -> None:
     problem = drina.load_scenario(SCENARIOS / "case1-like.yaml")
-    first = drina.plan(problem, successors="paper")
-    limit = first.stats["expansions"] + 40
-    plan = drina.plan(problem.with_settings(limits=Limits(30.0, limit)), successors="diagonal", anytime=True)
-    assert plan.stats["expansions"] <= limit
-    if plan.solved:
-        assert validate_plan(plan, problem, sample_mm=2.0) == []
+    first = drina.plan(problem, successors="diagonal")
+    assert first.solved and validate_plan(first, problem, sample_mm=2.0) == []
+    limit = first.stats["expansions"] + 400
+    plan = drina.plan(problem.with_settings(limits=Limits(4.0, limit)), successors="diagonal", anytime=True)
+    assert plan.solved and plan.stats["expansions"] <= limit
+    assert validate_plan(plan, problem, sample_mm=2.0) == []
+    seg = plan.stats["segments"][0]
+    costs = [imp["cost"] for imp in seg["improvements"]]
+    assert costs == sorted(costs, reverse=True) and "seed" not in seg
 
 
 @pytest.mark.parametrize("removed", ["paper_seed", "refine", "split", "lazy_steps", "straight_queue",
@@ -443,15 +424,6 @@ def test_removed_options_are_refused_with_the_options_there_are(removed: str) ->
     with pytest.raises(InputError) as err:
         FastEngine(**{removed: True})
     assert err.value.field == f"planner.{removed}" and "weight, heuristic, cost" in str(err.value)
-
-
-def test_a_seed_that_runs_out_ends_the_segment_with_its_limit() -> None:
-    problem = drina.load_scenario(SCENARIOS / "case1-like.yaml").with_settings(limits=Limits(30.0, 20))
-    plan = drina.plan(problem, successors="diagonal", anytime=True)
-    assert plan.status == "limit_reached" and len(plan) == 0
-    seg = plan.stats["segments"][0]
-    assert seg["seed"]["status"] == "limit_reached" and seg["successors"] == "diagonal"
-    assert plan.stats["expansions"] <= 20
 
 
 @pytest.mark.parametrize("weight", [1e308, 10**400, float("nan"), 0.0, -1.0])

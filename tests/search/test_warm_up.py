@@ -36,7 +36,7 @@ SCRIPT = textwrap.dedent("""
 """)
 
 #: plans that use the growth of the hash table (paper-fig5c), the shortcut, the bound of an optimal search
-#: (paper-case5 with the paper's heuristic and cost at weight 1), the anytime mode (and its seed search on the diagonal set), and
+#: (paper-case5 with the paper's heuristic and cost at weight 1), the anytime mode (on the diagonal set too), and
 #: the other successor sets
 CASES = [
     ("paper-fig5c", {}),

@@ -25,8 +25,6 @@ The options are declared in :class:`drina.search.fast_options.FastOptions`.
 
 from __future__ import annotations
 
-import copy
-import dataclasses
 import math
 import time
 from collections.abc import Generator
@@ -133,16 +131,12 @@ class _Run:
     weight: float = 1.0
     improvements: list[dict[str, Any]] = field(default_factory=list)
     completed: list[float] = field(default_factory=list)  # weights whose iteration finished
-    best_path: NDArray[np.int64] | None = None  # node keys (the seed's: encoded)
+    best_path: NDArray[np.int64] | None = None  # node keys
     improving: bool = False  # in the anytime mode's improvement phase
     lazy: bool = True
     status: str = NO_PATH
     message: str = "the search space was exhausted"
     t_loop: float = 0.0
-    #: the seed search's work (when the first path comes from the paper's moves)
-    seed_exp: int = 0
-    seed_gen: int = 0
-    seed_loop: float = 0.0
 
 
 class FastEngine:
@@ -155,7 +149,7 @@ class FastEngine:
     def __init__(self, **options: Any) -> None:
         self._set(validated(FastOptions, options))
         self._prepared: dict[int, tuple[Lattice, _Prepared]] = {}
-        self._field_cache = FieldCache()  # shared with the copies that seed searches make
+        self._field_cache = FieldCache()
         # before any budget starts: compiling (first run after installing) or loading the kernels
         # from numba's disk cache must not eat the caller's time limit
         warm_up()
@@ -165,12 +159,6 @@ class FastEngine:
         self.weight, self.heuristic, self.cost = options.weight, options.heuristic, options.cost
         self.successors, self.anytime, self.shortcut = options.successors, options.anytime, options.shortcut
         self.max_memory = options.max_memory_gb * 1e9
-
-    def _variant(self, **changes: Any) -> FastEngine:
-        """This engine with some options changed, sharing its preparation (which depends on the map only)."""
-        eng = copy.copy(self)
-        eng._set(dataclasses.replace(self.options, **changes))
-        return eng
 
     # -- preparation (once per lattice, then once per goal) --------------------------
     def _prepare(self, lattice: Lattice, budget: Budget | None = None, segment: int = 0) -> _Prepared:
@@ -295,18 +283,10 @@ class FastEngine:
                           self.max_memory if mem_cap is None else mem_cap, pause, sliced)
         if isinstance(run, SegmentResult):
             return run
-        seeded = self._seeds(lattice.robot.modules)
-        if seeded:
-            ended = yield from self._seed(run, start, goal, budget, spent_before)
-            if ended is not None:
-                return ended
         run.st = _start_search(run.spec, run.geo, run.work, run.start_c, run.s_centres, run.h0, self.weight,
                                run.queues)
-        if seeded and A.prunes(self.heuristic, self.cost):
-            run.st.fv[K.V_PRUNE] = run.improvements[-1]["cost"]
         run.t_loop = time.perf_counter()
-        if not seeded or self.anytime:
-            yield from self._iterations(run, budget)
+        yield from self._iterations(run, budget)
         return self._finish(run, budget)
 
     def _begin(self, lattice: Lattice, start: tuple[int, ...], goal: tuple[int, ...], budget: Budget, segment: int,
@@ -345,44 +325,6 @@ class FastEngine:
                     stats, t0, budget.expansions - spent_before,
                     cap, budget.deadline, first_deadline, reverse, segment, pause, sliced, start_c, s_centres, h0,
                     queues, weight=self.weight)
-
-    def _seed(self, run: _Run, start: tuple[int, ...], goal: tuple[int, ...], budget: Budget,
-              spent_before: int) -> Generator[_Paused, int, SegmentResult | None]:
-        """The first path on the paper's moves (a subset of this set's): the incumbent this set's search improves.
-
-        Returns the segment's result if the seed search ends it (no path, or a limit).
-        """
-        lattice = run.lattice
-        sres = yield from self._seed_search(run, start, goal, budget, spent_before)
-        run.seed_exp, run.seed_gen = sres.expansions, sres.generated
-        run.seed_loop = float(sres.stats.get("loop_s", 0.0))
-        seed: dict[str, Any] = {"successors": "paper", "moves": sres.stats.get("moves"), "status": sres.status,
-                                "expansions": run.seed_exp, "search_s": sres.stats.get("search_s"),
-                                "loop_s": run.seed_loop}
-        if sres.status != SOLVED:
-            budget.expansions -= run.seed_exp
-            return SegmentResult(sres.status, np.zeros((0, lattice.dims), dtype=np.int64), run.seed_exp,
-                                 run.seed_gen, sres.message, {**sres.stats, **run.stats, "seed": seed})
-        keys0 = sres.path
-        cost0 = seed["cost"] = self._path_cost(lattice, None, keys0)
-        if self.anytime and self._shortcuts(lattice, keys0):
-            # on this set's direct paths: the incumbent that prunes the search
-            keys0 = self._shortcut(lattice, run.geo, run.work, keys0, {}, budget.deadline, run.reverse)
-            cost0 = seed["cost_after_shortcut"] = self._path_cost(lattice, None, keys0)
-        run.stats["seed"] = seed
-        run.best_path = np.array([K.encode(run.spec, row) for row in keys0], dtype=np.int64)
-        run.improvements.append({"time_s": round(time.perf_counter() - run.t0, 6), "weight": self.weight,
-                                 "cost": cost0, "bound": None, "expansions": run.seed_exp, "successors": "paper"})
-        run.status, run.message = SOLVED, ""
-        run.limit -= run.seed_exp
-        if self.anytime:
-            run.improving = True
-            if run.pause:
-                run.limit -= yield _Paused(keys0, run.seed_exp, run.seed_gen, 0, run.seed_loop)
-            run.seg_deadline = A.improvement_deadline(budget, time.perf_counter(), self.shortcut)
-            if self._drop_angle_term(run):
-                run.h0 = float(K.heuristic(run.spec, run.start_c, run.s_centres, lattice.heading_steps))
-        return None
 
     def _iterations(self, run: _Run, budget: Budget) -> Generator[_Paused, int, None]:
         """The loop in chunks, to the first path and (anytime mode) through ARA*'s iterations; pauses as asked."""
@@ -519,9 +461,9 @@ class FastEngine:
             stats["stopped"] = "memory limit" if run.message.startswith("memory") else \
                 "time limit" if run.message.startswith("time") else "expansion limit"
             run.status, run.message = SOLVED, ""
-        stats["loop_s"] = round(time.perf_counter() - run.t_loop + run.seed_loop, 6)
-        expansions = int(st.ctr[K.C_EXP]) + run.seed_exp
-        generated = int(st.ctr[K.C_GEN]) + run.seed_gen
+        stats["loop_s"] = round(time.perf_counter() - run.t_loop, 6)
+        expansions = int(st.ctr[K.C_EXP])
+        generated = int(st.ctr[K.C_GEN])
         budget.expansions -= expansions
         stats["nodes"] = int(st.ctr[K.C_NODES])
         stats["state_tests"] = int(st.ctr[K.C_STATE_TESTS])
@@ -546,37 +488,6 @@ class FastEngine:
         if self._shortcuts(run.lattice, keys):
             keys = self._shortcut(run.lattice, run.geo, run.work, keys, stats, budget.deadline, run.reverse)
         return SegmentResult(SOLVED, keys, expansions, generated, "", dict(stats))
-
-    def _seeds(self, modules: int) -> bool:
-        """Whether the first path is sought on the paper's moves: on the diagonal set, in the anytime mode.
-
-        The diagonal set's first path is slow on long chains (2,186 moves per
-        expansion for five modules); the paper's moves are a subset of its
-        own, so their path is one of its lattice's (docs/engines.md, "Seeding").
-        """
-        return self.anytime and self.successor_set(modules) == "diagonal"
-
-    def _seed_search(self, run: _Run, start: tuple[int, ...], goal: tuple[int, ...], budget: Budget,
-                     spent_before: int) -> Generator[_Paused, int, SegmentResult]:
-        """The first path on the paper's moves: this search without its anytime mode or shortcutting.
-
-        Same weight, heuristic, cost, queues, step checks, direction and turns
-        (a sliced search pauses at each, so that the other direction runs
-        meanwhile); its path is in the search's order.  Its expansions are
-        left on ``budget`` (the caller counts them with its own); what the
-        other direction spent during its turns comes off ``run.limit``.
-        """
-        eng = self._variant(successors="paper", anytime=False, shortcut=False, max_memory_gb=run.cap / 1e9)
-        gen = eng._search(run.lattice, start, goal, dataclasses.replace(budget), run.segment, reverse=run.reverse,
-                          first_deadline=run.first_deadline, spent_before=spent_before, sliced=run.sliced)
-        try:
-            got = next(gen)
-            while True:
-                owed = yield got
-                run.limit -= owed
-                got = gen.send(owed)
-        except StopIteration as stop:
-            return stop.value
 
     @staticmethod
     def _chunk(run: _Run, limit: int, chunk: int, anytime: bool, lazy: bool,

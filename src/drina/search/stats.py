@@ -18,7 +18,6 @@ class SegmentStats(TypedDict, total=False):
     h_start: float
     prepare_s: float
     queues: int
-    seed: dict[str, Any]
     lazy_steps_dropped_at: int
     stopped: str
     loop_s: float
