@@ -15,7 +15,7 @@ plan as :mod:`drina.search.paper`; what changes is how the work is done
   the paper's inner A*) ends at once with ``no_path``;
 * every segment is searched from its start and from its goal at once, in
   alternating turns of a fixed amount of work; the first path wins
-  (:meth:`FastEngine._interleaved`).  A search from the goal tests each step
+  (:func:`drina.search.fast_pair.both_ways`).  A search from the goal tests each step
   the way the robot will drive it, and its path is turned round;
 * the anytime mode's ARA* iterations (:mod:`drina.search.fast_anytime`)
   and the shortcutting of the found path (:mod:`drina.search.shortcut`).
@@ -76,7 +76,7 @@ LAZY_MAX_STEPS_PER_EXPANSION = 30
 #: The successor sets whose paths are shortcut (by direct lattice paths of the same set).
 SHORTCUT_SETS = ("paper", "diagonal")
 
-#: The searches' turns (see FastEngine._interleaved), in state and step tests (the loop's main cost, counted, so
+#: The searches' turns (see fast_pair.both_ways), in state and step tests (the loop's main cost, counted, so
 #: that a search's course never depends on the machine's speed): about half a second on the development machine.
 SLICE = 60_000
 #: (a work limit that never stops the loop)
@@ -120,7 +120,7 @@ class _Run:
     first_deadline: float | None
     reverse: bool
     segment: int
-    #: pause at the first solution (and, ``sliced``, at each turn) for FastEngine._interleaved
+    #: pause at the first solution (and, ``sliced``, at each turn) for fast_pair.both_ways
     pause: bool
     sliced: bool
     start_c: NDArray[np.int64]
@@ -349,7 +349,7 @@ class FastEngine:
             before = int(st.ctr[K.C_EXP])
             slicing = run.sliced and run.best_path is None
             if slicing and _work(st) >= slice_end:
-                # another search's turn (see _interleaved); resumed, its expansions come off the limit
+                # another search's turn (see fast_pair.both_ways); resumed, its expansions come off the limit
                 run.limit -= yield _Paused(None, before, int(st.ctr[K.C_GEN]), _nbytes(st),
                                            time.perf_counter() - run.t_loop)
                 slice_end = _work(st) + SLICE
@@ -377,7 +377,7 @@ class FastEngine:
             if not run.improving:
                 run.improving = True
                 if run.pause:
-                    # hand over (see _interleaved); resumed, the other search's expansions come off the limit
+                    # hand over (see fast_pair.both_ways); resumed, the other search's expansions come off the limit
                     run.limit -= yield _Paused(K.decode_many(run.spec, path), int(st.ctr[K.C_EXP]),
                                                int(st.ctr[K.C_GEN]), _nbytes(st), time.perf_counter() - run.t_loop)
                 run.seg_deadline = A.improvement_deadline(budget, time.perf_counter(), self.shortcut)

@@ -23,7 +23,7 @@ from drina.world.fast_geometry import Geo
 
 @dataclass
 class _Paused:
-    """A search paused at its first solution (see :meth:`FastEngine._interleaved`)."""
+    """A search paused at its first solution (see :func:`drina.search.fast_pair.both_ways`)."""
 
     keys: NDArray[np.int64]  # the path, lattice coordinates
     expansions: int
