@@ -117,7 +117,6 @@ class _Run:
     limit: int
     cap: float
     seg_deadline: float
-    first_deadline: float | None
     reverse: bool
     segment: int
     #: pause at the first solution (and, ``sliced``, at each turn) for fast_pair.both_ways
@@ -262,7 +261,6 @@ class FastEngine:
         segment: int = 0,
         reverse: bool = False,
         pause: bool = False,
-        first_deadline: float | None = None,
         spent_before: int = 0,
         mem_cap: float | None = None,
         sliced: bool = False,
@@ -273,13 +271,12 @@ class FastEngine:
         ``goal`` (the segment's start), testing each step in the direction the
         robot will drive it; its path is returned in the search's order.
 
-        ``first_deadline`` ends the search if no path is found by then;
         ``spent_before`` expansions of the limit are someone else's; ``mem_cap``
         replaces the engine's memory cap; with ``sliced`` it also yields at
         each turn of SLICE tests.  Resumed with ``send(n)``, it takes ``n``
         more expansions off its limit (spent by the other direction).
         """
-        run = self._begin(lattice, start, goal, budget, segment, reverse, first_deadline, spent_before,
+        run = self._begin(lattice, start, goal, budget, segment, reverse, spent_before,
                           self.max_memory if mem_cap is None else mem_cap, pause, sliced)
         if isinstance(run, SegmentResult):
             return run
@@ -290,7 +287,7 @@ class FastEngine:
         return self._finish(run, budget)
 
     def _begin(self, lattice: Lattice, start: tuple[int, ...], goal: tuple[int, ...], budget: Budget, segment: int,
-               reverse: bool, first_deadline: float | None, spent_before: int, cap: float, pause: bool,
+               reverse: bool, spent_before: int, cap: float, pause: bool,
                sliced: bool) -> _Run | SegmentResult:
         """A search's set-up: preparation, the start's h, the single-module test; or the result that ends it."""
         t0 = time.perf_counter()
@@ -323,7 +320,7 @@ class FastEngine:
         stats["queues"] = queues
         return _Run(lattice, spec, prep.geo, make_work(robot.modules), K.new_scratch(robot.modules, len(spec.moves)),
                     stats, t0, budget.expansions - spent_before,
-                    cap, budget.deadline, first_deadline, reverse, segment, pause, sliced, start_c, s_centres, h0,
+                    cap, budget.deadline, reverse, segment, pause, sliced, start_c, s_centres, h0,
                     queues, weight=self.weight)
 
     def _iterations(self, run: _Run, budget: Budget) -> Generator[_Paused, int, None]:
@@ -400,8 +397,7 @@ class FastEngine:
     @staticmethod
     def _stop_reason(run: _Run, now: float) -> str:
         """What limit, if any, stops the search now ('' for none)."""
-        if now >= run.seg_deadline or (run.first_deadline is not None and run.best_path is None
-                                       and now >= run.first_deadline):
+        if now >= run.seg_deadline:
             return "time limit reached"
         assert run.st is not None
         return "expansion limit reached" if run.st.ctr[K.C_EXP] >= run.limit else ""
