@@ -432,3 +432,11 @@ def test_a_weight_out_of_range_is_refused_with_its_range(weight: float) -> None:
         FastEngine(weight=weight)
     assert err.value.field == "planner.weight" and "1e+06" in str(err.value)
     assert len(str(err.value)) < 200
+
+
+def test_a_large_successor_set_keeps_to_the_time_limit() -> None:
+    """The deadline is looked at between chunks: an 8-module robot's paper set (32,804 children an expansion)
+    ran 64-expansion chunks and overran a 2 s limit by 35 s; its chunks are now a few expansions long."""
+    problem = drina.load_scenario(SCENARIOS / "eight-module.yaml").with_settings(limits=Limits(1.0, 10**9))
+    plan = drina.plan(problem, successors="paper")
+    assert plan.stats["time_s"] < 1.0 + 2.0  # generous: one expansion of this set takes up to about 0.7 s
