@@ -67,3 +67,22 @@ def test_borrowed_views_share_data_and_leave_the_owner_alone() -> None:
     assert bump(a, (a, b, 5)) == 4.0 + 4.0 + 5  # a is [2, 2] after the write, seen through both views
     assert a[0] == 2.0 and b[2] == 7
     assert (sys.getrefcount(a), sys.getrefcount(b)) == before
+
+
+def test_the_kernels_cache_follows_every_kernel_source(tmp_path, monkeypatch) -> None:
+    """numba keys a cached function on its own file only; drina's cache directory changes with any kernel source."""
+    import drina.compiled as compiled
+
+    tree = tmp_path / "drina"
+    for name in ("search/fast_pose.py", "world/fast_validity.py", "compiled.py"):
+        (tree / name).parent.mkdir(parents=True, exist_ok=True)
+        (tree / name).write_text(f"# {name}\n")
+    monkeypatch.setenv("DRINA_CACHE_DIR", str(tmp_path / "cache"))
+    first = compiled.cache_dir(tree)
+    assert first is not None and first.startswith(str(tmp_path / "cache")) and first == compiled.cache_dir(tree)
+    (tree / "world" / "fast_validity.py").write_text("# an edit\n")
+    assert compiled.cache_dir(tree) != first
+    monkeypatch.setenv("DRINA_CACHE_DIR", "/proc/no-such-place")  # cannot be made: numba's own place
+    assert compiled.cache_dir(tree) is None
+    monkeypatch.setenv("DRINA_CACHE_DIR", str(tmp_path / "cache"))
+    assert compiled.cache_dir() is not None  # the installed package's own sources

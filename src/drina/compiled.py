@@ -10,17 +10,51 @@ function's array arguments, which then run on every call (docs/engines.md,
 ``@kernel(inline=True)`` also inlines the function at numba's level.
 ``borrowed(x)`` gives a compiled function views of its argument arrays (or
 of a tuple of them) whose reference count updates do nothing.
+
+numba's disk cache keys a function on its own file only, so a compiled loop
+that inlines or calls a kernel of another file would keep the old code of
+that kernel after an edit.  drina's kernels are therefore cached in a
+directory of their own per version of their sources (:func:`cache_dir`, a
+hash of every file of ``drina/search`` and ``drina/world`` and this one):
+any edit to them compiles everything once, into a fresh directory.
 """
 
 from __future__ import annotations
 
+import hashlib
+import os
 from collections.abc import Callable
+from pathlib import Path
 from typing import Any
 
 import numba as nb
 from numba import types
 from numba.core import cgutils
 from numba.extending import intrinsic
+
+
+def cache_dir(root: Path | None = None) -> str | None:
+    """Where this version of drina's kernels is cached: ``$DRINA_CACHE_DIR`` (default ``~/.cache/drina``) and a
+    hash of the kernels' sources (under ``root``, drina's package folder); None (numba's own place) when it
+    cannot be made or written."""
+    root = Path(__file__).resolve().parent if root is None else root
+    digest = hashlib.sha256()
+    for path in sorted([*root.glob("search/*.py"), *root.glob("world/*.py"), *root.glob("compiled.py")]):
+        digest.update(path.name.encode())
+        digest.update(path.read_bytes())
+    base = os.environ.get("DRINA_CACHE_DIR") or os.path.join(os.environ.get("XDG_CACHE_HOME") or "~/.cache", "drina")
+    where = Path(base).expanduser() / f"numba-{digest.hexdigest()[:16]}"
+    try:
+        where.mkdir(parents=True, exist_ok=True)
+    except OSError:
+        return None
+    return str(where) if os.access(where, os.W_OK) else None
+
+
+if not os.environ.get("NUMBA_CACHE_DIR"):  # (a cache directory the user chose stays theirs)
+    _dir = cache_dir()
+    if _dir is not None:
+        nb.config.CACHE_DIR = _dir
 
 #: The options of every compiled function.
 OPTIONS: dict[str, Any] = {"cache": True, "error_model": "numpy"}
