@@ -14,6 +14,7 @@ from drina.robot import ADJACENT, DIAGONAL, Robot
 from drina.search.fast_checker import FastChecker
 from drina.search.lattice import Lattice, paper_moves
 from drina.world.collision import CollisionChecker
+from drina.world.fast_geometry import _bucket_edges
 from drina.world.fast_primitives import clip_area, convex_hull, sat_penetration, seg_seg_dist
 from drina.world.fast_validity import centres_blocked
 from drina.world.map import Map
@@ -226,3 +227,20 @@ def test_clearance_grid_matches_point_clearance_on_concave_polygons_with_holes()
     got = grid_clearance(world, 0, 0, 0.25, len(gx), len(gy))
     pts = np.stack(np.meshgrid(gx, gy, indexing="ij"), axis=-1)
     assert np.abs(got - world.point_clearance(pts)).max() < 1e-9
+
+
+@SETTINGS
+@given(st.lists(st.tuples(*[st.floats(-20.0, 120.0)] * 4), max_size=30), st.integers(1, 12), st.integers(1, 12))
+def test_bucketed_edges_list_every_edge_whose_box_meets_the_bucket_in_edge_order(edges, bnx, bny) -> None:  # noqa: ANN001
+    edges = np.array(edges, dtype=np.float64).reshape(-1, 4)
+    bsize = 9.0
+    bstart, items = _bucket_edges(edges, bsize, bnx, bny)
+    assert len(bstart) == bnx * bny + 1 and bstart[-1] == len(items)
+    for b in range(bnx * bny):
+        i, j = divmod(b, bny)
+        want = [e for e, (x0, y0, x1, y1) in enumerate(edges)
+                if min(max(int(np.floor(min(x0, x1) / bsize)), 0), bnx - 1) <= i
+                <= min(max(int(np.floor(max(x0, x1) / bsize)), 0), bnx - 1)
+                and min(max(int(np.floor(min(y0, y1) / bsize)), 0), bny - 1) <= j
+                <= min(max(int(np.floor(max(y0, y1) / bsize)), 0), bny - 1)]
+        assert items[bstart[b]:bstart[b + 1]].tolist() == want

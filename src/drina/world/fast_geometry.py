@@ -197,26 +197,37 @@ def grid_clearance(world: Map, x0: float, y0: float, h: float, nx: int, ny: int,
                                far if cap is None else min(float(cap), far))
     gx = x0 + np.arange(nx) * h
     gy = y0 + np.arange(ny) * h
-    wx = np.minimum(gx, world.width - gx)[:, None]
-    wy = np.minimum(gy, world.height - gy)[None, :]
-    return np.minimum(d, np.minimum(wx, wy)) - world.inflation
+    # in place: on a big map each full-size temporary is hundreds of MB
+    np.minimum(d, np.minimum(gx, world.width - gx)[:, None], out=d)
+    np.minimum(d, np.minimum(gy, world.height - gy)[None, :], out=d)
+    d -= world.inflation
+    return d
 
 
 def _bucket_edges(edges: NDArray[np.float64], bsize: float, bnx: int, bny: int) -> tuple[NDArray, NDArray]:
-    """CSR lists of the edges whose bounding box meets each bucket (conservative)."""
-    lists: list[list[int]] = [[] for _ in range(bnx * bny)]
-    for e, (x0, y0, x1, y1) in enumerate(edges):
-        i0 = min(max(int(math.floor(min(x0, x1) / bsize)), 0), bnx - 1)
-        i1 = min(max(int(math.floor(max(x0, x1) / bsize)), 0), bnx - 1)
-        j0 = min(max(int(math.floor(min(y0, y1) / bsize)), 0), bny - 1)
-        j1 = min(max(int(math.floor(max(y0, y1) / bsize)), 0), bny - 1)
-        for i in range(i0, i1 + 1):
-            for j in range(j0, j1 + 1):
-                lists[i * bny + j].append(e)
+    """CSR lists of the edges whose bounding box meets each bucket (conservative), each list in edge order.
+
+    Vectorised (a big floor has a million buckets): every (bucket, edge) pair,
+    made in edge order and sorted stably by bucket.
+    """
+    if len(edges) == 0:
+        return np.zeros(bnx * bny + 1, dtype=np.int64), np.zeros(0, dtype=np.int64)
+    lo_x, hi_x = np.minimum(edges[:, 0], edges[:, 2]), np.maximum(edges[:, 0], edges[:, 2])
+    lo_y, hi_y = np.minimum(edges[:, 1], edges[:, 3]), np.maximum(edges[:, 1], edges[:, 3])
+    i0 = np.clip(np.floor(lo_x / bsize).astype(np.int64), 0, bnx - 1)
+    i1 = np.clip(np.floor(hi_x / bsize).astype(np.int64), 0, bnx - 1)
+    j0 = np.clip(np.floor(lo_y / bsize).astype(np.int64), 0, bny - 1)
+    j1 = np.clip(np.floor(hi_y / bsize).astype(np.int64), 0, bny - 1)
+    ni, nj = i1 - i0 + 1, j1 - j0 + 1
+    count = ni * nj
+    edge = np.repeat(np.arange(len(edges), dtype=np.int64), count)
+    # each pair's rank within its edge's box, row by row (i outer, j inner, as the loops of the lists did)
+    rank = np.arange(len(edge), dtype=np.int64) - np.repeat(np.cumsum(count) - count, count)
+    bucket = (i0[edge] + rank // nj[edge]) * bny + j0[edge] + rank % nj[edge]
+    order = np.argsort(bucket, kind="stable")
     bstart = np.zeros(bnx * bny + 1, dtype=np.int64)
-    bstart[1:] = np.cumsum([len(v) for v in lists])
-    items = np.array([e for v in lists for e in v], dtype=np.int64)
-    return bstart, items
+    bstart[1:] = np.cumsum(np.bincount(bucket, minlength=bnx * bny))
+    return bstart, edge[order]
 
 
 #: Scratch arrays for one thread of checks (numba allocates nothing per child with these).
