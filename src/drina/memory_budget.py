@@ -57,22 +57,44 @@ def _count(v: float) -> str:
     return f"{v:.0f}" if v < 1e9 else f"{v:.3g}"
 
 
+#: Bytes per lattice position of a map's preparation: clearance, masks, their labels and module 1's field.
+PREP_BYTES_PER_CELL = 22.0
+#: Bytes per position and module of the anytime refinement's path tube (four integer tables).
+TUBE_BYTES_PER_CELL = 32.0
+
+
 def grid_bytes(nx: float, ny: float, modules: int) -> float:
-    """Bytes the engines allocate per grid of ``nx`` x ``ny`` positions for ``modules`` modules.
+    """Bytes the engines allocate per grid of ``nx`` x ``ny`` positions for ``modules`` modules, everything counted.
 
     Clearance, masks, labels and the module-1 field (22 bytes a cell), one
     distance field per module (8 n) and the path tube's four integer tables (32 n).
     """
-    return float(nx) * float(ny) * (22.0 + 40.0 * modules)
+    return prep_bytes(nx, ny, modules, tube=True) + field_bytes(nx, ny, modules)
 
 
-def check_problem(problem: Any, *, successors: str | None = None, limit_gb: float = DEFAULT_MAX_MEMORY_GB) -> None:
-    """Refuse a problem whose grid, heading tables or successor table would pass the memory cap."""
+def prep_bytes(nx: float, ny: float, modules: int = 0, *, tube: bool = False) -> float:
+    """Bytes of a grid's preparation (see PREP_BYTES_PER_CELL), and of the path tube with ``tube``."""
+    return float(nx) * float(ny) * (PREP_BYTES_PER_CELL + (TUBE_BYTES_PER_CELL * modules if tube else 0.0))
+
+
+def field_bytes(nx: float, ny: float, modules: int) -> float:
+    """Bytes of one goal's module fields on a field grid of ``nx`` x ``ny`` cells."""
+    return float(nx) * float(ny) * 8.0 * modules
+
+
+def check_problem(problem: Any, *, successors: str | None = None, limit_gb: float = DEFAULT_MAX_MEMORY_GB,
+                  grid: float | None = None) -> None:
+    """Refuse a problem whose grid, heading tables or successor table would pass the memory cap.
+
+    ``grid`` is what the engine will allocate for the map's grids (bytes; an
+    engine that plans in windows of a big map knows it), else every grid
+    array over the whole map (:func:`grid_bytes`).
+    """
     world, robot, file = problem.world, problem.robot, problem.source
     res = world.resolution
     nx, ny = math.floor(world.width / res + 1e-9) + 1, math.floor(world.height / res + 1e-9) + 1
-    check(grid_bytes(nx, ny, robot.modules), field="map.resolution", file=file, limit_gb=limit_gb,
-          what=f"a grid of {_count(nx)} x {_count(ny)} positions at resolution {res:g}")
+    check(grid_bytes(nx, ny, robot.modules) if grid is None else grid, field="map.resolution", file=file,
+          limit_gb=limit_gb, what=f"a grid of {_count(nx)} x {_count(ny)} positions at resolution {res:g}")
     steps = 360.0 / problem.angle_step
     check(steps * robot.modules * 16.0, field="planner.angle_step", file=file, limit_gb=limit_gb,
           what=f"{steps:.3g} heading steps")

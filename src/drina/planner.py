@@ -206,13 +206,14 @@ def _make_engine(problem: Problem, engine: str | None, options: dict[str, Any]) 
         from_scenario.pop("max_memory_gb", None)  # a scenario-level field (the budget's) for an engine without one
     from_scenario.pop("snap", None)  # the planner's, not an engine's
     check_settings(problem)
-    memory_budget.check_problem(problem, limit_gb=limit_gb)
     # A scenario's options may be meant for another engine: those this one does not take are left out (and noted);
     # options given here, for this engine, must be ones it takes.
     ignored = sorted(k for k in from_scenario if accepted is not None and k not in accepted and k not in options)
-    check_options(name, options, accepted)
     opts = {k: v for k, v in from_scenario.items() if k not in ignored}
     opts.update(options)
+    grid = _grid_bytes(problem, name, opts)
+    memory_budget.check_problem(problem, limit_gb=limit_gb, grid=grid)
+    check_options(name, options, accepted)
     try:
         eng = factory(**opts)
     except InputError as exc:
@@ -224,8 +225,27 @@ def _make_engine(problem: Problem, engine: str | None, options: dict[str, Any]) 
     successors = eng.successor_set(problem.robot.modules) if hasattr(eng, "successor_set") else None
     if isinstance(eng, PaperEngine):
         successors = "paper"
-    memory_budget.check_problem(problem, successors=successors, limit_gb=limit_gb)
+    memory_budget.check_problem(problem, successors=successors, limit_gb=limit_gb, grid=grid)
     return name, eng, ignored
+
+
+#: Engines that plan a leg on a big map in a window about it (:mod:`drina.search.window`).
+WINDOWED_ENGINES = {"fast"}
+
+
+def _grid_bytes(problem: Problem, name: str, options: dict[str, Any]) -> float | None:
+    """What engine ``name`` will allocate for the map's grids: the largest first window's for an engine that plans
+    in windows (None: every grid array over the whole map, memory_budget's estimate)."""
+    if name not in WINDOWED_ENGINES:
+        return None
+    from drina.search import window
+
+    tube = options.get("refine") is True and options.get("anytime") is True
+    try:
+        return window.first_windows_bytes(problem.robot, problem.world, problem.start, problem.goals,
+                                          problem.angle_step, tube=tube)
+    except InputError:
+        return None  # a pose off the lattice: check_problem names it, after the whole map's estimate
 
 
 def plan(
@@ -398,9 +418,12 @@ class Planner:
             goals = [goals]
         problem = self._problem(_pose(start, "start"), tuple(_pose(g, f"goals[{i}]") for i, g in enumerate(goals)),
                                 Limits(float(time_limit), int(max_expansions)), name)
+        if self._lattice is None and not self._snap:
+            # the first query's lattice (and checker), kept for the next queries that start on it: made here, so
+            # that what the engine prepares for this query (keyed by the lattice) serves them too
+            self._checker, self._lattice, _ = check_problem(problem)
         result = run_mission(problem, self.engine_name, self.engine, snap=self._snap, on_progress=on_progress,
                              lattice=self._lattice, checker=self._checker)
         if self._lattice is None and result.problem is problem:
-            # the first query's lattice (and checker), kept for the next queries that start on it
             self._checker, self._lattice, _ = check_problem(problem)
         return result

@@ -9,13 +9,13 @@ from drina.world.map import Map
 
 
 def big_floor(time_limit: float) -> drina.Problem:
-    """20 m x 20 m at 1 cm with a few boxes, corner to corner: its distance fields alone take seconds."""
-    boxes = [[[x, y], [x + 60, y], [x + 60, y + 40], [x, y + 40]] for x in range(100, 1900, 400)
-             for y in range(100, 1900, 500)]
+    """50 m x 50 m at 1 cm with boxes, corner to corner: the whole floor's preparation alone takes seconds."""
+    boxes = [[[x, y], [x + 60, y], [x + 60, y + 40], [x, y + 40]] for x in range(100, 4900, 400)
+             for y in range(100, 4900, 500)]
     robot = Robot(4, 10)
     start = Pose(50.0, 50.0, robot.shape("O"))
-    goal = Pose(1950.0, 1950.0, robot.shape("O"))
-    return drina.Problem(robot, Map.from_polygons(2000, 2000, boxes), start, (goal,),
+    goal = Pose(4950.0, 4950.0, robot.shape("O"))
+    return drina.Problem(robot, Map.from_polygons(5000, 5000, boxes), start, (goal,),
                          Limits(time_limit, 10**7), angle_step=45.0, name="big-floor")
 
 
@@ -25,7 +25,7 @@ def test_a_time_limit_on_a_large_map_is_honoured():
     t0 = time.perf_counter()
     plan = drina.plan(big_floor(limit))
     took = time.perf_counter() - t0
-    assert plan.status == "limit_reached" and "while preparing" in plan.message, plan.message
+    assert plan.status == "limit_reached" and "time limit" in plan.message, plan.message
     assert plan.stats["time_s"] < limit + 1.0  # the limit is checked within preparation, with a generous margin
     assert took < limit + 5.0
 

@@ -77,6 +77,7 @@ from drina.errors import InputError
 from drina.kinematics import module_centres
 from drina.robot import Robot
 from drina.search import fast_kernels as K
+from drina.search import window
 from drina.search.base import LIMIT_REACHED, NO_PATH, SOLVED, Budget, Progress, SegmentResult, check_number, check_weight
 from drina.search.fast_improve import REFINE_SHARE, SPLIT_SHARE, Improvements
 from drina.search.fast_state import (  # noqa: F401 - _nbytes and _grow are used by the tests through here
@@ -95,6 +96,7 @@ from drina.search.fast_tube import _goal_labels, _grid_position, lattice_cell, p
 from drina.search.goal_fields import FieldCache, GoalFields, OutOfTime, check_time
 from drina.search.lattice import Lattice, successor_moves
 from drina.search.shortcut import shortcut
+from drina.search.window import WindowCache
 from drina.world.collision import EPS, CollisionChecker
 from drina.world.fast_geometry import Geo, build_geo, grid_clearance, make_work
 
@@ -222,6 +224,7 @@ class FastEngine(Improvements):
         self.paper_seed = paper_seed
         self._prepared: dict[int, tuple[Lattice, _Prepared]] = {}
         self._field_cache = FieldCache()  # shared with the copies that seed searches make
+        self._windows = WindowCache()  # a big map's windows (drina.search.window), shared as the field cache
         # before any budget starts: compiling (first run after installing) or loading the kernels
         # from numba's disk cache must not eat the caller's time limit
         warm_up()
@@ -237,7 +240,7 @@ class FastEngine(Improvements):
             return hit[1]
         robot = lattice.robot
         nx, ny = lattice.grid_shape
-        check_time(budget, "collision tables", segment)
+        check_time(budget, window.describe(lattice, "collision tables"), segment)
         theta0 = np.cumsum(np.asarray(lattice.q0, dtype=float))
         geo = build_geo(robot, lattice.world, theta0, lattice.angle_step, (lattice.origin.x, lattice.origin.y),
                         lattice.resolution)
@@ -253,6 +256,7 @@ class FastEngine(Improvements):
         del clearance
         check_time(budget, "free-space components", segment, nx * ny)
         labels, _ = ndimage.label(relaxed, structure=np.ones((3, 3), dtype=bool))
+        check_time(budget, "module 1's free-space components", segment, nx * ny)
         labels4, _ = ndimage.label(free1)
         prep = _Prepared(geo, free1, relaxed, labels, labels4)
         self._prepared = {id(lattice): (lattice, prep)}
@@ -298,7 +302,7 @@ class FastEngine(Improvements):
         if straight is not None:
             shape_k = np.round((np.asarray(straight[1:]) - lattice.q0[1:]) / lattice.angle_step).astype(np.int64)
         fparams = np.array([x0, y0, res, coef, robot.side * step_rad * self.straight_weight, self.align_weight, robot.side,
-                            1.0 if reverse else 0.0])
+                            1.0 if reverse else 0.0, *made.grid])
         no_tube = np.zeros((1, 1, n), dtype=np.int64)
         spec = K.Spec(moves, move_lin, move_cost, lo, size, stride, goal_c, goal_key, HEURISTICS[self.heuristic],
                       COSTS[self.cost], field4, mfields, fparams, shape_k, no_tube, no_tube)
@@ -314,7 +318,8 @@ class FastEngine(Improvements):
         budget: Budget,
         segment: int = 0,
     ) -> SegmentResult:
-        return self._interleaved(lattice, start, goal, budget, segment)
+        # a big map's leg in windows about it, each searched by _interleaved (drina.search.window)
+        return window.search(self, lattice, start, goal, budget, segment, self._windows)
 
     def _interleaved(self, lattice: Lattice, start: tuple[int, ...], goal: tuple[int, ...], budget: Budget,
                      segment: int) -> SegmentResult:

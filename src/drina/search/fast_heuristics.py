@@ -7,7 +7,7 @@ import math
 import numpy as np
 
 from drina.compiled import kernel
-from drina.search.fast_layout import H_MODULES, H_PAPER, P_ALIGN, P_ANGLE_COEF, P_RES, P_SHAPE_COEF, P_SIDE, P_X0, P_Y0
+from drina.search.fast_layout import H_MODULES, H_PAPER, P_ALIGN, P_ANGLE_COEF, P_FRES, P_FX0, P_FY0, P_SHAPE_COEF, P_SIDE
 
 
 # -- heuristics -------------------------------------------------------------------
@@ -54,15 +54,16 @@ def module_values(mfields, fp, cen, vals):  # noqa: ANN001, ANN201
     ``mfields`` and ``fp`` are the spec's ``mfields`` and ``fparams``.  It
     runs for every new state, so it is inlined (at numba's level) and takes
     arrays, not the spec (a call that passes the spec costs two atomic
-    reference count updates per array in it; see docs/engines.md).
+    reference count updates per array in it; see docs/engines.md).  The
+    fields' grid is the spec's ``P_FX0``, ``P_FY0``, ``P_FRES``.
     """
-    res = fp[P_RES]
+    res = fp[P_FRES]
     nx = mfields.shape[1]
     ny = mfields.shape[2]
     s = 0.0
     for i in range(cen.shape[0]):
-        gx = (cen[i, 0] - fp[P_X0]) / res
-        gy = (cen[i, 1] - fp[P_Y0]) / res
+        gx = (cen[i, 0] - fp[P_FX0]) / res
+        gy = (cen[i, 1] - fp[P_FY0]) / res
         ci = min(max(int(math.floor(gx)), 0), nx - 2)
         cj = min(max(int(math.floor(gy)), 0), ny - 2)
         v = _bilinear(mfields[i, ci, cj], mfields[i, ci + 1, cj], mfields[i, ci, cj + 1], mfields[i, ci + 1, cj + 1],

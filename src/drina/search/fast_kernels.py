@@ -11,6 +11,12 @@ being reopened, and :func:`ara_restart` rebuilds the open list from OPEN and
 INCONS for the next, lower weight.  A weight iteration ends when the goal's
 ``g`` is at most the smallest ``f`` in the open list (for the first solution
 that is the usual "goal popped").
+
+The loop inlines :mod:`drina.search.fast_heuristics` (``module_values`` and
+others).  numba's disk cache keys this file's kernels on this file alone, so
+a change there is compiled in only when this file changes too (its kernels
+then compile again): the module fields' own grid slots (``P_FX0``, ``P_FY0``,
+``P_FRES``, issue 24) came with this paragraph.
 """
 
 from __future__ import annotations

@@ -45,9 +45,11 @@ Spec = namedtuple(
 )
 # Spec.tube_c, tube_h (nx, ny, n): a tube about a path (see in_tube), or arrays of shape (1, 1, n): no tube
 # Spec.fparams slots
-P_X0, P_Y0, P_RES, P_ANGLE_COEF, P_SHAPE_COEF, P_ALIGN, P_SIDE, P_REVERSE = range(8)
+P_X0, P_Y0, P_RES, P_ANGLE_COEF, P_SHAPE_COEF, P_ALIGN, P_SIDE, P_REVERSE, P_FX0, P_FY0, P_FRES = range(11)
 # (P_REVERSE: 1 when the search runs from the goal to the start; each step is then tested from the child to
 # the parent, the direction the robot will drive it, since the execution model is not symmetric in time)
+# (P_FX0, P_FY0, P_FRES: where the module fields' point (0, 0) lies and their step; the lattice's x0, y0 and
+# resolution, except on a big map, whose fields are made on a coarser grid: see drina.search.window)
 
 
 def new_state(nodes: int, heap: int, hash_slots: int, weight: float, queues: int = 1, modules: int = 2) -> SearchState:

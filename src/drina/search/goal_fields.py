@@ -6,8 +6,12 @@ search.  :class:`FieldCache` makes them once per goal and keeps the last
 :data:`FIELDS_KEPT` goals' (a segment's forward search needs its goal's, its
 reverse search its start's, i.e. the previous goal's, which the previous
 segment's forward search made).  On a big lattice the fields are bounded by
-the mission (:data:`BOUNDED_FIELD_CELLS`).  :func:`check_time` is the
-deadline between preparation steps (raising :class:`OutOfTime`).
+the mission (:data:`BOUNDED_FIELD_CELLS`), and on a big map (see
+:mod:`drina.search.window`) the module fields are made on a grid
+:func:`~drina.search.window.field_scale` times coarser than the lattice's,
+over the cells whose block of lattice cells holds a point of the relaxed mask
+(:func:`coarse_mask`).  :func:`check_time` is the deadline between
+preparation steps (raising :class:`OutOfTime`).
 """
 
 from __future__ import annotations
@@ -23,6 +27,7 @@ from drina.kinematics import module_centres
 from drina.search.base import Budget, Progress
 from drina.search.fields import FieldTimeout, distance_field
 from drina.search.lattice import Lattice
+from drina.search.window import field_scale
 
 
 @dataclass
@@ -35,6 +40,8 @@ class GoalFields:
     centres: NDArray[np.float64]
     #: up to which distance each module's field is exact (inf: everywhere; see BOUNDED_FIELD_CELLS)
     exact_to: NDArray[np.float64]
+    #: the module fields' grid: where its point (0, 0) lies and its step (the lattice's, or coarser on a big map)
+    grid: tuple[float, float, float] = (0.0, 0.0, 1.0)
 
 
 #: How many goals' fields an engine keeps: a segment's two searches need its goal's and its start's (the
@@ -80,12 +87,27 @@ def check_time(budget: Budget | None, what: str, segment: int = 0, cells: float 
                                     detail=f"{what}, {cells / 1e6:.1f} M cells" if cells else what))
 
 
+def coarse_mask(mask: NDArray[np.bool_], k: int) -> NDArray[np.bool_]:
+    """The cells of a grid ``k`` (odd) times coarser: cell ``I`` is free when a cell of ``mask`` within ``k // 2`` of
+    ``k I`` (along each axis) is.  Every free cell of ``mask`` lies in the block of the coarse cell nearest to it,
+    so a chain of free cells maps to a chain of free coarse cells (no passage is lost)."""
+    if k == 1:
+        return mask
+    nx, ny = mask.shape
+    h = k // 2
+    cx, cy = -(-(nx - 1) // k) + 1, -(-(ny - 1) // k) + 1
+    padded = np.zeros((cx * k, cy * k), dtype=np.bool_)
+    padded[h:h + nx, h:h + ny] = mask
+    return padded.reshape(cx, k, cy, k).any(axis=(1, 3))
+
+
 class FieldCache:
     """Each goal's fields, made on first use and kept for the next :data:`FIELDS_KEPT` - 1 goals."""
 
     def __init__(self, kept: int = FIELDS_KEPT) -> None:
         self.kept = kept
         self._made: dict[tuple, GoalFields] = {}  # by (lattice, goal, fields wanted); kept in use order
+        self._coarse: tuple[Lattice, NDArray[np.bool_]] | None = None  # the last big map's coarse relaxed mask
 
     def get(self, lattice: Lattice, free1: NDArray[np.bool_], relaxed: NDArray[np.bool_], goal: tuple[int, ...],
             need_fields: bool, paper: bool, budget: Budget | None = None, segment: int = 0,
@@ -103,6 +125,8 @@ class FieldCache:
         if hit is not None and hit.lattice is lattice and self.covers(lattice, hit, probes):
             self._made[key] = hit  # most recently used last
             return hit
+        for other in [k for k, v in self._made.items() if v.lattice is not lattice]:
+            del self._made[other]  # another lattice's (a window that grew, another map): not needed again
         while len(self._made) >= self.kept:  # before making new ones: never more than ``kept`` alive
             self._made.pop(next(iter(self._made)))
         robot = lattice.robot
@@ -120,34 +144,50 @@ class FieldCache:
         centres = module_centres(robot, gx_[0], gy_[0], gq[0])
         x0 = lattice.origin.x + lattice.ix_min * res
         y0 = lattice.origin.y + lattice.iy_min * res
+        scale = field_scale(lattice)
+        fres = scale * res
+        mask = self.relaxed_mask(lattice, relaxed) if need_fields else relaxed
         # the paper's heuristic with one queue reads no module field (reachability uses the relaxed mask's labels)
-        mfields = np.zeros((n, nx, ny)) if need_fields else np.full((n, 2, 2), np.inf)
+        mfields = np.zeros((n, *mask.shape)) if need_fields else np.full((n, 2, 2), np.inf)
         exact_to = np.full(n, np.inf)
         for i, (cx, cy) in enumerate(centres if need_fields else ()):
-            check_time(budget, f"distance field of module {i + 1} of {n}", segment, nx * ny)
-            fi, fj = (cx - x0) / res, (cy - y0) / res
+            check_time(budget, f"distance field of module {i + 1} of {n}", segment, mask.size)
+            fi, fj = (cx - x0) / fres, (cy - y0) / fres
             si, sj, sd = [], [], []
             for a in range(int(math.floor(fi)) - 1, int(math.floor(fi)) + 3):
                 for b in range(int(math.floor(fj)) - 1, int(math.floor(fj)) + 3):
                     si.append(a)
                     sj.append(b)
-                    sd.append(math.hypot(a - fi, b - fj) * res)
-            mfields[i], exact_to[i] = make_field(relaxed, si, sj, sd, res, 16, budget,
+                    sd.append(math.hypot(a - fi, b - fj) * fres)
+            mfields[i], exact_to[i] = make_field(mask, si, sj, sd, fres, 16, budget,
                                              f"distance field of module {i + 1}", None if probes is None else probes[i],
                                              lattice.robot.side)
-        made = self._made[key] = GoalFields(lattice, field4, mfields, centres, exact_to)
+        made = self._made[key] = GoalFields(lattice, field4, mfields, centres, exact_to, (x0, y0, fres))
         return made
+
+    def relaxed_mask(self, lattice: Lattice, relaxed: NDArray[np.bool_]) -> NDArray[np.bool_]:
+        """The module fields' mask: ``relaxed`` itself, or on a big map its coarse_mask (made once per lattice)."""
+        scale = field_scale(lattice)
+        if scale == 1:
+            return relaxed
+        if self._coarse is None or self._coarse[0] is not lattice:
+            self._coarse = (lattice, coarse_mask(relaxed, scale))
+        return self._coarse[1]
 
     @staticmethod
     def probes(lattice: Lattice, start: tuple[int, ...] | None) -> list[tuple[int, int]] | None:
-        """The grid cells of the search's start centres, by which a big lattice's fields are bounded (else None)."""
+        """The field cells of the search's start centres, by which a big lattice's fields are bounded (else None)."""
         nx, ny = lattice.grid_shape
         if start is None or nx * ny <= BOUNDED_FIELD_CELLS:
             return None
-        from drina.search.fast import lattice_cell
-
+        k = field_scale(lattice)
+        fnx, fny = -(-(nx - 1) // k) + 1, -(-(ny - 1) // k) + 1
         x, y, q = lattice.states(np.asarray([start], dtype=np.int64))
-        return [lattice_cell(lattice, c) for c in module_centres(lattice.robot, x[0], y[0], q[0])]
+        x0 = lattice.origin.x + lattice.ix_min * lattice.resolution
+        y0 = lattice.origin.y + lattice.iy_min * lattice.resolution
+        step = k * lattice.resolution
+        return [(min(max(round((cx - x0) / step), 0), fnx - 1), min(max(round((cy - y0) / step), 0), fny - 1))
+                for cx, cy in module_centres(lattice.robot, x[0], y[0], q[0])]
 
     @staticmethod
     def covers(lattice: Lattice, made: GoalFields, probes: list[tuple[int, int]] | None) -> bool:
