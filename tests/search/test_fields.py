@@ -43,3 +43,19 @@ def test_a_passed_deadline_stops_the_field():
     with pytest.raises(FieldTimeout):
         distance_field(free, np.array([0]), np.array([0]), np.array([0.0]), 1.0, 16, deadline=time.perf_counter())
 
+
+
+def test_slow_cells_make_the_field_go_round_them_and_lose_no_cell():
+    free = np.ones((60, 60), dtype=bool)
+    free[30, :] = False
+    free[30, 10] = True  # a short way through the wall, which will be slow ...
+    free[30, 58] = True  # ... and a long one
+    slow = np.zeros_like(free)
+    slow[30, 10] = True
+    seed = (np.array([20]), np.array([10]), np.array([0.0]))
+    plain, _ = distance_field(free, *seed, 1.0, 8)
+    got, _ = distance_field(free, *seed, 1.0, 8, slow=slow, slow_factor=100.0)
+    assert plain[40, 10] < 25 < got[40, 10]  # through the slow cell at its length, then round it
+    assert np.array_equal(np.isfinite(got), np.isfinite(plain))  # every cell still reached
+    assert np.array_equal(distance_field(free, *seed, 1.0, 8, slow=slow, slow_factor=1.0)[0], plain)
+    assert np.all(got >= plain)

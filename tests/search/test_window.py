@@ -130,3 +130,20 @@ def test_a_coarse_mask_keeps_every_free_cell_in_its_nearest_coarse_cell() -> Non
         for a, b in zip(ci, cj, strict=True):  # free only where a cell of its block is
             lo_i, lo_j = max(a * k - k // 2, 0), max(b * k - k // 2, 0)
             assert mask[lo_i:a * k + k // 2 + 1, lo_j:b * k + k // 2 + 1].any()
+
+
+def test_a_gap_no_single_module_passes_is_tight_for_the_fields_of_a_big_map() -> None:
+    # two boxes' corners 13.6 cm apart diagonally (inflation 2, side 10: a module needs 14): the relaxed mask, with
+    # its res/sqrt2 of slack, lets a module centre through, which drew both searches of a 60 m mission into it
+    boxes = [[[900, 600], [997, 600], [997, 697], [900, 697]], [[1008, 500], [1100, 500], [1100, 592], [1008, 592]]]
+    problem = mission(floor(boxes, boxes=[]), (300, 700), (500, 700))
+    _, lattice, _ = check_problem(problem)
+    eng = drina.planner._fast_engine()
+    prep = eng._prepare(lattice)
+    mask, slow = eng._field_cache.field_masks(lattice, prep.free1, prep.relaxed)
+    k = window.field_scale(lattice)
+    i, j = 1002 - 300 - lattice.ix_min, 596 - 700 - lattice.iy_min  # the gap's middle, in the grid's cells
+    assert prep.relaxed[i, j] and not prep.free1[i - 1:i + 2, j - 1:j + 2].any()  # the relaxed mask passes it
+    i, j = round(i / k), round(j / k)
+    assert mask[i, j] and (slow | ~mask)[i - 1:i + 2, j - 1:j + 2].all()  # the cells about it: tight or blocked
+    assert slow.sum() < 30  # and nothing much else is tight

@@ -30,10 +30,13 @@ class FieldTimeout(Exception):
 def distance_field(free: NDArray[np.bool_], seeds_i: NDArray[np.int64], seeds_j: NDArray[np.int64],
                    seeds_d: NDArray[np.float64], res: float, neighbourhood: int,
                    deadline: float | None = None, *, probe: tuple[int, int] | None = None,
-                   reach: tuple[float, float] = (1.5, 100.0)) -> tuple[NDArray[np.float64], float]:
+                   reach: tuple[float, float] = (1.5, 100.0), slow: NDArray[np.bool_] | None = None,
+                   slow_factor: float = 1.0) -> tuple[NDArray[np.float64], float]:
     """Shortest path lengths over ``free`` cells from the seeds, as ``grid_dijkstra``; FieldTimeout past ``deadline``.
 
     Returns the field and the distance up to which it is exact (inf: all of it).
+    A move into a ``slow`` cell costs ``slow_factor`` times its length (the
+    paths avoid such cells where a way round is shorter; none is lost).
     With ``probe`` (a cell), the field stops once every cell nearer than
     ``a * d(probe) + b`` (``reach = (a, b)``, map units) is settled; every
     free cell beyond gets that bound, a lower bound of its distance (cells
@@ -41,7 +44,9 @@ def distance_field(free: NDArray[np.bool_], seeds_i: NDArray[np.int64], seeds_j:
     looked at between turns, so up to a turn more is settled.  A probe that
     is never reached leaves the field whole.
     """
-    ok, dist, off, via1, via2, cost, hd, hc, size = _setup(free, np.asarray(seeds_i, dtype=np.int64),
+    if slow is None:
+        slow, slow_factor = free, 1.0  # every move at its length (times 1.0: the same distances)
+    ok, dist, off, via1, via2, cost, hd, hc, size = _setup(free, slow, np.asarray(seeds_i, dtype=np.int64),
                                                            np.asarray(seeds_j, dtype=np.int64),
                                                            np.asarray(seeds_d, dtype=np.float64), float(res),
                                                            int(neighbourhood))
@@ -51,7 +56,7 @@ def distance_field(free: NDArray[np.bool_], seeds_i: NDArray[np.int64], seeds_j:
     while size > 0:
         if deadline is not None and time.perf_counter() >= deadline:
             raise FieldTimeout
-        size = _settle(ok, dist, off, via1, via2, cost, hd, hc, size, POPS_PER_TURN, limit)
+        size = _settle(ok, dist, off, via1, via2, cost, hd, hc, size, POPS_PER_TURN, limit, float(slow_factor))
         if at is not None and limit == math.inf and size > 0 and dist[at] <= hd[0]:  # the probe is settled
             limit = reach[0] * float(dist[at]) + reach[1]
         if size > 0 and hd[0] > limit:
@@ -67,17 +72,18 @@ def distance_field(free: NDArray[np.bool_], seeds_i: NDArray[np.int64], seeds_j:
 
 
 @kernel
-def _setup(free, seeds_i, seeds_j, seeds_d, res, neighbourhood):  # noqa: ANN001, ANN202
-    """grid_dijkstra's padded grid, moves and queue, with the seeds pushed."""
+def _setup(free, slow, seeds_i, seeds_j, seeds_d, res, neighbourhood):  # noqa: ANN001, ANN202
+    """grid_dijkstra's padded grid (0 blocked, 1 free, 2 free and slow), moves and queue, with the seeds pushed."""
     nx, ny = free.shape
     P = 2
     W = ny + 2 * P
     NP = (nx + 2 * P) * W
-    ok = np.zeros(NP, dtype=np.bool_)
+    ok = np.zeros(NP, dtype=np.uint8)
     for i in range(nx):
         base = (i + P) * W + P
         for j in range(ny):
-            ok[base + j] = free[i, j]
+            if free[i, j]:
+                ok[base + j] = 2 if slow[i, j] else 1
     dist = np.full(NP, np.inf)
     di = np.array([1, -1, 0, 0, 1, 1, -1, -1, 1, 2, 2, 1, -1, -2, -2, -1])
     dj = np.array([0, 0, 1, -1, 1, -1, 1, -1, 2, 1, -1, -2, -2, -1, 1, 2])
@@ -109,9 +115,9 @@ def _setup(free, seeds_i, seeds_j, seeds_d, res, neighbourhood):  # noqa: ANN001
 
 
 @kernel
-def _settle(ok, dist, off, via1, via2, cost, hd, hc, size, max_pops, limit):  # noqa: ANN001, ANN202
+def _settle(ok, dist, off, via1, via2, cost, hd, hc, size, max_pops, limit, slow_factor):  # noqa: ANN001, ANN202
     """Settle cells until the queue is empty (0), might overflow, ``max_pops`` were taken, or its head lies
-    beyond ``limit`` (its size)."""
+    beyond ``limit`` (its size).  A move into a slow cell (2) costs ``slow_factor`` times its length."""
     k = len(off)
     cap = len(hd)
     pops = 0
@@ -130,7 +136,7 @@ def _settle(ok, dist, off, via1, via2, cost, hd, hc, size, max_pops, limit):  # 
                 continue
             if t >= 8 and (not ok[c + via1[t]] or not ok[c + via2[t]]):
                 continue
-            nd = d + cost[t]
+            nd = d + (cost[t] * slow_factor if ok[a] == 2 else cost[t])
             if nd < dist[a]:
                 dist[a] = nd
                 size = _dpush(hd, hc, size, nd, a)

@@ -27,7 +27,7 @@ from drina.kinematics import module_centres
 from drina.search.base import Budget, Progress
 from drina.search.fields import FieldTimeout, distance_field
 from drina.search.lattice import Lattice
-from drina.search.window import field_scale
+from drina.search.window import field_scale, is_big
 
 
 @dataclass
@@ -55,22 +55,32 @@ BOUNDED_FIELD_CELLS = 2_000_000
 FIELD_REACH = (1.5, 10.0)
 
 
+#: On a big map, a move of a module field into a *tight* cell (one that a module centre may be near but where no
+#: lattice point within a cell has a single module's clearance, L/2: a gap a module cannot pass, which the
+#: relaxed mask's res/sqrt2 of slack lets through) costs this many times its length.  Without it, a diagonal
+#: gap of 13.6 cm between two boxes' corners (inflation 2, side 10) drew both searches of a 60 m mission into
+#: it from either side until the time limit; with it the fields go round such gaps unless no way round is
+#: shorter than the penalty, and no cell is lost (the fields stay finite wherever the relaxed mask reaches).
+TIGHT_FACTOR = 100.0
+
+
 class OutOfTime(Exception):
     """The time limit passed while preparing (caught by the search, which ends with ``limit_reached``)."""
 
 
 def make_field(free: NDArray[np.bool_], si: list, sj: list, sd: list, res: float, neighbourhood: int,
                budget: Budget | None, what: str, probe: tuple[int, int] | None = None, side: float = 0.0,
-               ) -> tuple[NDArray[np.float64], float]:
+               slow: NDArray[np.bool_] | None = None) -> tuple[NDArray[np.float64], float]:
     """A distance field (:func:`drina.search.fields.distance_field`), stopped by the budget's deadline.
 
     With ``probe`` it is bounded (see BOUNDED_FIELD_CELLS); returns the field and the distance it is exact to.
+    ``slow`` cells cost TIGHT_FACTOR times their length.
     """
     try:
         return distance_field(free, np.array(si, dtype=np.int64), np.array(sj, dtype=np.int64),
                               np.array(sd, dtype=np.float64), res, neighbourhood,
                               None if budget is None else budget.deadline, probe=probe,
-                              reach=(FIELD_REACH[0], FIELD_REACH[1] * side))
+                              reach=(FIELD_REACH[0], FIELD_REACH[1] * side), slow=slow, slow_factor=TIGHT_FACTOR)
     except FieldTimeout:
         raise OutOfTime(what) from None
 
@@ -101,13 +111,24 @@ def coarse_mask(mask: NDArray[np.bool_], k: int) -> NDArray[np.bool_]:
     return padded.reshape(cx, k, cy, k).any(axis=(1, 3))
 
 
+def _dilated(mask: NDArray[np.bool_]) -> NDArray[np.bool_]:
+    """``mask`` grown by one cell (its 8 neighbours)."""
+    out = mask.copy()
+    out[1:] |= mask[:-1]
+    out[:-1] |= mask[1:]
+    rows = out.copy()
+    out[:, 1:] |= rows[:, :-1]
+    out[:, :-1] |= rows[:, 1:]
+    return out
+
+
 class FieldCache:
     """Each goal's fields, made on first use and kept for the next :data:`FIELDS_KEPT` - 1 goals."""
 
     def __init__(self, kept: int = FIELDS_KEPT) -> None:
         self.kept = kept
         self._made: dict[tuple, GoalFields] = {}  # by (lattice, goal, fields wanted); kept in use order
-        self._coarse: tuple[Lattice, NDArray[np.bool_]] | None = None  # the last big map's coarse relaxed mask
+        self._coarse: tuple | None = None  # the last big map's field masks: (lattice, mask, slow)
 
     def get(self, lattice: Lattice, free1: NDArray[np.bool_], relaxed: NDArray[np.bool_], goal: tuple[int, ...],
             need_fields: bool, paper: bool, budget: Budget | None = None, segment: int = 0,
@@ -146,7 +167,7 @@ class FieldCache:
         y0 = lattice.origin.y + lattice.iy_min * res
         scale = field_scale(lattice)
         fres = scale * res
-        mask = self.relaxed_mask(lattice, relaxed) if need_fields else relaxed
+        mask, slow = self.field_masks(lattice, free1, relaxed) if need_fields else (relaxed, None)
         # the paper's heuristic with one queue reads no module field (reachability uses the relaxed mask's labels)
         mfields = np.zeros((n, *mask.shape)) if need_fields else np.full((n, 2, 2), np.inf)
         exact_to = np.full(n, np.inf)
@@ -161,18 +182,29 @@ class FieldCache:
                     sd.append(math.hypot(a - fi, b - fj) * fres)
             mfields[i], exact_to[i] = make_field(mask, si, sj, sd, fres, 16, budget,
                                              f"distance field of module {i + 1}", None if probes is None else probes[i],
-                                             lattice.robot.side)
+                                             lattice.robot.side, slow)
         made = self._made[key] = GoalFields(lattice, field4, mfields, centres, exact_to, (x0, y0, fres))
         return made
 
-    def relaxed_mask(self, lattice: Lattice, relaxed: NDArray[np.bool_]) -> NDArray[np.bool_]:
-        """The module fields' mask: ``relaxed`` itself, or on a big map its coarse_mask (made once per lattice)."""
-        scale = field_scale(lattice)
-        if scale == 1:
-            return relaxed
+    def field_masks(self, lattice: Lattice, free1: NDArray[np.bool_], relaxed: NDArray[np.bool_],
+                    ) -> tuple[NDArray[np.bool_], NDArray[np.bool_] | None]:
+        """The module fields' mask and its tight cells (see TIGHT_FACTOR): ``relaxed`` and none on a small map; on a
+        big map (made once per lattice) the coarse_mask of ``relaxed`` and the coarse cells that hold a tight
+        lattice point."""
+        if not is_big(lattice):
+            return relaxed, None
         if self._coarse is None or self._coarse[0] is not lattice:
-            self._coarse = (lattice, coarse_mask(relaxed, scale))
-        return self._coarse[1]
+            scale = field_scale(lattice)
+            tight = relaxed & ~_dilated(free1)
+            mask = coarse_mask(relaxed, scale)
+            # a coarse cell with a tight point is tight, and so are its neighbours: a coarse cell holds both sides
+            # of a gap, and a diagonal step between two of them would go round a single tight cell
+            slow = coarse_mask(tight, scale)
+            if scale > 1:
+                slow = _dilated(slow)
+            slow &= mask
+            self._coarse = (lattice, mask, slow)
+        return self._coarse[1], self._coarse[2]
 
     @staticmethod
     def probes(lattice: Lattice, start: tuple[int, ...] | None) -> list[tuple[int, int]] | None:
