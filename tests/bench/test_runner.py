@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 import os
 import subprocess
 import sys
@@ -9,8 +10,19 @@ import time
 from pathlib import Path
 
 import pytest
+import yaml
 
-from drina.bench.runner import Outcome, Task, peak_rss_kb, row_of, vm_hwm_kb, wait_with_deadline, warmup_problem
+from drina.bench.runner import (
+    LOWER_BOUND_MAX_VERTICES,
+    Outcome,
+    Task,
+    lower_bound_of,
+    peak_rss_kb,
+    row_of,
+    vm_hwm_kb,
+    wait_with_deadline,
+    warmup_problem,
+)
 from drina.bench.specs import parse_spec
 from drina.errors import InputError
 from drina.planner import check_problem
@@ -197,3 +209,18 @@ def test_a_generated_world_reports_its_family_expectation_and_witness(tmp_path: 
     killed = row_of(task, parse_spec("fast"), Outcome(-9, True, 30.0, 1, pre={"maxrss_kb": 1, "world_family": "tube",
                                                                             "expect": "solved"}), 100.0)
     assert (killed["world_family"], killed["correct"]) == ("tube", False)
+
+
+def test_no_lower_bound_for_a_map_with_too_many_obstacle_vertices(tmp_path):
+    boxes = [[[x, y], [x + 5, y], [x + 5, y + 5], [x, y + 5]] for x in range(20, 980, 15) for y in range(100, 160, 15)]
+    assert 4 * len(boxes) > LOWER_BOUND_MAX_VERTICES
+    scenario = {"format": "drina-scenario/1", "name": "many", "robot": {"modules": 2, "side": 10},
+                "map": {"size": [1000, 400], "resolution": 5, "obstacles": boxes},
+                "start": {"x": 50, "y": 50, "q": [0, 0]}, "goals": [{"x": 900, "y": 50, "q": [0, 0]}]}
+    path = tmp_path / "many.yaml"
+    path.write_text(yaml.safe_dump(scenario))
+    lb, why = lower_bound_of(str(path))
+    assert math.isnan(lb) and "obstacle vertices" in why
+    path.write_text(yaml.safe_dump({**scenario, "map": {**scenario["map"], "obstacles": boxes[:10]}}))
+    lb, why = lower_bound_of(str(path))
+    assert lb > 0 and why == ""

@@ -537,6 +537,12 @@ def lower_bounds(bench: BenchPlan) -> dict[str, float]:
     return bounds
 
 
+#: The module-travel lower bound's visibility graph has a pair per two of its vertices (about five per obstacle
+#: corner): on the 50 m floor's 1,608 corners that was 7 GB and minutes in the bench's parent, so maps with more
+#: obstacle vertices than this get none (the generated suite's have at most about 300).
+LOWER_BOUND_MAX_VERTICES = 1000
+
+
 def lower_bound_of(scenario: str) -> tuple[float, str]:
     """The scenario's module-travel lower bound, or ``(nan, why not)``."""
     from drina.scenario import load_scenario
@@ -546,7 +552,13 @@ def lower_bound_of(scenario: str) -> tuple[float, str]:
     except ImportError:
         return math.nan, "drina.search.heuristics.module_travel_lower_bound is not available"
     try:
-        return float(module_travel_lower_bound(load_scenario(scenario))), ""
+        problem = load_scenario(scenario)
+        vertices = sum(len(o.exterior.coords) - 1 + sum(len(r.coords) - 1 for r in o.interiors)
+                       for o in problem.world.obstacles)
+        if vertices > LOWER_BOUND_MAX_VERTICES:
+            return math.nan, (f"no module-travel lower bound for {Path(scenario).name}: its {vertices} obstacle vertices "
+                              f"are more than the bound's visibility graph is computed for ({LOWER_BOUND_MAX_VERTICES})")
+        return float(module_travel_lower_bound(problem)), ""
     except Exception as exc:  # a bound we cannot compute is reported, not fatal
         return math.nan, f"module_travel_lower_bound failed on {scenario}: {exc}"
 
