@@ -52,6 +52,9 @@ def test_every_returned_plan_is_valid(problem, engine):
     if plan.solved:
         assert validate_plan(plan, problem) == []
         assert np.isclose(plan.to_dict()["cost"]["module_travel"], plan.cost["module_travel"], atol=1e-5)
+    elif plan.status == "limit_reached":
+        # a mission stopped by a limit keeps the legs it solved: those states must be valid too
+        assert validate_plan(plan, problem) == []
     else:
         assert len(plan) == 0
 
