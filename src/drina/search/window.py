@@ -219,7 +219,9 @@ def search(engine: FastEngine, lattice: Lattice, start: tuple[int, ...], goal: t
     windows were tried (``windows``: cells, metres, status, seconds).
     """
     if not is_big(lattice):
-        return engine._interleaved(lattice, start, goal, budget, segment)
+        from drina.search.fast_pair import both_ways
+
+        return both_ways(engine, lattice, start, goal, budget, segment)
     margin = first_margin(lattice, start, goal)
     tries: list[dict[str, Any]] = []
     spent = [0, 0]
@@ -227,14 +229,16 @@ def search(engine: FastEngine, lattice: Lattice, start: tuple[int, ...], goal: t
         cells = window_cells(lattice, start, goal, margin)
         win = windows.get(lattice, cells)
         nx, ny = win.grid_shape
-        need = lattice_bytes(win, tube=engine.refine and engine.anytime)
+        need = lattice_bytes(win)
         t0 = time.perf_counter()
         if need > engine.max_memory:
             res = SegmentResult(LIMIT_REACHED, np.zeros((0, lattice.dims), dtype=np.int64), 0, 0,
                                 f"memory limit ({engine.max_memory / 1e9:g} GB) reached: a window of {nx} x {ny} "
                                 f"positions would need about {human(need)} to prepare")
         else:
-            res = engine._interleaved(win, start, goal, budget, segment)
+            from drina.search.fast_pair import both_ways  # (compiled code: not imported with this module)
+
+            res = both_ways(engine, win, start, goal, budget, segment)
         res.expansions += spent[0]
         res.generated += spent[1]
         res_m = (round(nx * lattice.resolution / 100.0, 2), round(ny * lattice.resolution / 100.0, 2))
