@@ -46,7 +46,6 @@ from drina.search.base import LIMIT_REACHED, NO_PATH, SOLVED, Budget, Progress, 
 from drina.search.fast_anytime import admissible, next_weight  # noqa: F401 - part of this module's interface
 from drina.search.fast_cells import _goal_labels, lattice_cell
 from drina.search.fast_options import ALIGN_WEIGHT, ANGLE_WEIGHT, CAPABILITIES, STRAIGHT_WEIGHT, FastOptions
-from drina.search.fast_pair import both_ways
 from drina.search.fast_state import (  # noqa: F401 - _nbytes and _grow are used by the tests through here
     _grow,
     _nbytes,
