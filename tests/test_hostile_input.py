@@ -181,7 +181,10 @@ SCENARIO_CORPUS = {
     "angle-step-1e-9": field_case(("planner", "angle_step"), 1e-9),
     "modules-1e9": field_case(("robot", "modules"), 10**9),
     "resolution-1e8": field_case(("map", "resolution"), 1e8),
-    "huge-map": field_case(("map", "size"), [20000, 20000]),
+    # a leg on a big map is prepared in a window about it (drina.search.window), so a huge map is refused when the
+    # mission needs all of it: here from one corner of a 200 m floor at 1 cm to the other
+    "huge-map": lambda tmp: write_yaml(tmp / "s.yaml", replaced(replaced(SCENARIO, ("map", "size"), [20000, 20000]),
+                                                                ("goals", 0, "x"), 19970)),
     "warp-drive": field_case(("planner",), {"engine": "warp-drive"}),
     "unknown-option": field_case(("planner",), {"no_such_option": True}),
     "max-memory-nonsense": field_case(("planner",), {"max_memory_gb": -1}),

@@ -93,8 +93,12 @@ def check_problem(problem: Any, *, successors: str | None = None, limit_gb: floa
     world, robot, file = problem.world, problem.robot, problem.source
     res = world.resolution
     nx, ny = math.floor(world.width / res + 1e-9) + 1, math.floor(world.height / res + 1e-9) + 1
+    from drina.search.window import WINDOW_MIN_CELLS  # (which imports this module)
+
+    big = nx * ny > WINDOW_MIN_CELLS
     check(grid_bytes(nx, ny, robot.modules) if grid is None else grid, field="map.resolution", file=file,
-          limit_gb=limit_gb, what=f"a grid of {_count(nx)} x {_count(ny)} positions at resolution {res:g}")
+          limit_gb=limit_gb, what=f"a grid of {_count(nx)} x {_count(ny)} positions at resolution {res:g}"
+          + (" (planned in windows: the largest first window about a leg)" if grid is not None and big else ""))
     steps = 360.0 / problem.angle_step
     check(steps * robot.modules * 16.0, field="planner.angle_step", file=file, limit_gb=limit_gb,
           what=f"{steps:.3g} heading steps")
