@@ -41,11 +41,11 @@ from drina.kinematics import module_centres
 from drina.robot import Robot
 from drina.search import fast_anytime as A
 from drina.search import fast_kernels as K
+from drina.search import window
 from drina.search.base import LIMIT_REACHED, NO_PATH, SOLVED, Budget, Progress, SegmentResult
 from drina.search.fast_anytime import admissible, next_weight  # noqa: F401 - part of this module's interface
 from drina.search.fast_cells import _goal_labels, lattice_cell
 from drina.search.fast_options import ALIGN_WEIGHT, ANGLE_WEIGHT, CAPABILITIES, STRAIGHT_WEIGHT, FastOptions
-from drina.search.fast_pair import both_ways
 from drina.search.fast_state import (  # noqa: F401 - _nbytes and _grow are used by the tests through here
     _grow,
     _nbytes,
@@ -62,6 +62,7 @@ from drina.search.lattice import Lattice, successor_moves
 from drina.search.options import validated
 from drina.search.shortcut import shortcut
 from drina.search.stats import SegmentStats
+from drina.search.window import WindowCache
 from drina.world.collision import EPS, CollisionChecker
 from drina.world.fast_geometry import Geo, build_geo, grid_clearance, make_work
 
@@ -149,6 +150,7 @@ class FastEngine:
         self._set(validated(FastOptions, options))
         self._prepared: dict[int, tuple[Lattice, _Prepared]] = {}
         self._field_cache = FieldCache()
+        self._windows = WindowCache()  # a big map's windows (drina.search.window)
         # before any budget starts: compiling (first run after installing) or loading the kernels
         # from numba's disk cache must not eat the caller's time limit
         warm_up()
@@ -170,7 +172,7 @@ class FastEngine:
             return hit[1]
         robot = lattice.robot
         nx, ny = lattice.grid_shape
-        check_time(budget, "collision tables", segment)
+        check_time(budget, window.describe(lattice, "collision tables"), segment)
         theta0 = np.cumsum(np.asarray(lattice.q0, dtype=float))
         geo = build_geo(robot, lattice.world, theta0, lattice.angle_step, (lattice.origin.x, lattice.origin.y),
                         lattice.resolution)
@@ -186,6 +188,7 @@ class FastEngine:
         del clearance
         check_time(budget, "free-space components", segment, nx * ny)
         labels, _ = ndimage.label(relaxed, structure=np.ones((3, 3), dtype=bool))
+        check_time(budget, "module 1's free-space components", segment, nx * ny)
         labels4, _ = ndimage.label(free1)
         prep = _Prepared(geo, free1, relaxed, labels, labels4)
         self._prepared = {id(lattice): (lattice, prep)}
@@ -231,7 +234,8 @@ class FastEngine:
         if straight is not None:
             shape_k = np.round((np.asarray(straight[1:]) - lattice.q0[1:]) / lattice.angle_step).astype(np.int64)
         frame = K.Frame(float(x0), float(y0), float(res), float(coef), float(robot.side * step_rad * STRAIGHT_WEIGHT),
-                        float(ALIGN_WEIGHT), float(robot.side), bool(reverse))
+                        float(ALIGN_WEIGHT), float(robot.side), bool(reverse),
+                        *(float(v) for v in made.grid))
         spec = K.Spec(moves, move_lin, move_cost, lo, size, stride, goal_c, goal_key, HEURISTICS[self.heuristic],
                       COSTS[self.cost], field4, mfields, frame, shape_k)
         return spec, centres
@@ -246,7 +250,8 @@ class FastEngine:
         budget: Budget,
         segment: int = 0,
     ) -> SegmentResult:
-        return both_ways(self, lattice, start, goal, budget, segment)
+        # a big map's leg in windows about it, each searched both ways (drina.search.window)
+        return window.search(self, lattice, start, goal, budget, segment, self._windows)
 
     def _shortcuts(self, lattice: Lattice, keys: NDArray[np.int64]) -> bool:
         """Whether a path of ``keys`` gets shortcut (the option, a successor set with direct paths, a stretch)."""

@@ -54,15 +54,16 @@ def module_values(mfields, frame, cen, vals):  # noqa: ANN001, ANN201
     ``mfields`` and ``frame`` are the spec's.  It
     runs for every new state, so it is inlined (at numba's level) and takes
     arrays, not the spec (a call that passes the spec costs two atomic
-    reference count updates per array in it; see docs/engines.md).
+    reference count updates per array in it; see docs/engines.md).  The
+    fields' grid is the frame's ``fx0``, ``fy0``, ``fres``.
     """
-    res = frame.res
+    res = frame.fres
     nx = mfields.shape[1]
     ny = mfields.shape[2]
     s = 0.0
     for i in range(cen.shape[0]):
-        gx = (cen[i, 0] - frame.x0) / res
-        gy = (cen[i, 1] - frame.y0) / res
+        gx = (cen[i, 0] - frame.fx0) / res
+        gy = (cen[i, 1] - frame.fy0) / res
         ci = min(max(int(math.floor(gx)), 0), nx - 2)
         cj = min(max(int(math.floor(gy)), 0), ny - 2)
         v = _bilinear(mfields[i, ci, cj], mfields[i, ci + 1, cj], mfields[i, ci, cj + 1], mfields[i, ci + 1, cj + 1],

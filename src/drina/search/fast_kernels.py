@@ -18,6 +18,7 @@ take the loop's tuples as the loop borrowed them (:func:`drina.compiled.borrowed
 reading an array out of a borrowed tuple makes no reference count update.
 The heuristic is :mod:`drina.search.fast_heuristics`, the open lists
 :mod:`drina.search.fast_heap`, the hash table :mod:`drina.search.fast_hash`.
+
 """
 
 from __future__ import annotations

@@ -41,8 +41,11 @@ SearchState = namedtuple(
 #: ``x0, y0`` the position of grid index ``lo``, ``res`` the grid step, ``angle_coef`` the angle term's factor per
 #: angle step, ``shape_coef`` and ``align`` the second queue's terms, ``side`` the module side; ``reverse``: the
 #: search runs from the goal to the start, so each step is tested from the child to the parent, the direction the
-#: robot will drive it (the execution model is not symmetric in time).
-Frame = namedtuple("Frame", ["x0", "y0", "res", "angle_coef", "shape_coef", "align", "side", "reverse"])
+#: robot will drive it (the execution model is not symmetric in time); ``fx0, fy0, fres``: where the module
+#: fields' point (0, 0) lies and their step (the lattice's ``x0, y0, res``, except on a big map, whose fields are
+#: made on a coarser grid: see drina.search.window).
+Frame = namedtuple("Frame", ["x0", "y0", "res", "angle_coef", "shape_coef", "align", "side", "reverse", "fx0", "fy0",
+                             "fres"])
 
 #: What the loop only reads: the moves, the lattice's bounds, the goal, the heuristic's fields, the frame.
 Spec = namedtuple(
