@@ -102,3 +102,21 @@ def test_ompl_reports_failure_on_the_no_path_case() -> None:
     assert row["status"] == "limit_reached" and row["solved"] is False
     assert 1.9 <= row["time_s"] <= 4.0
     assert row["state_checks"] > 0 and row["motion_checks"] > 0 and row["checks_per_s"] > 0  # counts, unsolved too
+
+
+def test_indexed_checks_are_the_array_checks() -> None:
+    """OMPL's callbacks read states by index into the checker's buffers: the same verdicts, counted."""
+    problem = load_scenario("narrow-gap")
+    v = DrinaValidity(problem)
+    rng = np.random.default_rng(5)
+    lo = np.array([0.0, 0.0, -360.0] + [lim[0] for lim in problem.robot.joint_limits])
+    hi = np.array([problem.world.width, problem.world.height, 360.0] + [lim[1] for lim in problem.robot.joint_limits])
+    states = rng.uniform(lo, hi, (300, len(lo)))
+    ok = [v.indexed_state_valid(list(s)) for s in states]
+    assert ok == [v.state_valid(s) for s in states] and any(ok) and not all(ok)
+    valid = states[np.array(ok)]
+    ends = valid[:-1] + (valid[1:] - valid[:-1]) * 0.1
+    verdicts = [v.indexed_motion_valid(list(a), list(b)) for a, b in zip(valid[:-1], ends, strict=True)]
+    assert verdicts == [v.motion_valid(a, b) for a, b in zip(valid[:-1], ends, strict=True)]
+    assert any(verdicts) and not all(verdicts)
+    assert (v.state_checks, v.motion_checks) == (600, 2 * len(ends))

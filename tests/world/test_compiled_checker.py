@@ -139,3 +139,62 @@ def test_bad_lattice_steps_are_refused() -> None:
     world = Map(10.0, 10.0, (), resolution=1.0, inflation=0.5)
     with pytest.raises(ValueError, match="angle_step"):
         CompiledChecker(Robot(2, 1.0), world, 1.0, 120.0)
+
+
+@settings(max_examples=12, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(cases(), st.integers(0, 2**31))
+def test_a_long_motion_is_its_substeps(case: tuple, seed: int) -> None:
+    """Motions of up to 20 sub-steps (several bisection levels) against the reference's verdict on every sub-step."""
+    robot, world, res, step = case
+    rng = np.random.default_rng(seed)
+    checker = CompiledChecker(robot, world, res, step)
+    ref = CollisionChecker(robot, world)
+    a, b = _steps(robot, world, checker, rng, 20 * res, min(8 * step, 179.0), 8)
+    for u, v in zip(a, b, strict=True):
+        k = checker.substeps(u, v)
+        pts = u + np.linspace(0.0, 1.0, k + 1)[:, None] * (v - u)
+        want = bool(ref.states_valid(*_split(pts[1:])).all() and ref.steps_valid(*_split(pts[:-1]), *_split(pts[1:])).all())
+        assert checker.motion_valid(u, v) == want
+
+
+def test_the_coarse_to_fine_order_tests_every_substep() -> None:
+    """A turn of k sub-steps whose only failing test is the sweep of sub-step j fails, for every k <= 8 and j <= k.
+
+    A straight three-module chain turns on the spot past a post that only the
+    corner of its last module sweeps: every sub-step end is clear, one
+    sub-step is not.  The expected verdict is the batched tests (compared with
+    the reference above) on every sub-step end and every sub-step, so a
+    sub-step left out of the bisection order would let a motion through.
+    """
+    robot = Robot(3, 4.0)
+    world = Map(120.0, 40.0, (box(69.9, 19.9, 70.1, 20.1),), resolution=1.0, inflation=0.1)
+    checker = CompiledChecker(robot, world, 1.0, 45.0)
+    failing: dict[int, set[int]] = {}
+    for k in range(1, 9):
+        for h0 in np.arange(-180.0, 180.0, 3.0):
+            u = np.array([60.0, 20.0, h0, 0.0, 0.0])
+            v = u + np.array([0.0, 0.0, 45.0 * k, 0.0, 0.0])
+            pts = u + np.linspace(0.0, 1.0, k + 1)[:, None] * (v - u)
+            states = checker.states_valid(*_split(pts))
+            steps = checker.steps_valid(*_split(pts[:-1]), *_split(pts[1:]))
+            assert checker.substeps(u, v) == k
+            assert checker.motion_valid(u, v) == bool(states[1:].all() and steps.all()), (k, h0)
+            if states.all() and (~steps).sum() == 1:
+                failing.setdefault(k, set()).add(int(np.flatnonzero(~steps)[0]) + 1)
+    assert all(failing.get(k) == set(range(1, k + 1)) for k in range(1, 9)), failing
+
+
+def test_the_buffered_entry_points_read_their_buffers() -> None:
+    """check_state and check_motion test what was written into state_in and motion_in, nothing cached."""
+    robot = Robot(3, 5.0)
+    world = Map(100.0, 40.0, (box(48, 0, 52, 40),), resolution=1.0, inflation=1.0)
+    checker = CompiledChecker(robot, world, 1.0, 5.0)
+    free, inside = np.array([20.0, 20.0, 0.0, 0.0, 0.0]), np.array([50.0, 20.0, 0.0, 0.0, 0.0])
+    for v, want in ((free, True), (inside, False), (free, True)):
+        checker.state_in[:] = v
+        assert checker.check_state() is want
+    for a, b, want in ((free, free + [10, 0, 0, 0, 0], True), (free, free + [50, 0, 0, 0, 0], False),
+                       (free, free + [0, 0, 90, 0, 0], True)):
+        checker.motion_in[0], checker.motion_in[1] = a, b
+        assert checker.check_motion() is want
+        assert checker.motion_valid(a, b) is want

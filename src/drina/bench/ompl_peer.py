@@ -127,10 +127,31 @@ class DrinaValidity:
         self.state_checks = 0
         self.motion_checks = 0
         self.errors: list[str] = []
+        # the per-call path of OMPL's callbacks: the checker's input buffers and bound entry points
+        self._coords = range(self.dim)
+        self._state_in, self._motion_in = self.compiled.state_in, self.compiled.motion_in
+        self._check_state, self._check_motion = self.compiled.check_state, self.compiled.check_motion
 
     def state_valid(self, v: NDArray[np.float64]) -> bool:
         self.state_checks += 1
         return self.compiled.state_valid(v)
+
+    def indexed_state_valid(self, state: Any) -> bool:
+        """:meth:`state_valid` of a state read by index (an OMPL state): copied into the checker's buffer, no allocation."""
+        self.state_checks += 1
+        row = self._state_in
+        for i in self._coords:
+            row[i] = state[i]
+        return self._check_state()
+
+    def indexed_motion_valid(self, s1: Any, s2: Any) -> bool:
+        """:meth:`motion_valid` of two states read by index (OMPL states), as :meth:`indexed_state_valid`."""
+        self.motion_checks += 1
+        a, b = self._motion_in
+        for i in self._coords:
+            a[i] = s1[i]
+            b[i] = s2[i]
+        return self._check_motion()
 
     def substeps(self, a: NDArray[np.float64], b: NDArray[np.float64]) -> NDArray[np.float64]:
         """States from a to b (both included) on the straight line, no sub-step above one lattice step."""
@@ -174,16 +195,13 @@ def _motion_validator_class() -> type:
         def __init__(self, si: Any, validity: DrinaValidity) -> None:
             super().__init__(si)
             self.validity = validity
-            self.dim = validity.dim
+            self.check = validity.indexed_motion_valid
 
         def checkMotion(self, s1: Any, s2: Any, last_valid: Any = None) -> bool:  # noqa: N802 - OMPL's name
-            v = self.validity
             try:
-                a = np.array([s1[i] for i in range(self.dim)])
-                b = np.array([s2[i] for i in range(self.dim)])
-                return v.motion_valid(a, b)
+                return self.check(s1, s2)
             except Exception as exc:  # an exception must not cross into OMPL's C++
-                v.errors.append(f"motion check failed: {exc!r}")
+                self.validity.errors.append(f"motion check failed: {exc!r}")
                 return False
 
     return DrinaMotionValidator
@@ -239,9 +257,11 @@ def solve_with_ompl(
     space.setBounds(bounds)
     si = ob.SpaceInformation(space)
 
+    check_state = validity.indexed_state_valid
+
     def is_valid(state: Any) -> bool:
         try:
-            return validity.state_valid(np.array([state[i] for i in range(dim)]))
+            return check_state(state)
         except Exception as exc:  # never let an exception cross into OMPL's C++
             validity.errors.append(f"state check failed: {exc!r}")
             return False

@@ -22,18 +22,38 @@ The same guarantee as the fast engine's: the answers are the reference's
 (with ``inflation == 0`` a subset of them, see :mod:`drina.world.fast_geometry`).
 :meth:`CompiledChecker.motion_valid` checks one straight-line motion cut into
 sub-steps of at most one lattice step in every coordinate, in one compiled
-call.  One checker is not safe to use from several threads at once (it keeps
-its scratch arrays and tables); the compiled calls hold the GIL.
+call, coarse to fine so that an invalid motion fails early: the end state
+first, then the other sub-step ends in bisection order (the middle, the
+quarters, ...; as OMPL's ``DiscreteMotionValidator``), then the sub-steps
+themselves in the same order.  The verdict is the conjunction of the same
+tests in any order, so the order changes the time, not the answer.
+
+A call from Python to a compiled function costs more than a short test when
+its arguments are many arrays in tuples (numba works out their types and
+unpacks each on every call: about 10 microseconds for the ``Geo`` and
+``Work`` tuples).  So the checker keeps its tables, scratch arrays and two
+input buffers in one compiled record (a numba ``StructRef``) and calls the
+compiled entry points of :func:`_ctx_state` and :func:`_ctx_motion` with
+that record alone (:meth:`CompiledChecker.check_state`,
+:meth:`CompiledChecker.check_motion`: write the state or the motion's ends
+into :attr:`CompiledChecker.state_in` / :attr:`CompiledChecker.motion_in`
+first), well under a microsecond of call overhead.  One checker is not safe
+to use from several threads at once (it keeps its scratch arrays and
+tables); the compiled calls hold the GIL.
 """
 
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import numpy as np
+from numba import typeof
+from numba.core import types
+from numba.experimental import structref
 from numpy.typing import ArrayLike, NDArray
 
-from drina.compiled import kernel
+from drina.compiled import borrowed, kernel
 from drina.robot import JOINT_SLACK, Robot
 from drina.world.fast_geometry import F_STEP, I_N, Geo, build_geo, fk, make_work
 from drina.world.fast_validity import centres_of, parent_bounds, state_clear, step_clear
@@ -65,7 +85,15 @@ class CompiledChecker:
         self.lo = np.array([lim[0] for lim in robot.joint_limits], dtype=float) - JOINT_SLACK
         self.hi = np.array([lim[1] for lim in robot.joint_limits], dtype=float) + JOINT_SLACK
         self.max_step = np.array([res, res] + [float(angle_step)] * n)
-        self._scratch = _Scratch(n)
+        self._scratch = s = _Scratch(n)
+        #: Input of :meth:`check_state`: one state ``(x, y, q1..qn)``.
+        self.state_in = np.zeros(2 + n)
+        #: Input of :meth:`check_motion`: row 0 the motion's start, row 1 its end.
+        self.motion_in = np.zeros((2, 2 + n))
+        self._ctx = _Ctx(self.geo, self.work, self.lo, self.hi, self.max_step, s.m0, s.dk, s.corners, s.hinges, s.cen,
+                         s.qcur, s.qa, s.qb, self.state_in, self.motion_in)
+        self._state_entry = _entry(_ctx_state, self._ctx)
+        self._motion_entry = _entry(_ctx_motion, self._ctx)
 
     def states_valid(self, x: ArrayLike, y: ArrayLike, q: ArrayLike) -> NDArray[np.bool_]:
         """Whether each state is in its joint ranges and free of collisions (shape of ``x``)."""
@@ -75,10 +103,13 @@ class CompiledChecker:
         return out.reshape(shape)
 
     def state_valid(self, v: ArrayLike) -> bool:
-        """One state given as a vector ``(x, y, q1..qn)`` (the shortest path for a single test)."""
-        v = np.ascontiguousarray(v, dtype=np.float64)
-        s = self._scratch
-        return bool(_vector_ok(self.geo, self.lo, self.hi, v, s.m0, s.corners, s.hinges, s.cen, s.qa))
+        """One state given as a vector ``(x, y, q1..qn)``."""
+        self.state_in[:] = v
+        return self._state_entry(self._ctx)
+
+    def check_state(self) -> bool:
+        """Whether the state in :attr:`state_in` is valid (the shortest path for a single test)."""
+        return self._state_entry(self._ctx)
 
     def steps_valid(self, xa: ArrayLike, ya: ArrayLike, qa: ArrayLike,
                     xb: ArrayLike, yb: ArrayLike, qb: ArrayLike) -> NDArray[np.bool_]:
@@ -101,11 +132,13 @@ class CompiledChecker:
         any coordinate; every sub-step's end state (not ``a``) and every
         sub-step are tested, in one compiled call.
         """
-        a = np.ascontiguousarray(a, dtype=np.float64)
-        b = np.ascontiguousarray(b, dtype=np.float64)
-        s = self._scratch
-        return bool(_motion_ok(self.geo, self.work, self.lo, self.hi, a, b, self.max_step, s.m0, s.dk, s.corners,
-                               s.hinges, s.cen, s.qcur, s.qa, s.qb))
+        self.motion_in[0] = a
+        self.motion_in[1] = b
+        return self._motion_entry(self._ctx)
+
+    def check_motion(self) -> bool:
+        """:meth:`motion_valid` of the motion in :attr:`motion_in` (row 0 to row 1)."""
+        return self._motion_entry(self._ctx)
 
     def substeps(self, a: ArrayLike, b: ArrayLike) -> int:
         """How many sub-steps :meth:`motion_valid` cuts the motion a -> b into."""
@@ -125,6 +158,38 @@ class _Scratch:
         self.qcur = np.zeros(n)
         self.qa = np.zeros(n)
         self.qb = np.zeros(n)
+
+
+@structref.register
+class _CtxType(types.StructRef):
+    """The numba type of :class:`_Ctx`."""
+
+    def preprocess_fields(self, fields: Any) -> tuple:
+        return tuple((name, types.unliteral(t)) for name, t in fields)
+
+
+class _Ctx(structref.StructRefProxy):
+    """One checker's tables, scratch arrays and input buffers as one compiled record (one cheap argument)."""
+
+
+_CTX_FIELDS = ["geo", "work", "lo", "hi", "max_step", "m0", "dk", "corners", "hinges", "cen", "qcur", "qa", "qb",
+               "state_in", "motion_in"]
+structref.define_proxy(_Ctx, _CtxType, _CTX_FIELDS)
+
+
+def _entry(dispatcher: Any, ctx: _Ctx) -> Any:
+    """The compiled entry point of ``dispatcher`` for the record ``ctx``: no type dispatch on each call.
+
+    A dispatcher works out its arguments' types on every call; the
+    compiled overload's own entry point only unpacks them.  It is called
+    with this one record, whose type it was compiled for, and nothing
+    else.  Falls back to the dispatcher where numba keeps no entry point.
+    """
+    dispatcher(ctx)  # compile (or load from numba's cache) the overload for this record type
+    for cres in dispatcher.overloads.values():
+        if cres.signature.args == (typeof(ctx),):
+            return getattr(cres, "entry_point", dispatcher)
+    return dispatcher
 
 
 def _states(x: ArrayLike, y: ArrayLike, q: ArrayLike) -> tuple[NDArray, NDArray, NDArray, tuple[int, ...]]:
@@ -167,10 +232,21 @@ def _state_ok(geo, lo, hi, x, y, q, m0, corners, hinges, cen):  # noqa: ANN001, 
 
 
 @kernel
-def _vector_ok(geo, lo, hi, v, m0, corners, hinges, cen, q):  # noqa: ANN001, ANN202
+def _ctx_state(c):  # noqa: ANN001, ANN202
+    """The state in ``c.state_in``."""
+    geo = borrowed(c.geo)
+    v = c.state_in
+    q = c.qa
     for i in range(geo.ip[I_N]):
         q[i] = v[2 + i]
-    return _state_ok(geo, lo, hi, v[0], v[1], q, m0, corners, hinges, cen)
+    return _state_ok(geo, c.lo, c.hi, v[0], v[1], q, c.m0, c.corners, c.hinges, c.cen)
+
+
+@kernel
+def _ctx_motion(c):  # noqa: ANN001, ANN202
+    """The motion from ``c.motion_in[0]`` to ``c.motion_in[1]``."""
+    return _motion_ok(borrowed(c.geo), borrowed(c.work), c.lo, c.hi, c.motion_in[0], c.motion_in[1], c.max_step,
+                      c.m0, c.dk, c.corners, c.hinges, c.cen, c.qcur, c.qa, c.qb)
 
 
 @kernel
@@ -230,30 +306,70 @@ def _steps_ok(geo, w, lo, hi, xa, ya, qa, xb, yb, qb, m0, dk, corners, hinges, c
 
 
 @kernel
-def _motion_ok(geo, w, lo, hi, a, b, max_step, m0, dk, corners, hinges, cen, qcur, qa, qb):  # noqa: ANN001, ANN202
-    """Every sub-step of the line a -> b and its end state is valid (a itself is not tested)."""
-    n = geo.ip[I_N]
-    dim = len(a)
+def _substep_count(a, b, max_step):  # noqa: ANN001, ANN202
     k = 1.0
-    for i in range(dim):
+    for i in range(len(a)):
         k = max(k, math.ceil(abs(b[i] - a[i]) / max_step[i] - 1e-9))
-    steps = int(k)
-    xa = a[0]
-    ya = a[1]
-    for i in range(n):
-        qa[i] = a[2 + i]
-    for t in range(1, steps + 1):
-        f = t / steps
-        xb = a[0] + f * (b[0] - a[0])
-        yb = a[1] + f * (b[1] - a[1])
-        for i in range(n):
-            qb[i] = a[2 + i] + f * (b[2 + i] - a[2 + i])
-        if not _state_ok(geo, lo, hi, xb, yb, qb, m0, corners, hinges, cen):
-            return False
-        if not _step_ok(geo, w, lo, hi, xa, ya, qa, xb, yb, qb, m0, dk, corners, hinges, cen, qcur):
-            return False
-        xa = xb
-        ya = yb
-        for i in range(n):
-            qa[i] = qb[i]
+    return int(k)
+
+
+@kernel
+def _top(steps):  # noqa: ANN001, ANN202
+    """The largest power of two below ``steps`` (1 when ``steps <= 2``): the first stride of the bisection order."""
+    s = 1
+    while 2 * s < steps:
+        s *= 2
+    return s
+
+
+@kernel
+def _point(a, b, t, steps, q):  # noqa: ANN001, ANN202
+    """Sub-step end ``t`` of ``steps`` on the line a -> b: its x and y; its angles into ``q`` (t = steps is b exactly)."""
+    if t == steps:
+        for i in range(len(q)):
+            q[i] = b[2 + i]
+        return b[0], b[1]
+    f = t / steps
+    for i in range(len(q)):
+        q[i] = a[2 + i] + f * (b[2 + i] - a[2 + i])
+    return a[0] + f * (b[0] - a[0]), a[1] + f * (b[1] - a[1])
+
+
+@kernel
+def _motion_ok(geo, w, lo, hi, a, b, max_step, m0, dk, corners, hinges, cen, qcur, qa, qb):  # noqa: ANN001, ANN202
+    """Every sub-step of the line a -> b and every sub-step end is valid (a itself is not tested).
+
+    Coarse to fine: the end state, then the other ends in bisection order
+    (sub-step end ``t`` for ``t`` an odd multiple of the stride, the stride
+    halving from :func:`_top` to 1: every ``t`` in ``1 .. steps-1`` once),
+    then the sub-steps ending at those ``t`` in the same order.  States
+    first: they are the cheaper test, and the step test assumes valid ends.
+    """
+    steps = _substep_count(a, b, max_step)
+    x, y = _point(a, b, steps, steps, qb)
+    if not _state_ok(geo, lo, hi, x, y, qb, m0, corners, hinges, cen):
+        return False
+    s = _top(steps)
+    while s >= 1:
+        for t in range(s, steps, 2 * s):
+            x, y = _point(a, b, t, steps, qb)
+            if not _state_ok(geo, lo, hi, x, y, qb, m0, corners, hinges, cen):
+                return False
+        s //= 2
+    if not _substep_ok(geo, w, lo, hi, a, b, steps, steps, m0, dk, corners, hinges, cen, qcur, qa, qb):
+        return False
+    s = _top(steps)
+    while s >= 1:
+        for t in range(s, steps, 2 * s):
+            if not _substep_ok(geo, w, lo, hi, a, b, t, steps, m0, dk, corners, hinges, cen, qcur, qa, qb):
+                return False
+        s //= 2
     return True
+
+
+@kernel
+def _substep_ok(geo, w, lo, hi, a, b, t, steps, m0, dk, corners, hinges, cen, qcur, qa, qb):  # noqa: ANN001, ANN202
+    """The sub-step that ends at sub-step end ``t`` of the line a -> b."""
+    xa, ya = _point(a, b, t - 1, steps, qa)
+    xb, yb = _point(a, b, t, steps, qb)
+    return _step_ok(geo, w, lo, hi, xa, ya, qa, xb, yb, qb, m0, dk, corners, hinges, cen, qcur)
