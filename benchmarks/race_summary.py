@@ -2,6 +2,9 @@
 
     python benchmarks/race_summary.py benchmarks/ompl-race/*/results.csv
 
+A second table gives, per planner over every run, the checks per second:
+minimum, median, and how many runs made at least 20,000 (the issue's target).
+
 A run counts as correct when it solved (or, on an infeasible world, when it
 answered ``no_path``); the median time is over every run, a failed run with
 its time (about the budget).  Shipped scenarios count each as its own family.
@@ -56,5 +59,33 @@ def summary(paths: list[str]) -> str:
     return "\n".join(lines)
 
 
+#: The issue's target of checks per second on every OMPL run.
+TARGET_CPS = 20_000.0
+
+
+def checks_table(paths: list[str]) -> str:
+    """Per planner: runs with a rate, min / median checks per second, runs at :data:`TARGET_CPS` or more."""
+    rates: dict[str, list[float]] = defaultdict(list)
+    runs: dict[str, int] = defaultdict(int)
+    for path in paths:
+        with open(path, newline="") as fh:
+            for row in csv.DictReader(fh):
+                runs[row["planner"]] += 1
+                if row.get("checks_per_s"):
+                    rates[row["planner"]].append(float(row["checks_per_s"]))
+    lines = ["| planner | runs (with a rate) | min checks/s | median checks/s | runs at 20k/s or more |",
+             "|---|---|---|---|---|"]
+    for p, n in runs.items():
+        r = rates.get(p, [])
+        if not r:
+            lines.append(f"| `{p}` | {n} (0) | – | – | – |")
+            continue
+        met = sum(v >= TARGET_CPS for v in r)
+        lines.append(f"| `{p}` | {n} ({len(r)}) | {min(r):,.0f} | {statistics.median(r):,.0f} | {met}/{len(r)} |")
+    return "\n".join(lines)
+
+
 if __name__ == "__main__":
     print(summary(sys.argv[1:]))
+    print()
+    print(checks_table(sys.argv[1:]))
