@@ -2,8 +2,11 @@
 
     python benchmarks/race_summary.py benchmarks/ompl-race/*/results.csv
 
-A second table gives, per planner over every run, the checks per second:
-minimum, median, and how many runs made at least 20,000 (the issue's target).
+A second table puts drina's ``fast`` against the best OMPL planner of each
+family (the highest success rate, then the lowest median time): both rates,
+both medians and their ratio.  A third gives, per planner over every run, the
+checks per second: minimum, median, and how many runs made at least 20,000
+(the issue's target).
 
 A run counts as correct when it solved (or, on an infeasible world, when it
 answered ``no_path``); the median time is over every run, a failed run with
@@ -32,7 +35,8 @@ def _ok(row: dict[str, str]) -> bool:
     return row["solved"] == "True" or (no_path and row["status"] == "no_path")
 
 
-def summary(paths: list[str]) -> str:
+def _runs(paths: list[str]) -> tuple[dict[tuple[str, str], list[dict[str, str]]], list[str], list[str]]:
+    """Rows by (family, planner); the planners in order of appearance; the families, generated ones first."""
     runs: dict[tuple[str, str], list[dict[str, str]]] = defaultdict(list)
     planners: list[str] = []
     for path in paths:
@@ -42,6 +46,33 @@ def summary(paths: list[str]) -> str:
                 if row["planner"] not in planners:
                     planners.append(row["planner"])
     families = sorted({f for f, _ in runs}, key=lambda f: (f.startswith(("narrow", "no-", "open", "paper")), f))
+    return runs, planners, families
+
+
+def _median_time(rows: list[dict[str, str]]) -> float:
+    return statistics.median(float(r["time_s"] or 0) for r in rows)
+
+
+def versus(paths: list[str], ours: str = "fast") -> str:
+    """Per family: ``ours`` against the best OMPL planner (success rate first, then median time)."""
+    runs, planners, families = _runs(paths)
+    lines = ["| family | `fast`: correct, median s | best OMPL planner | its correct, median s | OMPL ÷ fast median |",
+             "|---|---|---|---|---|"]
+    for fam in families:
+        mine = runs.get((fam, ours), [])
+        if not mine:
+            continue
+        peers = [(p, runs[(fam, p)]) for p in planners if p.startswith("ompl:") and runs.get((fam, p))]
+        best, rows = min(peers, key=lambda pr: (-sum(_ok(r) for r in pr[1]) / len(pr[1]), _median_time(pr[1])))
+        t0, t1 = _median_time(mine), _median_time(rows)
+        ratio = "–" if t0 <= 0 else f"{t1 / t0:.2f}" if t1 / t0 < 10 else f"{t1 / t0:,.0f}"
+        lines.append(f"| {fam} | {sum(_ok(r) for r in mine)}/{len(mine)}, {t0:.3f} | `{best}` | "
+                     f"{sum(_ok(r) for r in rows)}/{len(rows)}, {t1:.3f} | {ratio} |")
+    return "\n".join(lines)
+
+
+def summary(paths: list[str]) -> str:
+    runs, planners, families = _runs(paths)
     head = "| family | " + " | ".join(f"`{p}`" for p in planners) + " |"
     lines = [head, "|---" * (len(planners) + 1) + "|"]
     for fam in families:
@@ -51,7 +82,7 @@ def summary(paths: list[str]) -> str:
             if not rows:
                 cells.append("–")
                 continue
-            t = statistics.median(float(r["time_s"] or 0) for r in rows)
+            t = _median_time(rows)
             cps = [float(r["checks_per_s"]) for r in rows if r.get("checks_per_s")]
             rate = f", {statistics.median(cps) / 1000:.0f}k/s" if cps else ""
             cells.append(f"{sum(_ok(r) for r in rows)}/{len(rows)}, {t:.2f} s{rate}")
@@ -87,5 +118,7 @@ def checks_table(paths: list[str]) -> str:
 
 if __name__ == "__main__":
     print(summary(sys.argv[1:]))
+    print()
+    print(versus(sys.argv[1:]))
     print()
     print(checks_table(sys.argv[1:]))
