@@ -90,8 +90,8 @@ class CompiledChecker:
         self.state_in = np.zeros(2 + n)
         #: Input of :meth:`check_motion`: row 0 the motion's start, row 1 its end.
         self.motion_in = np.zeros((2, 2 + n))
-        self._ctx = _Ctx(self.geo, self.work, self.lo, self.hi, self.max_step, s.m0, s.dk, s.corners, s.hinges, s.cen,
-                         s.qcur, s.qa, s.qb, self.state_in, self.motion_in)
+        self._ctx = _new_ctx(self.geo, self.work, self.lo, self.hi, self.max_step, s.m0, s.dk, s.corners, s.hinges,
+                             s.cen, s.qcur, s.qa, s.qb, self.state_in, self.motion_in)
         self._state_entry = _entry(_ctx_state, self._ctx)
         self._motion_entry = _entry(_ctx_motion, self._ctx)
 
@@ -175,6 +175,12 @@ class _Ctx(structref.StructRefProxy):
 _CTX_FIELDS = ["geo", "work", "lo", "hi", "max_step", "m0", "dk", "corners", "hinges", "cen", "qcur", "qa", "qb",
                "state_in", "motion_in"]
 structref.define_proxy(_Ctx, _CtxType, _CTX_FIELDS)
+
+
+@kernel
+def _new_ctx(geo, work, lo, hi, max_step, m0, dk, corners, hinges, cen, qcur, qa, qb, state_in, motion_in):  # noqa: ANN001, ANN202
+    """A :class:`_Ctx` built by compiled code numba caches on disk (``_Ctx(...)`` from Python compiles in every process)."""
+    return _Ctx(geo, work, lo, hi, max_step, m0, dk, corners, hinges, cen, qcur, qa, qb, state_in, motion_in)
 
 
 def _entry(dispatcher: Any, ctx: _Ctx) -> Any:
