@@ -226,7 +226,7 @@ def _load_plugins() -> None:
     import importlib
 
     for mod in ("drina.viz.commands", "drina.viz.show", "drina.bench.commands", "drina.reproduce", "drina.generator.commands",
-                "drina.trajectory.commands"):
+                "drina.trajectory.commands", "drina.simulate.commands"):
         try:
             importlib.import_module(mod)
         except ModuleNotFoundError as exc:

@@ -3,10 +3,14 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field, replace
+from typing import TYPE_CHECKING
 
 from drina.robot import Robot
 from drina.trajectory.limits import Drive
 from drina.world.map import Map
+
+if TYPE_CHECKING:
+    from drina.simulate.obstacles import Surroundings
 
 
 @dataclass(frozen=True)
@@ -47,6 +51,8 @@ class Problem:
     drive: Drive = field(default_factory=Drive)
     #: Every file the problem was read from (scenario, image, ROS map): outputs may not overwrite them.
     inputs: tuple[str, ...] = ()
+    #: Unknown and moving obstacles and the sensor (``drina simulate``); None for a scenario without them.
+    surroundings: Surroundings | None = None
 
     def with_settings(self, **changes: object) -> Problem:
         """A copy with some fields replaced (limits, angle_step, world, ...)."""

@@ -113,7 +113,7 @@ def parse_scenario(data: Any, *, base: Path = Path("."), source: str = "") -> Pr
     """Build a Problem from a scenario mapping (already parsed from YAML)."""
     root = _mapping(data, "")
     _fields(root, "", required={"format", "robot", "map", "start", "goals"},
-            optional={"name", "planner", "description", "expect", "world_family", "pose_frame"})
+            optional={"name", "planner", "description", "expect", "world_family", "pose_frame", "sensor"})
     if root["format"] != SCENARIO_FORMAT:
         raise InputError(f"must be {SCENARIO_FORMAT!r}, got {root['format']!r}", field="format")
     robot = _robot(root["robot"])
@@ -153,8 +153,11 @@ def parse_scenario(data: Any, *, base: Path = Path("."), source: str = "") -> Pr
     family = root.get("world_family", "")
     if not isinstance(family, str) or len(family) > NAME_LENGTH:
         raise InputError(f"must be a word, got {_shown(family)}", field="world_family")
+    from drina.simulate.fields import parse_surroundings
+
+    surroundings = parse_surroundings(root["map"], root.get("sensor"), robot, world, start)
     return Problem(robot, world, start, goals, limits, angle_step, name, source, options, expect=expect,
-                   world_family=family, drive=drive, inputs=tuple(inputs))
+                   world_family=family, drive=drive, inputs=tuple(inputs), surroundings=surroundings)
 
 
 def _planner_fields(planner: dict) -> None:
@@ -271,7 +274,8 @@ def _robot(v: Any) -> Robot:
 def _map(v: Any, base: Path, limit_gb: float, inputs: list[str]) -> tuple[Map, tuple[float, float] | None]:
     """The map and its ROS origin (cm; None without a ros_map); the files it reads are appended to ``inputs``."""
     d = _mapping(v, "map")
-    _fields(d, "map", required=set(), optional={"size", "resolution", "inflation", "obstacles", "image", "ros_map"})
+    _fields(d, "map", required=set(), optional={"size", "resolution", "inflation", "obstacles", "image", "ros_map",
+                                                "unknown_obstacles", "moving_obstacles"})
     resolution = _number(d.get("resolution", 1.0), "map.resolution", positive=True, within=SIZE)
     inflation = _number(d.get("inflation", 2.0), "map.inflation", nonnegative=True, within=INFLATION)
     obstacles: list = []
@@ -325,12 +329,12 @@ def _size_of_rasters(size: tuple[float, float] | None, rasters: list[tuple[str, 
     return size
 
 
-def _obstacles(raw: Any) -> list:
+def _obstacles(raw: Any, field: str = "map.obstacles") -> list:
     if not isinstance(raw, list):
-        raise InputError("must be a list of polygons", field="map.obstacles")
+        raise InputError("must be a list of polygons", field=field)
     out = []
     for i, poly in enumerate(raw):
-        f = f"map.obstacles[{i}]"
+        f = f"{field}[{i}]"
         if not isinstance(poly, list):
             raise InputError("must be a list of [x, y] vertices", field=f)
         for j, pt in enumerate(poly):

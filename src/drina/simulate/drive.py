@@ -1,0 +1,384 @@
+"""The drive loop of ``drina simulate``: plan on what is known, drive, sense, replan when the plan is no longer safe.
+
+1. The first plan is made on the known map (the scenario's ``map.obstacles``)
+   before any sensing.
+2. At every state, the first time at the start, the robot senses
+   (:class:`~drina.simulate.sensing.Knowledge`).  An obstacle sensed is
+   checked against the rest of the plan; a known moving obstacle is
+   predicted along its motion over ``sensor.horizon`` seconds and checked
+   against the steps the robot makes in that time, at their times
+   (:class:`~drina.simulate.route.Route`).
+3. When the rest of the plan conflicts, the robot replans from its current
+   state (every plan after the first counts in ``replans``).  The map it plans
+   on is the known one, with each known moving obstacle's sweep over the
+   horizon as an obstacle (a shorter sweep for one that would otherwise
+   cover the robot or a goal, down to none).  Planners are kept per known
+   map (:class:`PlannerCache`), so that a replanning on a map already
+   planned on reuses its preparation.
+4. A step is driven only when it is clear of every known obstacle: of the
+   static ones by the plan (made on a map holding them), of the moving ones
+   at the step's time.  When the next step is not clear, or no plan gets
+   past the moving obstacles, the robot waits (``tick`` seconds at a time,
+   at most ``max_wait`` in a row) and tries again.  When no path remains on
+   the known map, or a planning call reaches its limit, it stops and says why.
+
+Planning time is not simulated time: the simulated clock advances by the
+motion's timing and the waits only, so that a run is the same on any machine
+(the wall-clock time of each replanning is reported in ``replan_s``).
+"""
+
+from __future__ import annotations
+
+import time
+from collections import OrderedDict
+from collections.abc import Callable
+from dataclasses import dataclass, field, replace
+from typing import Any
+
+import numpy as np
+import shapely
+
+from drina.errors import InputError
+from drina.kinematics import module_corners
+from drina.plan import Plan
+from drina.planner import Planner
+from drina.problem import Pose, Problem
+from drina.search.base import LIMIT_REACHED, NO_PATH, SOLVED
+from drina.simulate.route import Route, standing_conflict
+from drina.simulate.sensing import Knowledge
+from drina.world.map import Map
+
+#: A simulated run's planner name in its plan file's ``stats.planner``.
+PLANNER_NAME = "drina-simulate"
+
+
+@dataclass(frozen=True)
+class Settings:
+    """How a run is driven: each planning call's ``time_limit`` (s), the wait ``tick`` (s), at most ``max_wait``
+    seconds of waiting in a row, at most ``max_time`` simulated seconds in all."""
+
+    time_limit: float = 60.0
+    tick: float = 0.25
+    max_wait: float = 60.0
+    max_time: float = 3600.0
+    #: Planners kept (one per known map).
+    planners: int = 4
+    #: At most one replanning for moving obstacles alone in this many simulated seconds (sensing a new
+    #: obstacle on the plan replans at once).
+    replan_every: float = 2.0
+
+
+class PlannerCache:
+    """One :class:`~drina.planner.Planner` per known map (its obstacles), the most recent ``size`` kept."""
+
+    def __init__(self, problem: Problem, size: int) -> None:
+        self.problem = problem
+        self.size = size
+        self._planners: OrderedDict[tuple, Planner] = OrderedDict()
+        self.made = self.reused = 0
+
+    def get(self, world: Map) -> Planner:
+        key = tuple(o.wkb for o in world.obstacles)
+        hit = self._planners.get(key)
+        if hit is not None:
+            self._planners.move_to_end(key)
+            self.reused += 1
+            return hit
+        options = {k: v for k, v in self.problem.options.items() if k != "engine"}
+        planner = Planner(self.problem.robot, world, engine=self.problem.options.get("engine") or "fast",
+                          angle_step=self.problem.angle_step, **options)
+        self.made += 1
+        self._planners[key] = planner
+        while len(self._planners) > self.size:
+            self._planners.popitem(last=False)
+        return planner
+
+
+@dataclass
+class Driven:
+    """The states driven so far, with the time each was reached and left."""
+
+    xs: list[float] = field(default_factory=list)
+    ys: list[float] = field(default_factory=list)
+    qs: list[np.ndarray] = field(default_factory=list)
+    times: list[list[float]] = field(default_factory=list)
+
+    def add(self, x: float, y: float, q: np.ndarray, t: float) -> None:
+        self.xs.append(float(x))
+        self.ys.append(float(y))
+        self.qs.append(np.asarray(q, dtype=float))
+        self.times.append([t, t])
+
+    def __len__(self) -> int:
+        return len(self.xs)
+
+
+class Simulation:
+    """One run of a problem with surroundings (see the module doc); :meth:`run` returns the driven plan."""
+
+    def __init__(self, problem: Problem, settings: Settings = Settings(),
+                 on_event: Callable[[dict[str, Any]], None] | None = None) -> None:
+        self.problem = problem
+        self.settings = settings
+        self.on_event = on_event
+        self.knowledge = Knowledge(problem)
+        self.planners = PlannerCache(problem, settings.planners)
+        self.driven = Driven()
+        self.events: list[dict[str, Any]] = []
+        self.replan_s: list[float] = []
+        self.plans = 0
+        self.expansions = 0
+        self.t = 0.0
+        self.goal = 0  # the next goal to reach (scenario index)
+        self.i = 0  # the robot's state in the route
+        self.route: Route | None = None
+        self.segments: list[tuple[int, int, int]] = []
+        self.status, self.message = SOLVED, ""
+        self.waited = 0.0
+        self._replan_after = -1.0  # no replanning for moving obstacles alone before this time (s)
+        self._failure: tuple[str, str, bool] = (SOLVED, "", False)  # the last failed planning: status, why, moving
+
+    # -- events --------------------------------------------------------------------------
+    def event(self, what: str, message: str, **fields: Any) -> None:
+        e = {"t": round(self.t, 6), "state": max(len(self.driven) - 1, 0), "event": what, **fields, "message": message}
+        self.events.append(e)
+        if self.on_event is not None:
+            self.on_event(e)
+
+    # -- where the robot is --------------------------------------------------------------
+    def _here(self) -> tuple[float, float, np.ndarray]:
+        return self.driven.xs[-1], self.driven.ys[-1], self.driven.qs[-1]
+
+    def _goal_label(self, g: int) -> str:
+        return f"goal {g + 1} of {len(self.problem.goals)}"
+
+    # -- planning --------------------------------------------------------------------------
+    def _horizon_sweeps(self, x: float, y: float, q: np.ndarray) -> list[shapely.Geometry]:
+        """Each known moving obstacle's sweep over the horizon, shortened so as to leave the robot and the goals free."""
+        s = self.knowledge.surroundings
+        keep = [shapely.polygons(module_corners(self.problem.robot, x, y, q))]
+        for g in self.problem.goals[self.goal:]:
+            keep.append(shapely.polygons(module_corners(self.problem.robot, g.x, g.y, np.asarray(g.q))))
+        free = shapely.union_all(np.concatenate(keep))
+        room = self.problem.world.inflation + 1e-6
+        sweeps = []
+        for k in self.knowledge.known_moving:
+            for h in [s.sensor.horizon / 2**e for e in range(5)] + [0.0]:
+                sweep = s.moving[k].sweep(self.t, self.t + h)
+                if shapely.distance(sweep, free) >= room:
+                    sweeps.append(sweep)
+                    break
+            # else it is at the robot or a goal now: left to the check of each step at its time
+        return sweeps
+
+    def plan(self, reason: str) -> bool:
+        """Plan from the current state (or the start) through the goals left; whether a plan was made."""
+        first = self.plans == 0
+        started = time.perf_counter()
+        if first:
+            x, y, q = self.problem.start.x, self.problem.start.y, np.asarray(self.problem.start.q, dtype=float)
+            sweeps: list = []
+        else:
+            x, y, q = self._here()
+            sweeps = self._horizon_sweeps(x, y, q)
+        static = self.knowledge.static_map
+        world = replace(static, obstacles=static.obstacles + tuple(sweeps)) if sweeps else static
+        goals = list(self.problem.goals[self.goal:])
+        try:
+            planner = self.planners.get(world)
+            result = planner.solve(Pose(float(x), float(y), tuple(float(v) for v in q)), goals,
+                                   time_limit=self.settings.time_limit,
+                                   max_expansions=self.problem.limits.max_expansions, name=self.problem.name)
+        except InputError as exc:
+            if first:
+                raise exc.located(file=self.problem.source) from None
+            result = None
+            why = exc.problem
+            if exc.field.startswith("goals["):
+                g = self.goal + int(exc.field.removeprefix("goals[").split("]")[0])
+                why = f"{self._goal_label(g)} is no longer reachable: it {exc.problem.removeprefix('the pose ')}"
+        self.plans += 1
+        if result is not None:
+            self.expansions += int(result.stats.get("expansions", 0))
+            if result.solved:
+                self.route = Route.of(result, self.problem, self.goal, self.t)
+                self.i = 0
+        latency = time.perf_counter() - started
+        if not first:
+            self.replan_s.append(round(latency, 6))
+        solved = result is not None and result.solved
+        status = result.status if result is not None else NO_PATH
+        if result is not None and not solved:
+            why = result.message or status
+        text = f"{'planned' if first else 'replanned'} ({reason}): {status}"
+        if not solved:
+            text += f" ({why})"
+        self.event("planned" if first else "replanned", text + f" in {1000 * latency:.0f} ms", reason=reason,
+                   status=status, latency_s=round(latency, 6), moving_sweeps=len(sweeps))
+        if not solved:
+            self._failure = (status, why, bool(sweeps))
+        return solved
+
+    # -- sensing and checking ----------------------------------------------------------------
+    def sense(self) -> list:
+        x, y, q = self._here()
+        found = self.knowledge.sense(x, y, q, self.t)
+        for f in found:
+            name = "map.unknown_obstacles" if f.kind == "unknown" else "map.moving_obstacles"
+            self.event("sensed", f"sensed {name}[{f.index}]", kind=f.kind, obstacle=f.index)
+        return found
+
+    def conflict(self, found: list) -> tuple[str, bool]:
+        """Why the rest of the route is no longer safe ("" if it is), and whether a static obstacle is the reason."""
+        r = self.route
+        if r is None:
+            return "no plan", False
+        s = self.knowledge.surroundings
+        new_static = [s.unknown[f.index] for f in found if f.kind == "unknown"]
+        j = r.static_conflict(self.problem, self.i, new_static)
+        if j >= 0:
+            return f"the plan meets a sensed obstacle at its state {j - self.i} ahead", True
+        moving = [(k, s.moving[k]) for k in self.knowledge.known_moving]
+        j, k = r.moving_conflict(self.problem, self.i, moving, self.t + s.sensor.horizon)
+        if j >= 0:
+            return f"map.moving_obstacles[{k}] is predicted on the plan {r.times[j] - self.t:.2f} s ahead", False
+        return "", False
+
+    # -- moving ----------------------------------------------------------------------------
+    def step(self) -> None:
+        r = self.route
+        assert r is not None
+        self.i += 1
+        self.t = float(r.times[self.i])
+        p = r.plan
+        self.driven.add(p.xs[self.i], p.ys[self.i], p.qs[self.i], self.t)
+        self.waited = 0.0
+
+    def wait(self, why: str) -> bool:
+        """Stand still for a tick; False when the robot has waited too long (the run stops)."""
+        s = self.knowledge.surroundings
+        x, y, q = self._here()
+        t0, t1 = self.t, self.t + self.settings.tick
+        k = standing_conflict(self.problem, x, y, q, [(k, s.moving[k]) for k in self.knowledge.known_moving], t0, t1)
+        if k >= 0:
+            self.event("warning", f"map.moving_obstacles[{k}] comes within the inflation of the standing robot",
+                       obstacle=k)
+        if self.waited == 0.0:
+            self.event("waiting", f"waiting: {why}")
+        self.t = t1
+        self.waited += self.settings.tick
+        self.driven.times[-1][1] = self.t
+        if self.route is not None:
+            self.route.retime(self.problem, self.i, self.t)
+        if self.waited >= self.settings.max_wait:
+            self.stop(NO_PATH, f"no path remains: {why} for {self.settings.max_wait:g} s")
+            return False
+        return True
+
+    def stop(self, status: str, message: str) -> None:
+        self.status, self.message = status, message
+        self.event("stopped", message, status=status)
+
+    def reached(self) -> bool:
+        """Note the goals the robot is at; whether the mission is done."""
+        r = self.route
+        while r is not None and self.goal < len(self.problem.goals) and r.goal_end(self.goal) == self.i:
+            first = self.segments[-1][2] if self.segments else 0
+            self.segments.append((self.goal, first, len(self.driven) - 1))
+            self.event("reached", f"reached {self._goal_label(self.goal)}", goal=self.goal)
+            self.goal += 1
+        return self.goal == len(self.problem.goals)
+
+    def run(self) -> Plan:
+        if not self.plan("the known map"):
+            status, why, _ = self._failure
+            self.stop(status, why)
+            return self.result()
+        p = self.route.plan  # type: ignore[union-attr]
+        self.driven.add(p.xs[0], p.ys[0], p.qs[0], 0.0)
+        horizon = self.knowledge.surroundings.sensor.horizon
+        while not self.reached():
+            found = self.sense()
+            why, static = self.conflict(found)
+            if static:
+                self.route = None  # the rest of the plan meets a known obstacle: never driven
+            if why and (static or self.t >= self._replan_after):
+                if not self.plan(why) and not self._may_wait():
+                    break
+                self._replan_after = self.t + min(horizon, self.settings.replan_every)
+                why = self.conflict([])[0] if self.route is not None else why
+            if self.t > self.settings.max_time:
+                self.stop(LIMIT_REACHED, f"the run passed {self.settings.max_time:g} simulated seconds")
+                break
+            if self._next_step_clear():
+                self.step()
+            elif not self.wait(why or "the way ahead is blocked"):
+                break
+        return self.result()
+
+    def _may_wait(self) -> bool:
+        """After a failed replanning: whether the run goes on (waiting for moving obstacles to pass) or stops."""
+        status, why, blocked_by_moving = self._failure
+        if status == NO_PATH and blocked_by_moving:
+            return True
+        self.stop(status, f"no path remains: {why}" if status == NO_PATH else why)
+        return False
+
+    def _next_step_clear(self) -> bool:
+        """Whether the robot may make the route's next step now.
+
+        Not when a known moving obstacle comes to it during the step; and when one is predicted on the route
+        further ahead (within the horizon), only onto a state where the robot could stand for the horizon:
+        the robot never stops where a moving obstacle is about to pass.
+        """
+        r = self.route
+        if r is None or self.i >= len(r) - 1:
+            return False
+        s = self.knowledge.surroundings
+        moving = [(k, s.moving[k]) for k in self.knowledge.known_moving]
+        j, _ = r.moving_conflict(self.problem, self.i, moving, self.t + s.sensor.horizon)
+        if j < 0:
+            return True
+        if j == self.i:
+            return False
+        nxt = self.i + 1
+        t = float(r.times[nxt])
+        p = r.plan
+        return standing_conflict(self.problem, p.xs[nxt], p.ys[nxt], p.qs[nxt], moving, t, t + s.sensor.horizon) < 0
+
+    # -- the answer -----------------------------------------------------------------------------
+    def result(self) -> Plan:
+        d = self.driven
+        n = self.problem.robot.modules
+        qs = np.asarray(d.qs, dtype=float).reshape(-1, n)
+        stats: dict[str, Any] = {
+            "planner": PLANNER_NAME,
+            "engine": self.problem.options.get("engine") or "fast",
+            "expansions": self.expansions,
+            "generated": 0,
+            "time_s": round(sum(self.replan_s), 6),
+            "resolution": self.problem.world.resolution,
+            "angle_step": self.problem.angle_step,
+            "replans": self.plans - 1 if self.plans else 0,
+            "replan_s": self.replan_s,
+            "planners_made": self.planners.made,
+            "planners_reused": self.planners.reused,
+            "sim_time_s": round(self.t, 6),
+            "times": [[round(a, 6), round(b, 6)] for a, b in d.times],
+            "events": self.events,
+        }
+        return Plan(self.problem.name, self.status, self.problem.robot, np.asarray(d.xs, dtype=float),
+                    np.asarray(d.ys, dtype=float), qs, list(self.segments), self.message, stats, problem=self.problem)
+
+
+def simulate(problem: Problem, *, time_limit: float | None = None, settings: Settings | None = None,
+             on_event: Callable[[dict[str, Any]], None] | None = None) -> Plan:
+    """Drive ``problem``'s mission, sensing its unknown and moving obstacles and replanning; the plan of what was
+    driven (status ``solved`` when every goal was reached), with ``stats.replans``, ``replan_s`` and ``events``.
+
+    ``time_limit`` limits each planning call (default: the scenario's ``planner.time_limit``).
+    """
+    base = settings or Settings(time_limit=problem.limits.time_limit)
+    if time_limit is not None:
+        base = replace(base, time_limit=float(time_limit))
+    return Simulation(problem, base, on_event).run()

@@ -1,0 +1,157 @@
+"""A plan being driven: when the robot reaches each of its states, and where it may collide.
+
+The timing is the trajectory package's (:func:`drina.trajectory.timing.time_path`):
+the fastest motion along the plan's states under the scenario's
+``robot.limits``, at rest where it starts (after a replanning or a wait the
+robot starts from rest) and at each waypoint.  A state's time is that of the
+timed motion at that state.
+
+Each step's footprint, per module, is the convex hull of the points that
+hold what the module sweeps in the step's phases
+(:func:`drina.world.collision.motion_pieces`): a superset of the region it
+covers during the step, whatever its timing inside the step.  A moving
+obstacle conflicts with a step when the region it sweeps during the step's
+time comes closer than the map's inflation to that footprint.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+import shapely
+from numpy.typing import NDArray
+from shapely.geometry import Polygon
+
+from drina.kinematics import module_corners
+from drina.plan import Plan
+from drina.problem import Problem
+from drina.trajectory.smoothing import configs_of
+from drina.trajectory.timing import time_path
+from drina.world.collision import EPS, CollisionChecker, motion_pieces
+from drina.world.map import Map
+
+#: Footprints are made for this many steps at a time.
+CHUNK = 32
+
+
+def step_footprints(problem: Problem, xs: NDArray, ys: NDArray, qs: NDArray) -> NDArray:
+    """Per step a -> a+1 and module: a polygon holding what the module sweeps (shape ``(T - 1, n)``, objects)."""
+    n = problem.robot.modules
+    count = len(xs) - 1
+    if count <= 0:
+        return np.empty((0, n), dtype=object)
+    ends = module_corners(problem.robot, xs, ys, qs)
+    points = [np.concatenate((ends[:-1], ends[1:]), axis=-2)]  # (T-1, n, 8, 2)
+    for piece in motion_pieces(problem.robot, xs[:-1], ys[:-1], qs[:-1], xs[1:], ys[1:], qs[1:]):
+        extra = np.repeat(ends[:-1][:, :, :1], piece.points.shape[2], axis=2)  # filler: a corner already in
+        extra[piece.index] = piece.points
+        points.append(extra)
+    pts = np.concatenate(points, axis=2).reshape(count * n, -1, 2)
+    return shapely.convex_hull(shapely.multipoints(pts)).reshape(count, n)
+
+
+@dataclass
+class Route:
+    """The states of a plan, from the robot's current state, with their footprints and predicted times."""
+
+    plan: Plan
+    #: the scenario's index of the plan's first goal
+    first_goal: int
+    problem: Problem
+    #: per state, its predicted time (s): from the last state the robot left from rest, if it never waits again
+    times: NDArray[np.float64]
+    #: the state the robot rests at (its times counted from rest there), -1 when it is moving
+    rest_at: int = -1
+    #: the steps' footprints (:func:`step_footprints`), made when first needed, CHUNK steps at a time
+    _hulls: dict[int, NDArray] = field(default_factory=dict)
+
+    @classmethod
+    def of(cls, plan: Plan, problem: Problem, first_goal: int, t: float) -> Route:
+        route = cls(plan, first_goal, problem, np.zeros(len(plan)))
+        route.retime(problem, 0, t)
+        return route
+
+    def hulls(self, steps: NDArray[np.intp]) -> NDArray:
+        """The footprints of ``steps`` (shape ``(len(steps), n)``)."""
+        p = self.plan
+        for c in np.unique(steps // CHUNK):
+            if c not in self._hulls:
+                a, b = c * CHUNK, min((c + 1) * CHUNK + 1, len(p))
+                self._hulls[c] = step_footprints(self.problem, p.xs[a:b], p.ys[a:b], p.qs[a:b])
+        return np.stack([self._hulls[j // CHUNK][j % CHUNK] for j in steps]) if len(steps) else \
+            np.empty((0, self.problem.robot.modules), dtype=object)
+
+    def __len__(self) -> int:
+        return len(self.plan)
+
+    def retime(self, problem: Problem, i: int, t: float) -> None:
+        """Predict the times of states ``i..`` when the robot leaves state ``i`` from rest at time ``t``."""
+        if self.rest_at == i:  # timed from rest there already: only later
+            self.times[i:] += t - self.times[i]
+            return
+        self.rest_at = i
+        configs = configs_of(self.plan)[i:]
+        stops = np.zeros(len(configs), dtype=bool)
+        for _, first, last in self.plan.segments:
+            for k in (first - i, last - i):
+                if 0 <= k < len(stops):
+                    stops[k] = True  # the robot rests at each waypoint (as an exported trajectory does)
+        timing = time_path(problem.robot, configs, stops, problem.drive.limits)
+        self.times[i:] = t + timing.t[timing.index]
+
+    def goal_end(self, goal: int) -> int:
+        """The state that reaches scenario goal ``goal`` (an index into this route), or -1."""
+        for g, _, last in self.plan.segments:
+            if g + self.first_goal == goal:
+                return last
+        return -1
+
+    def static_conflict(self, problem: Problem, i: int, obstacles: list[Polygon]) -> int:
+        """The first state at or after ``i`` (or step ending there) that collides with one of ``obstacles``; -1."""
+        if not obstacles or i >= len(self):
+            return -1
+        w = problem.world
+        only = Map(w.width, w.height, tuple(obstacles), w.resolution, w.inflation)
+        checker = CollisionChecker(problem.robot, only)
+        p = self.plan
+        ok = checker.states_valid(p.xs[i:], p.ys[i:], p.qs[i:])
+        if len(p) - i > 1:
+            ok[1:] &= checker.steps_valid(p.xs[i:-1], p.ys[i:-1], p.qs[i:-1], p.xs[i + 1:], p.ys[i + 1:], p.qs[i + 1:])
+        bad = np.flatnonzero(~ok)
+        return int(bad[0]) + i if len(bad) else -1
+
+    def moving_conflict(self, problem: Problem, i: int, moving: list, until: float) -> tuple[int, int]:
+        """The first step ``j >= i`` starting before ``until`` whose footprint a moving obstacle of ``moving``
+        (pairs ``(index, MovingObstacle)``) comes within the inflation of, during the step's time, and that
+        obstacle's index; ``(-1, -1)`` if none."""
+        if not moving or i >= len(self) - 1:
+            return -1, -1
+        t = self.times
+        last = int(np.searchsorted(t, until, side="right"))
+        steps = np.arange(i, min(max(last, i + 1), len(self) - 1))
+        infl = problem.world.inflation
+        hulls = self.hulls(steps)
+        first = None
+        for k, ob in moving:
+            sweeps = ob.sweeps(t[steps], t[steps + 1])
+            d = shapely.distance(hulls, sweeps[:, None])
+            hit = d < infl - EPS
+            if infl == 0:
+                hit |= shapely.area(shapely.intersection(hulls, sweeps[:, None])) > EPS
+            rows = np.flatnonzero(hit.any(axis=1))
+            if len(rows) and (first is None or steps[rows[0]] < first[0]):
+                first = (int(steps[rows[0]]), int(k))
+        return first if first is not None else (-1, -1)
+
+
+def standing_conflict(problem: Problem, x: float, y: float, q: NDArray, moving: list, t0: float, t1: float) -> int:
+    """The moving obstacle (of pairs ``(index, MovingObstacle)``) that comes within the inflation of the robot
+    standing at ``(x, y, q)`` during ``[t0, t1]``, or -1."""
+    squares = shapely.polygons(module_corners(problem.robot, x, y, np.asarray(q, dtype=float)))
+    for k, ob in moving:
+        sweep = ob.sweep(t0, t1)
+        if float(np.min(shapely.distance(squares, sweep))) < problem.world.inflation - EPS or \
+                float(np.max(shapely.area(shapely.intersection(squares, sweep)))) > EPS:
+            return int(k)
+    return -1
