@@ -42,6 +42,10 @@ class World:
     #: the witness: states (x, y, q) and, per goal, the index of the state that reaches it
     witness: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
     goal_states: list[int] = field(default_factory=list)
+    #: for ``drina simulate``: obstacles unknown until sensed, moving ones (scenario entries), the sensor
+    unknown: list[Polygon] = field(default_factory=list)
+    moving: list[dict] = field(default_factory=list)
+    sensor: dict | None = None
 
 
 def _shape_names(robot: Robot) -> list[str]:
@@ -339,3 +343,14 @@ FAMILIES: dict[str, Callable[[np.random.Generator], World | None]] = {
     "chain": chain,
     "infeasible": infeasible,
 }
+
+
+def _add_simulation_families() -> None:
+    """The families of ``drina simulate`` (:mod:`drina.generator.surprises`, which builds on ``rooms``)."""
+    from drina.generator.surprises import hidden, moving
+
+    FAMILIES["hidden"] = hidden
+    FAMILIES["moving"] = moving
+
+
+_add_simulation_families()

@@ -44,7 +44,7 @@ def _pose(p: tuple[float, float, tuple[float, ...]]) -> dict[str, Any]:
 
 def scenario_dict(world: World, name: str) -> dict[str, Any]:
     """The world as a drina-scenario/1 mapping."""
-    return {
+    data: dict[str, Any] = {
         "format": "drina-scenario/1",
         "name": name,
         "description": world.description,
@@ -61,6 +61,14 @@ def scenario_dict(world: World, name: str) -> dict[str, Any]:
         "goals": [_pose(g) for g in world.goals],
         "planner": {"angle_step": _r(ANGLE_STEP)},
     }
+    if world.unknown:  # drina simulate's fields
+        data["map"]["unknown_obstacles"] = [[[_r(x), _r(y)] for x, y in list(p.exterior.coords)[:-1]]
+                                            for p in world.unknown]
+    if world.moving:
+        data["map"]["moving_obstacles"] = world.moving
+    if world.sensor is not None:
+        data["sensor"] = world.sensor
+    return data
 
 
 def witness_plan(world: World, name: str, source: Path):  # noqa: ANN201 - drina.plan.Plan
@@ -83,9 +91,13 @@ def witness_problems(world: World) -> list[str]:
 
     if world.witness is None:
         return []
+    from drina.simulate.sensing import true_map
+
     with tempfile.TemporaryDirectory() as tmp:
         path = write_atomic(Path(tmp) / "check.yaml", _yaml(world, "check"))
-        return validate_plan(witness_plan(world, "check", path), load_scenario(path), sample_mm=WITNESS_SAMPLE_MM)
+        problem = load_scenario(path)  # with unknown obstacles, the witness must be a path of the true map
+        return validate_plan(witness_plan(world, "check", path), problem.with_settings(world=true_map(problem)),
+                             sample_mm=WITNESS_SAMPLE_MM)
 
 
 def _yaml(world: World, name: str) -> str:

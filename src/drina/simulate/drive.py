@@ -44,8 +44,10 @@ from drina.plan import Plan
 from drina.planner import Planner
 from drina.problem import Pose, Problem
 from drina.search.base import LIMIT_REACHED, NO_PATH, SOLVED
-from drina.simulate.route import Route, standing_conflict
+from drina.simulate.route import Route, standing_conflict, step_footprints
 from drina.simulate.sensing import Knowledge
+from drina.trajectory.timing import time_path
+from drina.world.collision import EPS, CollisionChecker
 from drina.world.map import Map
 
 #: A simulated run's planner name in its plan file's ``stats.planner``.
@@ -66,6 +68,11 @@ class Settings:
     #: At most one replanning for moving obstacles alone in this many simulated seconds (sensing a new
     #: obstacle on the plan replans at once).
     replan_every: float = 2.0
+    #: The time limit (s) of a planning call while a known obstacle moves: a call that finds no way in it
+    #: is not final (the obstacles move on), the robot waits and tries again.
+    moving_time_limit: float = 0.25
+    #: The robot steps back when a moving obstacle would come to it within this many seconds.
+    evade_within: float = 3.0
 
 
 class PlannerCache:
@@ -137,6 +144,8 @@ class Simulation:
         self.waited = 0.0
         self._replan_after = -1.0  # no replanning for moving obstacles alone before this time (s)
         self._failure: tuple[str, str, bool] = (SOLVED, "", False)  # the last failed planning: status, why, moving
+        self.trail: list[tuple[float, float, np.ndarray]] = []  # the way back: the states driven forward
+        self._checker: tuple[int, CollisionChecker] | None = None  # of the known static map, by its version
 
     # -- events --------------------------------------------------------------------------
     def event(self, what: str, message: str, **fields: Any) -> None:
@@ -171,8 +180,13 @@ class Simulation:
             # else it is at the robot or a goal now: left to the check of each step at its time
         return sweeps
 
-    def plan(self, reason: str) -> bool:
-        """Plan from the current state (or the start) through the goals left; whether a plan was made."""
+    def plan(self, reason: str, old: Route | None = None, conflict: int = -1) -> bool:
+        """Plan from the current state (or the start) through the goals left; whether a plan was made.
+
+        With the route ``old`` whose state ``conflict`` is no longer safe, only the way to the end of that
+        state's leg is planned again, and ``old``'s way on from there is kept (it is checked as the rest of
+        the route always is).
+        """
         first = self.plans == 0
         started = time.perf_counter()
         if first:
@@ -183,11 +197,12 @@ class Simulation:
             sweeps = self._horizon_sweeps(x, y, q)
         static = self.knowledge.static_map
         world = replace(static, obstacles=static.obstacles + tuple(sweeps)) if sweeps else static
-        goals = list(self.problem.goals[self.goal:])
+        upto = old.leg_goal(conflict) if old is not None and conflict >= 0 else len(self.problem.goals) - 1
+        goals = list(self.problem.goals[self.goal:upto + 1])
         try:
             planner = self.planners.get(world)
             result = planner.solve(Pose(float(x), float(y), tuple(float(v) for v in q)), goals,
-                                   time_limit=self.settings.time_limit,
+                                   time_limit=self._time_limit(),
                                    max_expansions=self.problem.limits.max_expansions, name=self.problem.name)
         except InputError as exc:
             if first:
@@ -201,6 +216,8 @@ class Simulation:
         if result is not None:
             self.expansions += int(result.stats.get("expansions", 0))
             if result.solved:
+                if old is not None and upto < len(self.problem.goals) - 1:
+                    result = old.spliced(result, self.goal, upto)
                 self.route = Route.of(result, self.problem, self.goal, self.t)
                 self.i = 0
         latency = time.perf_counter() - started
@@ -216,8 +233,16 @@ class Simulation:
         self.event("planned" if first else "replanned", text + f" in {1000 * latency:.0f} ms", reason=reason,
                    status=status, latency_s=round(latency, 6), moving_sweeps=len(sweeps))
         if not solved:
-            self._failure = (status, why, bool(sweeps))
+            s = self.knowledge.surroundings
+            self._failure = (status, why, any(s.moving[k].moves_after(self.t) for k in self.knowledge.known_moving))
         return solved
+
+    def _time_limit(self) -> float:
+        """A planning call's time limit: ``time_limit``; ``moving_time_limit`` while a known obstacle moves."""
+        s = self.knowledge.surroundings
+        if any(s.moving[k].moves_after(self.t) for k in self.knowledge.known_moving):
+            return min(self.settings.time_limit, self.settings.moving_time_limit)
+        return self.settings.time_limit
 
     # -- sensing and checking ----------------------------------------------------------------
     def sense(self) -> list:
@@ -228,21 +253,22 @@ class Simulation:
             self.event("sensed", f"sensed {name}[{f.index}]", kind=f.kind, obstacle=f.index)
         return found
 
-    def conflict(self, found: list) -> tuple[str, bool]:
-        """Why the rest of the route is no longer safe ("" if it is), and whether a static obstacle is the reason."""
+    def conflict(self, found: list) -> tuple[str, bool, int]:
+        """Why the rest of the route is no longer safe ("" if it is), whether a static obstacle is the reason,
+        and the route's first state that is not safe (-1 if none is known)."""
         r = self.route
         if r is None:
-            return "no plan", False
+            return "no plan", False, -1
         s = self.knowledge.surroundings
         new_static = [s.unknown[f.index] for f in found if f.kind == "unknown"]
         j = r.static_conflict(self.problem, self.i, new_static)
         if j >= 0:
-            return f"the plan meets a sensed obstacle at its state {j - self.i} ahead", True
+            return f"the plan meets a sensed obstacle at its state {j - self.i} ahead", True, j
         moving = [(k, s.moving[k]) for k in self.knowledge.known_moving]
         j, k = r.moving_conflict(self.problem, self.i, moving, self.t + s.sensor.horizon)
         if j >= 0:
-            return f"map.moving_obstacles[{k}] is predicted on the plan {r.times[j] - self.t:.2f} s ahead", False
-        return "", False
+            return f"map.moving_obstacles[{k}] is predicted on the plan {r.times[j] - self.t:.2f} s ahead", False, j + 1
+        return "", False, -1
 
     # -- moving ----------------------------------------------------------------------------
     def step(self) -> None:
@@ -252,7 +278,67 @@ class Simulation:
         self.t = float(r.times[self.i])
         p = r.plan
         self.driven.add(p.xs[self.i], p.ys[self.i], p.qs[self.i], self.t)
+        self.trail.append((float(p.xs[self.i]), float(p.ys[self.i]), np.asarray(p.qs[self.i], dtype=float)))
         self.waited = 0.0
+
+    def evade(self) -> bool:
+        """When a known moving obstacle is about to come to the standing robot: step out of its way; whether
+        the robot did.
+
+        The robot steps back along the states it drove (each of them free of the static obstacles, which do
+        not move), else on along its route; each step is checked on the known map and against the moving
+        obstacles at its time.
+        """
+        s = self.knowledge.surroundings
+        known = [(k, s.moving[k]) for k in self.knowledge.known_moving]
+        if not known:
+            return False
+        x, y, q = self._here()
+        k = standing_conflict(self.problem, x, y, q, known, self.t, self.t + self.settings.evade_within)
+        if k < 0:
+            return False
+        options = []
+        if len(self.trail) >= 2:
+            options.append(("back", self.trail[-2]))
+        r = self.route
+        if r is not None and self.i + 1 < len(r):
+            options.append(("on", (float(r.plan.xs[self.i + 1]), float(r.plan.ys[self.i + 1]), r.plan.qs[self.i + 1])))
+        for how, to in options:
+            duration = self._clear_step((x, y, q), to, known)
+            if duration is None:
+                continue
+            self.t += duration
+            self.driven.add(to[0], to[1], to[2], self.t)
+            if how == "back":
+                self.trail.pop()
+                self.route = None  # off the plan: the next one starts here
+                self._replan_after = self.t
+            else:
+                self.i += 1
+                self.trail.append((to[0], to[1], np.asarray(to[2], dtype=float)))
+                r.retime(self.problem, self.i, self.t)  # type: ignore[union-attr]
+            self.event("evaded", f"stepped {how}: map.moving_obstacles[{k}] comes to the robot", obstacle=k)
+            return True
+        return False
+
+    def _clear_step(self, a: tuple, b: tuple, known: list) -> float | None:
+        """The time the step from state ``a`` to ``b`` takes from rest to rest, if it is clear of the known map
+        and of the moving obstacles ``known`` during it; else None."""
+        xs, ys = np.array([a[0], b[0]], dtype=float), np.array([a[1], b[1]], dtype=float)
+        qs = np.array([a[2], b[2]], dtype=float)
+        if self._checker is None or self._checker[0] != self.knowledge.version:
+            self._checker = (self.knowledge.version, CollisionChecker(self.problem.robot, self.knowledge.static_map))
+        if not self._checker[1].steps_valid(xs[:1], ys[:1], qs[:1], xs[1:], ys[1:], qs[1:])[0]:
+            return None
+        configs = np.column_stack((xs, ys, qs))
+        configs[1, 2] = configs[0, 2] + (configs[1, 2] - configs[0, 2] + 180.0) % 360.0 - 180.0
+        duration = time_path(self.problem.robot, configs, np.ones(2, dtype=bool), self.problem.drive.limits).duration
+        hull = step_footprints(self.problem, xs, ys, qs)[0]
+        for _, ob in known:
+            if float(np.min(shapely.distance(hull, ob.sweep(self.t, self.t + duration)))) < \
+                    self.problem.world.inflation + EPS:
+                return None
+        return duration
 
     def wait(self, why: str) -> bool:
         """Stand still for a tick; False when the robot has waited too long (the run stops)."""
@@ -296,14 +382,16 @@ class Simulation:
             return self.result()
         p = self.route.plan  # type: ignore[union-attr]
         self.driven.add(p.xs[0], p.ys[0], p.qs[0], 0.0)
+        self.trail.append((float(p.xs[0]), float(p.ys[0]), np.asarray(p.qs[0], dtype=float)))
         horizon = self.knowledge.surroundings.sensor.horizon
         while not self.reached():
             found = self.sense()
-            why, static = self.conflict(found)
+            why, static, j = self.conflict(found)
+            old = self.route
             if static:
                 self.route = None  # the rest of the plan meets a known obstacle: never driven
             if why and (static or self.t >= self._replan_after):
-                if not self.plan(why) and not self._may_wait():
+                if not self.plan(why, old, j) and not self._may_wait():
                     break
                 self._replan_after = self.t + min(horizon, self.settings.replan_every)
                 why = self.conflict([])[0] if self.route is not None else why
@@ -312,14 +400,14 @@ class Simulation:
                 break
             if self._next_step_clear():
                 self.step()
-            elif not self.wait(why or "the way ahead is blocked"):
+            elif not self.evade() and not self.wait(why or "the way ahead is blocked"):
                 break
         return self.result()
 
     def _may_wait(self) -> bool:
         """After a failed replanning: whether the run goes on (waiting for moving obstacles to pass) or stops."""
         status, why, blocked_by_moving = self._failure
-        if status == NO_PATH and blocked_by_moving:
+        if status in (NO_PATH, LIMIT_REACHED) and blocked_by_moving:
             return True
         self.stop(status, f"no path remains: {why}" if status == NO_PATH else why)
         return False

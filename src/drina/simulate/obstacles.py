@@ -48,6 +48,12 @@ class MovingObstacle:
         return np.stack((np.interp(t, p[:, 2], p[:, 0]) - self._centroid[0],
                          np.interp(t, p[:, 2], p[:, 1]) - self._centroid[1]), axis=-1)
 
+    def moves_after(self, t: float) -> bool:
+        """Whether the obstacle still moves after time ``t``."""
+        if self.velocity is not None:
+            return self.velocity != (0.0, 0.0)
+        return len(self.path) > 1 and self.path[-1][2] > t
+
     def at(self, t: float) -> Polygon:
         """The polygon at time ``t``."""
         dx, dy = self.offsets(t)

@@ -16,7 +16,7 @@ time comes closer than the map's inflation to that footprint.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 import shapely
@@ -99,6 +99,25 @@ class Route:
                     stops[k] = True  # the robot rests at each waypoint (as an exported trajectory does)
         timing = time_path(problem.robot, configs, stops, problem.drive.limits)
         self.times[i:] = t + timing.t[timing.index]
+
+    def leg_goal(self, state: int) -> int:
+        """The scenario goal whose leg holds ``state`` (the last goal when past them all)."""
+        for g, _, last in self.plan.segments:
+            if last >= state:
+                return g + self.first_goal
+        return self.plan.segments[-1][0] + self.first_goal
+
+    def spliced(self, new: Plan, goal: int, upto: int) -> Plan:
+        """``new`` (from the robot's state through scenario goals ``goal..upto``) followed by this route's own way
+        on from goal ``upto`` through the goals after it."""
+        end = self.goal_end(upto)
+        old = self.plan
+        shift = len(new) - 1 - end
+        segments = list(new.segments)
+        segments += [(g + self.first_goal - goal, a + shift, b + shift) for g, a, b in old.segments
+                     if g + self.first_goal > upto]
+        return replace(new, xs=np.concatenate((new.xs, old.xs[end + 1:])), ys=np.concatenate((new.ys, old.ys[end + 1:])),
+                       qs=np.concatenate((new.qs, old.qs[end + 1:])), segments=segments)
 
     def goal_end(self, goal: int) -> int:
         """The state that reaches scenario goal ``goal`` (an index into this route), or -1."""

@@ -1,0 +1,136 @@
+"""World families for ``drina simulate``: ``hidden`` (obstacles unknown until sensed) and ``moving``.
+
+Both start from a ``rooms`` world (rooms in a row, doorways, furniture, a
+witness path through them) and add what the planner does not know:
+
+- ``hidden``: 4-12 boxes of 6-24 cm as ``map.unknown_obstacles``, most of
+  them near the straight line from the start to the goals (where a plan on
+  the known map goes), each kept off the witness's region so that the
+  witness stays a path of the true map.
+- ``moving``: 1-3 boxes that shuttle across the witness's route, back and
+  forth 2-4 times at 3-12 cm/s along a ``path``, then park off the route.
+  Their whole motion stays clear of the known obstacles, the start and the
+  goals, so that waiting for them to pass always leads to the goal.
+
+The witness is checked against the true map (unknown obstacles included)
+before a world is written (:func:`drina.generator.write.witness_problems`).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import shapely
+from shapely.geometry import Polygon, box
+
+from drina.generator.families import World, rooms
+from drina.kinematics import module_corners
+
+#: Sensor ranges (cm) written into the worlds.
+HIDDEN_RANGE = 40.0
+MOVING_RANGE = 60.0
+#: The obstacles keep this far (cm) from the witness's module squares (beyond the inflation of 2).
+KEEP_OFF = 6.0
+
+
+def _witness_region(world: World) -> shapely.Geometry:
+    xs, ys, qs = world.witness  # type: ignore[misc]
+    squares = shapely.polygons(module_corners(world.robot, xs, ys, qs).reshape(-1, 4, 2))
+    return shapely.union_all(squares)
+
+
+def _pose_region(world: World) -> shapely.Geometry:
+    """The start's and the goals' module squares."""
+    poses = [world.start, *world.goals]
+    return shapely.union_all([shapely.polygons(module_corners(world.robot, x, y, np.asarray(q))) for x, y, q in poses])
+
+
+def hidden(rng: np.random.Generator) -> World | None:
+    """A ``rooms`` world with boxes unknown to the planner, most near the line from the start to the goals."""
+    world = rooms(rng)
+    if world is None:
+        return None
+    keep = _witness_region(world).buffer(KEEP_OFF)
+    known = shapely.union_all(world.obstacles) if world.obstacles else shapely.GeometryCollection()
+    line = shapely.LineString([world.start[:2], *[g[:2] for g in world.goals]])
+    boxes: list[Polygon] = []
+    count = int(rng.integers(4, 13))
+    for _ in range(count * 30):
+        if len(boxes) == count:
+            break
+        w, h = rng.uniform(6.0, 24.0, 2)
+        if rng.random() < 0.85:  # near the straight way, where a plan on the known map would go
+            p = line.interpolate(float(rng.random()), normalized=True)
+            cx, cy = p.x + rng.normal(0, 8), p.y + rng.normal(0, 8)
+        else:
+            cx, cy = rng.uniform(0, world.width), rng.uniform(0, world.height)
+        b = box(round(cx - w / 2, 1), round(cy - h / 2, 1), round(cx + w / 2, 1), round(cy + h / 2, 1))
+        if b.bounds[0] < 3 or b.bounds[1] < 3 or b.bounds[2] > world.width - 3 or b.bounds[3] > world.height - 3:
+            continue
+        if b.intersects(keep) or b.distance(known) < 1.0 or any(b.distance(o) < 1.0 for o in boxes):
+            continue
+        boxes.append(b)
+    if len(boxes) < 3:
+        return None
+    world.family = "hidden"
+    world.unknown = boxes
+    world.sensor = {"range": HIDDEN_RANGE}
+    world.description += f"; {len(boxes)} boxes unknown until sensed (range {HIDDEN_RANGE:g} cm)"
+    return world
+
+
+def _shuttle(world: World, rng: np.random.Generator, known: shapely.Geometry, keep: shapely.Geometry,
+             poses: shapely.Geometry, t0: float) -> dict | None:
+    """A box that crosses the witness's route back and forth, then parks off it: a ``moving_obstacles`` entry."""
+    xs, ys, _ = world.witness  # type: ignore[misc]
+    k = int(rng.integers(len(xs) // 5, max(len(xs) * 4 // 5, len(xs) // 5 + 1)))
+    side = float(rng.uniform(6.0, 12.0))
+    angle = float(rng.uniform(0, math.pi))
+    reach = float(rng.uniform(25.0, 50.0))
+    ux, uy = math.cos(angle), math.sin(angle)
+    a = (float(xs[k] - ux * reach), float(ys[k] - uy * reach))
+    b = (float(xs[k] + ux * reach), float(ys[k] + uy * reach))
+    sq = box(-side / 2, -side / 2, side / 2, side / 2)
+    at_a, at_b = (shapely.affinity.translate(sq, *a), shapely.affinity.translate(sq, *b))
+    lane = shapely.convex_hull(shapely.union_all([at_a, at_b]))
+    lo, hi = lane.bounds[:2], lane.bounds[2:]
+    if min(lo) < 3 or hi[0] > world.width - 3 or hi[1] > world.height - 3:
+        return None
+    if lane.distance(known) < 3.0 or lane.distance(poses) < 12.0 or at_a.distance(keep) < 1.0:
+        return None  # through a wall, near the start or a goal, or parked on the route
+    speed = float(rng.uniform(3.0, 12.0))
+    leg = 2 * reach / speed
+    path, t = [[round(a[0], 2), round(a[1], 2), round(t0, 2)]], t0
+    for i in range(int(rng.integers(2, 5)) * 2):
+        t += leg
+        end = b if i % 2 == 0 else a
+        path.append([round(end[0], 2), round(end[1], 2), round(t, 2)])
+    corners = [[round(x - side / 2 + dx, 2), round(y + dy, 2)] for (x, y) in [a]
+               for dx, dy in ((0, -side / 2), (side, -side / 2), (side, side / 2), (0, side / 2))]
+    return {"polygon": corners, "path": path}
+
+
+def moving(rng: np.random.Generator) -> World | None:
+    """A ``rooms`` world with boxes that shuttle across the route (known once sensed), then park off it."""
+    world = rooms(rng)
+    if world is None:
+        return None
+    keep = _witness_region(world).buffer(KEEP_OFF)
+    known = shapely.union_all(world.obstacles) if world.obstacles else shapely.GeometryCollection()
+    poses = _pose_region(world)
+    count = int(rng.integers(1, 4))
+    movers: list[dict] = []
+    for _ in range(count * 40):
+        if len(movers) == count:
+            break
+        m = _shuttle(world, rng, known, keep, poses, float(rng.uniform(0.0, 20.0)))
+        if m is not None:
+            movers.append(m)
+    if not movers:
+        return None
+    world.family = "moving"
+    world.moving = movers
+    world.sensor = {"range": MOVING_RANGE}
+    world.description += f"; {len(movers)} boxes shuttling across the route (range {MOVING_RANGE:g} cm)"
+    return world
