@@ -98,3 +98,21 @@ def test_a_folder_holding_other_files_is_refused(tmp_path, capsys):
     err = capsys.readouterr().err.strip()
     assert "notes.txt" in err and len(err.splitlines()) == 1
     assert sorted(p.name for p in tmp_path.iterdir()) == ["notes.txt"]
+
+
+@pytest.mark.parametrize("family", ["hidden", "moving"])
+def test_simulation_families_hide_or_move_obstacles_off_the_witness(tmp_path, family):
+    from drina.simulate.sensing import true_map
+
+    [path] = generate(family, 1, 3, tmp_path)
+    problem = drina.load_scenario(path)
+    s = problem.surroundings
+    assert s is not None and (s.unknown if family == "hidden" else s.moving)
+    witness = Plan.load(path.with_name(path.stem + WITNESS_SUFFIX))
+    # the witness is a path of the true map (hidden obstacles included) ...
+    assert validate_plan(witness, problem.with_settings(world=true_map(problem)), sample_mm=5.0) == []
+    if family == "moving":  # ... and of the map with every moving obstacle where it parks
+        from dataclasses import replace
+
+        parked = replace(problem.world, obstacles=problem.world.obstacles + tuple(s.moving_at(1e6)))
+        assert validate_plan(witness, problem.with_settings(world=parked), sample_mm=5.0) == []

@@ -41,9 +41,11 @@ def _witness_region(world: World) -> shapely.Geometry:
 
 
 def _pose_region(world: World) -> shapely.Geometry:
-    """The start's and the goals' module squares."""
-    poses = [world.start, *world.goals]
-    return shapely.union_all([shapely.polygons(module_corners(world.robot, x, y, np.asarray(q))) for x, y, q in poses])
+    """The start's module squares grown by 10 cm and the goals' grown by 2 cm: what a moving obstacle keeps off."""
+    def squares(x: float, y: float, q: tuple[float, ...], by: float) -> shapely.Geometry:
+        return shapely.union_all(shapely.polygons(module_corners(world.robot, x, y, np.asarray(q)))).buffer(by)
+
+    return shapely.union_all([squares(*world.start, 10.0), *[squares(*g, 2.0) for g in world.goals]])
 
 
 def hidden(rng: np.random.Generator) -> World | None:
@@ -87,18 +89,20 @@ def _shuttle(world: World, rng: np.random.Generator, known: shapely.Geometry, ke
     k = int(rng.integers(len(xs) // 5, max(len(xs) * 4 // 5, len(xs) // 5 + 1)))
     side = float(rng.uniform(6.0, 12.0))
     angle = float(rng.uniform(0, math.pi))
-    reach = float(rng.uniform(25.0, 50.0))
     ux, uy = math.cos(angle), math.sin(angle)
-    a = (float(xs[k] - ux * reach), float(ys[k] - uy * reach))
-    b = (float(xs[k] + ux * reach), float(ys[k] + uy * reach))
     sq = box(-side / 2, -side / 2, side / 2, side / 2)
-    at_a, at_b = (shapely.affinity.translate(sq, *a), shapely.affinity.translate(sq, *b))
-    lane = shapely.convex_hull(shapely.union_all([at_a, at_b]))
-    lo, hi = lane.bounds[:2], lane.bounds[2:]
-    if min(lo) < 3 or hi[0] > world.width - 3 or hi[1] > world.height - 3:
+    for reach in (50.0, 40.0, 30.0, 22.0):  # the longest lane that the walls, the start and the goals leave
+        a = (float(xs[k] - ux * reach), float(ys[k] - uy * reach))
+        b = (float(xs[k] + ux * reach), float(ys[k] + uy * reach))
+        at_a, at_b = (shapely.affinity.translate(sq, *a), shapely.affinity.translate(sq, *b))
+        lane = shapely.convex_hull(shapely.union_all([at_a, at_b]))
+        lo, hi = lane.bounds[:2], lane.bounds[2:]
+        if min(lo) < 3 or hi[0] > world.width - 3 or hi[1] > world.height - 3:
+            continue
+        if lane.distance(known) >= 3.0 and lane.distance(poses) >= 2.0 and at_a.distance(keep) >= 1.0:
+            break  # clear of the walls, the start and the goals, and parked off the route
+    else:
         return None
-    if lane.distance(known) < 3.0 or lane.distance(poses) < 12.0 or at_a.distance(keep) < 1.0:
-        return None  # through a wall, near the start or a goal, or parked on the route
     speed = float(rng.uniform(3.0, 12.0))
     leg = 2 * reach / speed
     path, t = [[round(a[0], 2), round(a[1], 2), round(t0, 2)]], t0

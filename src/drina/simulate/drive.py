@@ -183,8 +183,8 @@ class Simulation:
     def plan(self, reason: str, old: Route | None = None, conflict: int = -1) -> bool:
         """Plan from the current state (or the start) through the goals left; whether a plan was made.
 
-        With the route ``old`` whose state ``conflict`` is no longer safe, only the way to the end of that
-        state's leg is planned again, and ``old``'s way on from there is kept (it is checked as the rest of
+        With the route ``old`` whose states up to ``conflict`` are no longer safe, only the way to the end of
+        that state's leg is planned again, and ``old``'s way on from there is kept (it is checked as the rest of
         the route always is).
         """
         first = self.plans == 0
@@ -255,15 +255,15 @@ class Simulation:
 
     def conflict(self, found: list) -> tuple[str, bool, int]:
         """Why the rest of the route is no longer safe ("" if it is), whether a static obstacle is the reason,
-        and the route's first state that is not safe (-1 if none is known)."""
+        and the route's last state that must be planned again (-1 if none is known)."""
         r = self.route
         if r is None:
             return "no plan", False, -1
         s = self.knowledge.surroundings
         new_static = [s.unknown[f.index] for f in found if f.kind == "unknown"]
-        j = r.static_conflict(self.problem, self.i, new_static)
-        if j >= 0:
-            return f"the plan meets a sensed obstacle at its state {j - self.i} ahead", True, j
+        j, last = r.static_conflict(self.problem, self.i, new_static)
+        if j >= 0:  # replanned up to the end of the last leg that meets it
+            return f"the plan meets a sensed obstacle at its state {j - self.i} ahead", True, last
         moving = [(k, s.moving[k]) for k in self.knowledge.known_moving]
         j, k = r.moving_conflict(self.problem, self.i, moving, self.t + s.sensor.horizon)
         if j >= 0:

@@ -126,10 +126,11 @@ class Route:
                 return last
         return -1
 
-    def static_conflict(self, problem: Problem, i: int, obstacles: list[Polygon]) -> int:
-        """The first state at or after ``i`` (or step ending there) that collides with one of ``obstacles``; -1."""
+    def static_conflict(self, problem: Problem, i: int, obstacles: list[Polygon]) -> tuple[int, int]:
+        """The first and the last state at or after ``i`` (or step ending there) that collide with one of
+        ``obstacles``; ``(-1, -1)`` if none does."""
         if not obstacles or i >= len(self):
-            return -1
+            return -1, -1
         w = problem.world
         only = Map(w.width, w.height, tuple(obstacles), w.resolution, w.inflation)
         checker = CollisionChecker(problem.robot, only)
@@ -138,7 +139,7 @@ class Route:
         if len(p) - i > 1:
             ok[1:] &= checker.steps_valid(p.xs[i:-1], p.ys[i:-1], p.qs[i:-1], p.xs[i + 1:], p.ys[i + 1:], p.qs[i + 1:])
         bad = np.flatnonzero(~ok)
-        return int(bad[0]) + i if len(bad) else -1
+        return (int(bad[0]) + i, int(bad[-1]) + i) if len(bad) else (-1, -1)
 
     def moving_conflict(self, problem: Problem, i: int, moving: list, until: float) -> tuple[int, int]:
         """The first step ``j >= i`` starting before ``until`` whose footprint a moving obstacle of ``moving``
