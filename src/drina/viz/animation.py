@@ -27,6 +27,7 @@ from drina.io_safety import atomic_path
 from drina.plan import Plan
 from drina.problem import Problem
 from drina.viz import draw
+from drina.viz.run_overlay import RunOverlay, run_overlay
 from drina.viz.scene import (
     FREE_COLOUR,
     INFLATION_COLOUR,
@@ -78,12 +79,14 @@ def frame_layout(scene: Scene, width_px: int, dpi: float = 100.0) -> tuple[int, 
 class _Renderer:
     """Draws the static background once, then each frame by blitting only the moving artists."""
 
-    def __init__(self, scene: Scene, width_px: int, dpi: float = 100.0, times: NDArray | None = None) -> None:
+    def __init__(self, scene: Scene, width_px: int, dpi: float = 100.0, times: NDArray | None = None,
+                 overlay: RunOverlay | None = None) -> None:
         from matplotlib.backends.backend_agg import FigureCanvasAgg
         from matplotlib.figure import Figure
 
         self.scene = scene
         self.times = times  # seconds of each state, when the states are a trajectory's samples
+        self.overlay = overlay  # what a drina simulate run knew when
         w_px, h_px, ax_w, ax_h = frame_layout(scene, width_px, dpi)
         left, bottom = _LEFT, _BOTTOM
         w_in, h_in = w_px / dpi, h_px / dpi
@@ -104,6 +107,8 @@ class _Renderer:
         if scene.n_states:
             # the whole way, faint, so that one sees where the robot is going
             draw.trace_lines(ax, scene.centres, lw=1.0, alpha=0.25, zorder=2.2, halo=False)
+        if overlay is not None and scene.n_states:
+            draw.replan_marks(ax, scene.centres[overlay.replans, 0] if overlay.replans else np.zeros((0, 2)))
         self.fig.suptitle(scene.title(), fontsize=9, y=1 - 0.06 / h_in, va="top")
         self.readout = self.fig.text(0.5, 0.08 / h_in, "", ha="center", va="bottom", fontsize=9, family="monospace",
                                      animated=True)
@@ -114,7 +119,8 @@ class _Renderer:
         self.robot.set_animated(True)
         ax.add_collection(self.robot)
         self.traces = draw.trace_lines(ax, scene.centres[:1] if scene.n_states else np.zeros((0, n, 2)), lw=1.4, zorder=5.0)
-        for artist in [*self.traces, *self.labels]:
+        self.surprises = draw.surprise_patches(ax, overlay) if overlay is not None else []
+        for artist in [*self.traces, *self.labels, *self.surprises]:
             artist.set_animated(True)
         self.background = self.canvas.copy_from_bbox(self.fig.bbox)
 
@@ -129,17 +135,23 @@ class _Renderer:
                 self.ax.draw_artist(ln)
             for lab in self.labels:
                 self.ax.draw_artist(lab)
+            if self.overlay is not None:
+                draw.update_surprises(self.surprises, self.overlay, state)
+                for patch in self.surprises:
+                    self.ax.draw_artist(patch)
             self.ax.draw_artist(self.robot)
             goal = s.segment_of(state)
             goals = len(s.plan.segments)
             where = f"   to goal {goal + 1}/{goals}" if goals > 1 else ""
             when = f"step {state:>{len(str(s.n_states - 1))}d}/{s.n_states - 1}"
-            if self.times is not None:
-                when = f"t {self.times[state]:6.2f} s / {self.times[-1]:.2f} s"
-            self.readout.set_text(
-                f"{when}"
-                f"   module travel {s.travel_so_far[state]:7.1f} cm   paper g {s.paper_g_so_far[state]:6.1f}{where}"
-            )
+            times = self.times if self.times is not None else (self.overlay.times if self.overlay else None)
+            if times is not None:
+                when = f"t {times[state]:6.2f} s / {times[-1]:.2f} s"
+            text = f"{when}   module travel {s.travel_so_far[state]:7.1f} cm   paper g {s.paper_g_so_far[state]:6.1f}{where}"
+            if self.overlay is not None:
+                replans = sum(1 for r in self.overlay.replans if r <= state)
+                text = f"{when}   step {state}   replans {replans}{where}\n{self.overlay.last_event(state)[:96]}"
+            self.readout.set_text(text)
         else:
             for lab in self.labels:
                 self.ax.draw_artist(lab)
@@ -151,9 +163,10 @@ class _Renderer:
 
 
 def render_frames(scene: Scene, states: NDArray[np.int64], *, width_px: int = 800,
-                  times: NDArray | None = None) -> Iterator[NDArray[np.uint8]]:
-    """RGB frames (``H x W x 3`` uint8), one per state index in ``states`` (``times``: the states' seconds)."""
-    r = _Renderer(scene, width_px, times=times)
+                  times: NDArray | None = None, overlay: RunOverlay | None = None) -> Iterator[NDArray[np.uint8]]:
+    """RGB frames (``H x W x 3`` uint8), one per state index in ``states`` (``times``: the states' seconds;
+    ``overlay``: what a simulated run knew when, :mod:`drina.viz.run_overlay`)."""
+    r = _Renderer(scene, width_px, times=times, overlay=overlay)
     for s in states:
         yield r.frame(int(s))
 
@@ -299,8 +312,13 @@ def animate_plan(
         scene, times, fps = trajectory_scene(scene, fps or TRAJECTORY_FPS[fmt],
                                               default_frames if max_frames is None else max_frames)
         states = np.arange(scene.n_states, dtype=np.int64)
+        overlay = None
     else:
         states = frame_states(scene, default_frames if max_frames is None else max_frames)
+        overlay = run_overlay(scene.plan, scene.problem)
+        if overlay is not None:  # every moment something was sensed or replanned is a frame
+            moments = [st for st, _ in overlay.events if st < scene.n_states]
+            states = np.unique(np.concatenate((states, np.asarray(moments, dtype=np.int64))))
     w_px, h_px, _, _ = frame_layout(scene, width)
     check_pixels(w_px, h_px, frames=len(states) if fmt == "gif" else 0, file=out, field="--width",
                  max_memory_gb=max_memory_gb)
@@ -309,7 +327,7 @@ def animate_plan(
         raise InputError(f"fps must be positive, got {fps}")
 
     def frames() -> Iterator[NDArray[np.uint8]]:
-        for k, f in enumerate(render_frames(scene, states, width_px=width, times=times)):
+        for k, f in enumerate(render_frames(scene, states, width_px=width, times=times, overlay=overlay)):
             yield f
             if on_frame is not None:
                 on_frame(k + 1, len(states))

@@ -157,3 +157,43 @@ def figure_size(scene: Scene, width: float = 8.0, extra_height: float = 1.6) -> 
     plot_w = width - 1.0
     h = min(max(plot_w * aspect, 2.0), 12.0) + extra_height
     return width, h
+
+
+def surprise_patches(ax: Axes, overlay: Any) -> list[PathPatch]:
+    """Patches of a simulated run's unknown obstacles, then its moving ones (placed by :func:`update_surprises`)."""
+    from drina.viz.run_overlay import MOVING_COLOUR
+
+    out = []
+    for poly in overlay.unknown:
+        out.append(ax.add_patch(PathPatch(geometry_path(poly), facecolor=OBSTACLE_COLOUR, edgecolor=OBSTACLE_COLOUR,
+                                          hatch="//", lw=0.8, zorder=1.5)))
+    for places in overlay.places:
+        first = places[0] if places else shapely.Polygon([(0, 0), (1, 0), (1, 1)])
+        out.append(ax.add_patch(PathPatch(geometry_path(first), facecolor=MOVING_COLOUR, edgecolor="black", lw=0.8,
+                                          zorder=5.5)))
+    return out
+
+
+def update_surprises(patches: list[PathPatch], overlay: Any, state: int) -> None:
+    """Unknown obstacles faded until sensed; moving obstacles where they were at ``state``'s time."""
+    from drina.viz.run_overlay import UNSENSED_ALPHA
+
+    k = len(overlay.unknown)
+    for i, patch in enumerate(patches[:k]):
+        known = overlay.known(i, state)
+        patch.set_alpha(1.0 if known else UNSENSED_ALPHA)
+        patch.set_hatch(None if known else "//")
+    for m, patch in enumerate(patches[k:]):
+        places = overlay.places[m]
+        if places:
+            patch.set_path(geometry_path(places[min(state, len(places) - 1)]))
+        known = 0 <= overlay.moving_sensed_at[m] <= state
+        patch.set_alpha(0.9 if known else UNSENSED_ALPHA + 0.2)
+
+
+def replan_marks(ax: Axes, points: NDArray[np.float64]) -> None:
+    """Where the robot replanned: red crosses at module 1's centre."""
+    from drina.viz.run_overlay import REPLAN_COLOUR
+
+    if len(points):
+        ax.scatter(points[:, 0], points[:, 1], marker="x", s=36, c=REPLAN_COLOUR, linewidths=1.6, zorder=6.2)

@@ -11,7 +11,12 @@ What the page holds (a JSON object in ``<script id="plan-data">``):
   module squares are computed in the page, only for the frame drawn;
 - ``map``: size, inflation, the raw obstacles and the inflated region as
   polygon rings; ``poses``: the start and goals asked for, as module squares;
-- ``segments``, ``waypoints``, ``title``, ``subtitle``, colours.
+- ``segments``, ``waypoints``, ``title``, ``subtitle``, colours;
+- for a run of ``drina simulate`` (:mod:`drina.viz.run_overlay`), ``run``: its
+  unknown obstacles (rings, and the state at which each was sensed, -1 for
+  never), its moving obstacles (the first place's ring, and per state the
+  offset from it, base64 float32), the states at which it replanned and its
+  events; and ``times``, each state's time, so that it plays in real time.
 
 The page draws the map, the poses and the full traces once into an off-screen
 canvas; each frame copies it and draws the robot and the traces so far
@@ -46,6 +51,7 @@ from drina.viz.scene import (
     suffix_of,
     trajectory_scene,
 )
+from drina.viz.run_overlay import MOVING_COLOUR, REPLAN_COLOUR, run_overlay
 from drina.viz.viewer_page import PAGE
 
 #: Samples per second of a trajectory in the viewer.
@@ -101,9 +107,21 @@ def viewer_data(scene: Scene, times: np.ndarray | None = None) -> dict[str, Any]
         "poses": [{"label": label, "corners": np.round(c, 4).reshape(-1).tolist()} for label, c in scene.asked_poses()],
         "bounds": list(scene.bounds(margin=0.015 * max(_span(scene), 1e-9))),
         "colours": list(MODULE_COLOURS),
-        "style": {"obstacle": OBSTACLE_COLOUR, "inflation": INFLATION_COLOUR},
+        "style": {"obstacle": OBSTACLE_COLOUR, "inflation": INFLATION_COLOUR, "moving": MOVING_COLOUR,
+                  "replan": REPLAN_COLOUR},
         "map": None,
     }
+    overlay = run_overlay(plan, scene.problem) if times is None else None
+    if overlay is not None:  # a drina simulate run: what it knew when, and its own clock
+        times = overlay.times
+        data["run"] = {
+            "unknown": [{"rings": _rings(p), "sensed": k} for p, k in zip(overlay.unknown, overlay.sensed_at, strict=True)],
+            "moving": [{"ring": np.round(np.asarray(pl[0].exterior.coords), 3).tolist() if pl else [],
+                        "offsets": _f32(_offsets(pl)), "sensed": k}
+                       for pl, k in zip(overlay.places, overlay.moving_sensed_at, strict=True)],
+            "replans": overlay.replans,
+            "events": [{"state": st, "message": m} for st, m in overlay.events],
+        }
     if times is not None:
         data["times"] = np.round(np.asarray(times, dtype=float), 4).tolist()
     w = scene.world
@@ -117,6 +135,14 @@ def viewer_data(scene: Scene, times: np.ndarray | None = None) -> dict[str, Any]
             "inflated": _rings(inflated_region(w)),
         }
     return data
+
+
+def _offsets(places: list) -> np.ndarray:
+    """How far each place of a moving obstacle lies from its first (one ``[dx, dy]`` per state)."""
+    if not places:
+        return np.zeros((0, 2))
+    first = np.asarray(places[0].exterior.coords[0])
+    return np.asarray([np.asarray(p.exterior.coords[0]) - first for p in places])
 
 
 def _span(scene: Scene) -> float:

@@ -141,6 +141,9 @@ PAGE = r"""<!DOCTYPE html>
   slider.max = String(Math.max(T - 1, 0));
   // a trajectory (drina view --trajectory) has each state's time in seconds and plays against the clock
   const TIMES = Array.isArray(D.times) && D.times.length === T ? D.times : null;
+  // a drina simulate run: obstacles unknown until sensed, moving ones, the moments it replanned
+  const RUN = D.run || null;
+  const MOVES = RUN ? RUN.moving.map((m) => floats(m.offsets)) : [];
   const SPEEDS = TIMES ? [0.25, 0.5, 1, 2, 5, 10] : [1, 2, 5, 10, 20, 50, 100, 200, 500, 1000, 2000, 5000, 10000];
   let speed = TIMES ? 1 : (SPEEDS.find((s) => s >= Math.max(T / 20, 5)) || SPEEDS[SPEEDS.length - 1]);
   if (TIMES) { speedSel.title = "multiple of real time"; slider.setAttribute("aria-label", "time"); }
@@ -159,6 +162,9 @@ PAGE = r"""<!DOCTYPE html>
     };
     for (let m = 0; m < n; m++) add(D.colours[m % D.colours.length], "module " + (m + 1));
     if (D.map) { add(D.style.obstacle, "obstacle"); add(D.style.inflation, "inflation (" + D.map.inflation + " cm)"); }
+    if (RUN && RUN.unknown.length) add("rgba(74,74,74,0.25)", "unknown until sensed (faded)");
+    if (RUN && RUN.moving.length) add(D.style.moving, "moving obstacle");
+    if (RUN && RUN.replans.length) add(D.style.replan, "replanned here");
     add("transparent", "start / goal pose", "dashed");
   })();
 
@@ -252,6 +258,41 @@ PAGE = r"""<!DOCTYPE html>
     c.setLineDash([4 * dpr, 3 * dpr]); c.strokeStyle = "#222"; c.lineWidth = 1.1 * dpr;
     for (const p of D.poses) { squaresPath(c, p.corners); c.stroke(); }
     c.setLineDash([]);
+    if (RUN && T > 0) {  // where it replanned: red crosses at module 1's centre
+      c.strokeStyle = D.style.replan; c.lineWidth = 1.8 * dpr;
+      for (const i of RUN.replans) {
+        if (i >= T) continue;
+        const px = X(centres[i * n * 2]), py = Y(centres[i * n * 2 + 1]), r = 4 * dpr;
+        c.beginPath(); c.moveTo(px - r, py - r); c.lineTo(px + r, py + r); c.moveTo(px - r, py + r); c.lineTo(px + r, py - r);
+        c.stroke();
+      }
+    }
+  }
+  function drawRun(c) {
+    const dpr = view.dpr;
+    for (const u of RUN.unknown) {
+      const known = u.sensed >= 0 && u.sensed <= step;
+      c.globalAlpha = known ? 1 : 0.25; c.fillStyle = D.style.obstacle;
+      for (const poly of u.rings) { ringsPath(c, poly); c.fill("evenodd"); }
+      if (!known) { c.globalAlpha = 0.6; c.strokeStyle = D.style.obstacle; c.lineWidth = dpr; c.setLineDash([3 * dpr, 3 * dpr]);
+        for (const poly of u.rings) { ringsPath(c, poly); c.stroke(); } c.setLineDash([]); }
+    }
+    RUN.moving.forEach((m, k) => {
+      const off = MOVES[k], i = Math.min(step, off.length / 2 - 1);
+      if (i < 0 || !m.ring.length) return;
+      const dx = off[2 * i], dy = off[2 * i + 1];
+      c.beginPath();
+      m.ring.forEach((p, j) => { const px = X(p[0] + dx), py = Y(p[1] + dy); if (j) c.lineTo(px, py); else c.moveTo(px, py); });
+      c.closePath();
+      c.globalAlpha = m.sensed >= 0 && m.sensed <= step ? 0.9 : 0.4; c.fillStyle = D.style.moving; c.fill();
+      c.globalAlpha = 1; c.strokeStyle = "#111"; c.lineWidth = dpr; c.stroke();
+    });
+    c.globalAlpha = 1;
+  }
+  function lastEvent() {
+    let text = "";
+    for (const e of RUN.events) { if (e.state > step) break; text = e.message; }
+    return text;
   }
   function drawLabels(c) {
     const dpr = view.dpr;
@@ -274,6 +315,7 @@ PAGE = r"""<!DOCTYPE html>
     ctx.drawImage(bg, 0, 0);
     if (T > 0) {
       const dpr = view.dpr;
+      if (RUN) drawRun(ctx);
       if (trail.checked && step > 0) {
         ctx.lineWidth = 1.8 * dpr; ctx.lineJoin = "round"; ctx.lineCap = "round";
         for (let m = 0; m < n; m++) {
@@ -331,7 +373,8 @@ PAGE = r"""<!DOCTYPE html>
     readout.textContent = line1 + "\n" +
       "position  x = " + fmt(S[b], 2) + " cm   y = " + fmt(S[b + 1], 2) + " cm\n" +
       "angles    q = [" + q.join(", ") + "] deg\n" +
-      "cost so far   module travel " + fmt(travel[step], 1) + " cm   paper g " + fmt(paperG[step], 1);
+      "cost so far   module travel " + fmt(travel[step], 1) + " cm   paper g " + fmt(paperG[step], 1) +
+      (RUN ? "\nreplans so far " + RUN.replans.filter((i) => i <= step).length + "   " + lastEvent() : "");
   }
   function setStep(i) {
     step = Math.max(0, Math.min(T - 1, Math.round(i))) || 0;
