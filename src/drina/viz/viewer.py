@@ -38,6 +38,7 @@ import shapely
 from drina.plan import Plan
 from drina.problem import Problem
 from drina.robot import DIAGONAL
+from drina.viz.run_overlay import MOVING_COLOUR, REPLAN_COLOUR, run_overlay
 from drina.viz.scene import (
     INFLATION_COLOUR,
     MODULE_COLOURS,
@@ -51,7 +52,6 @@ from drina.viz.scene import (
     suffix_of,
     trajectory_scene,
 )
-from drina.viz.run_overlay import MOVING_COLOUR, REPLAN_COLOUR, run_overlay
 from drina.viz.viewer_page import PAGE
 
 #: Samples per second of a trajectory in the viewer.
