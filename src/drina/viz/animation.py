@@ -87,6 +87,7 @@ class _Renderer:
         self.scene = scene
         self.times = times  # seconds of each state, when the states are a trajectory's samples
         self.overlay = overlay  # what a drina simulate run knew when
+        self.max_chars = max(int(width_px / 7.6), 20)  # of a readout line (9 pt monospace)
         w_px, h_px, ax_w, ax_h = frame_layout(scene, width_px, dpi)
         left, bottom = _LEFT, _BOTTOM
         w_in, h_in = w_px / dpi, h_px / dpi
@@ -150,7 +151,7 @@ class _Renderer:
             text = f"{when}   module travel {s.travel_so_far[state]:7.1f} cm   paper g {s.paper_g_so_far[state]:6.1f}{where}"
             if self.overlay is not None:
                 replans = sum(1 for r in self.overlay.replans if r <= state)
-                text = f"{when}   step {state}   replans {replans}{where}\n{self.overlay.last_event(state)[:96]}"
+                text = f"{when}   step {state}   replans {replans}{where}\n{self.overlay.last_event(state)[:self.max_chars]}"
             self.readout.set_text(text)
         else:
             for lab in self.labels:
