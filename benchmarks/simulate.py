@@ -72,6 +72,35 @@ def run_family(paths: list[Path], time_limit: float) -> dict:
             "colliding_runs": sum(bool(r["collisions"]) for r in rows), "rows": rows}
 
 
+def reuse_figures(paths: list[Path], time_limit: float) -> dict:
+    """What a Planner kept for one known map saves: the same query again on it (its preparation reused), against
+    a fresh Planner for a map with one more obstacle (as after sensing one): medians (ms) over ``paths``."""
+    from dataclasses import replace
+
+    from drina.planner import Planner
+    from drina.simulate.sensing import true_map
+
+    fresh, again, made = [], [], []
+    for path in paths:
+        problem = drina.load_scenario(path)
+        world = true_map(problem)
+        goals = list(problem.goals)
+        for target in (fresh, again):
+            if target is fresh:
+                t0 = time.perf_counter()
+                planner = Planner(problem.robot, replace(world, obstacles=world.obstacles[:-1]),
+                                  angle_step=problem.angle_step)
+                made.append(time.perf_counter() - t0)
+                planner.solve(problem.start, goals, time_limit=time_limit)  # the map before the last sensing
+                planner = Planner(problem.robot, world, angle_step=problem.angle_step)
+            t0 = time.perf_counter()
+            planner.solve(problem.start, goals, time_limit=time_limit)
+            target.append(time.perf_counter() - t0)
+    return {"worlds": len(paths), "new_planner_ms": round(1000 * float(np.median(made)), 2),
+            "new_map_solve_ms": round(1000 * float(np.median(fresh)), 1),
+            "same_map_solve_ms": round(1000 * float(np.median(again)), 1)}
+
+
 def _commit() -> str:
     try:
         return subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True, text=True,
@@ -94,6 +123,7 @@ def main(argv: list[str] | None = None) -> int:
     for family in FAMILIES:
         print(f"{family}:", file=sys.stderr)
         results[family] = run_family(worlds(args.out, family, args.count, args.seed), args.time_limit)
+    reuse = reuse_figures(worlds(args.out, "hidden", args.count, args.seed), args.time_limit)
     meta = {"command": " ".join(["python", "benchmarks/simulate.py", *(argv or sys.argv[1:])]), "commit": _commit(),
             "machine": f"{platform.machine()}, {platform.processor() or '?'}, "
                        f"{len(__import__('os').sched_getaffinity(0))} cores, Python {platform.python_version()}"}
@@ -104,9 +134,12 @@ def main(argv: list[str] | None = None) -> int:
         lat = r["latency_ms"]
         print(f"| {family} | {r['runs']} | {r['reached']} | {r['replans_median']:g} ({r['replans_max']}) | "
               f"{r['replannings']} | {lat['p50']} ms | {lat['p95']} ms | {lat['max']} ms | {r['colliding_runs']} |")
+    print(f"\nA Planner per known map, on the {reuse['worlds']} hidden worlds' true maps (medians): making one "
+          f"{reuse['new_planner_ms']} ms; solving on a map it has not prepared {reuse['new_map_solve_ms']} ms, "
+          f"the same query again on a prepared map {reuse['same_map_solve_ms']} ms.")
     print(f"\n{meta['command']} at {meta['commit']} on {meta['machine']}")
     if args.json:
-        args.json.write_text(json.dumps({"meta": meta, "families": results}, indent=1) + "\n")
+        args.json.write_text(json.dumps({"meta": meta, "families": results, "reuse": reuse}, indent=1) + "\n")
     return 0
 
 
