@@ -132,3 +132,12 @@ def test_any_hidden_boxes_the_run_is_valid_on_the_true_map(tmp_path_factory, box
     run = simulate(problem, time_limit=5)
     assert run.status in ("solved", "no_path")
     assert run_problems(run, problem, sample_mm=MM) == []
+
+
+def test_a_detour_never_passes_a_waypoint_by(load):
+    # the wall is sensed on the way back (leg 2) while the robot is still on leg 1: the detour must not skip goal 1
+    goals = [{"x": 60, "y": 40, "shape": "O"}, {"x": 130, "y": 40, "shape": "O"}]
+    problem = load(goals=goals, unknown_obstacles=[WALL], sensor={"range": 40})
+    run = simulate(problem)
+    assert run.solved and [e["goal"] for e in events(run, "reached")] == [0, 1]
+    assert run_problems(run, problem, sample_mm=MM) == []

@@ -4,9 +4,9 @@ Both start from a ``rooms`` world (rooms in a row, doorways, furniture, a
 witness path through them) and add what the planner does not know:
 
 - ``hidden``: 4-12 boxes of 6-24 cm as ``map.unknown_obstacles``, most of
-  them near the straight line from the start to the goals (where a plan on
-  the known map goes), each kept off the witness's region so that the
-  witness stays a path of the true map.
+  them on the shortest grid way of a module's centre from the start through
+  the goals (roughly where a plan on the known map goes), each kept off the
+  witness's region so that the witness stays a path of the true map.
 - ``moving``: 1-3 boxes that shuttle across the witness's route, back and
   forth 2-4 times at 3-12 cm/s along a ``path``, then park off the route.
   Their whole motion stays clear of the known obstacles, the start and the
@@ -48,23 +48,69 @@ def _pose_region(world: World) -> shapely.Geometry:
     return shapely.union_all([squares(*world.start, 10.0), *[squares(*g, 2.0) for g in world.goals]])
 
 
+def _short_way(world: World, step: float = 2.0) -> shapely.LineString:
+    """Roughly where a planner on the known map goes: the shortest 8-connected grid way of a point that keeps
+    half a module and the inflation from the walls and obstacles, from the start through the goals (the
+    straight line for a leg it cannot find)."""
+    nx, ny = int(world.width // step) + 1, int(world.height // step) + 1
+    gx, gy = np.meshgrid(np.arange(nx) * step, np.arange(ny) * step, indexing="ij")
+    pts = shapely.points(gx.ravel(), gy.ravel())
+    room = world.robot.side / 2 + 2.0
+    wall = np.minimum.reduce([gx, world.width - gx, gy, world.height - gy]).ravel()
+    known = shapely.union_all(world.obstacles) if world.obstacles else None
+    d = wall if known is None else np.minimum(wall, shapely.distance(pts, known))
+    free = (d >= room).reshape(nx, ny)
+    way = [world.start[:2]]
+    for goal in world.goals:
+        a = (int(round(way[-1][0] / step)), int(round(way[-1][1] / step)))
+        b = (int(round(goal[0] / step)), int(round(goal[1] / step)))
+        leg = _bfs(free, a, b)
+        way += [(i * step, j * step) for i, j in leg[1:]] if leg else [goal[:2]]
+    return shapely.LineString(way) if len(way) > 1 else shapely.LineString([way[0], way[0]])
+
+
+def _bfs(free: np.ndarray, a: tuple[int, int], b: tuple[int, int]) -> list[tuple[int, int]]:
+    """The cells of a shortest 8-connected way from ``a`` to ``b`` through ``free`` cells ([] if none)."""
+    from collections import deque
+
+    nx, ny = free.shape
+    if not (0 <= a[0] < nx and 0 <= a[1] < ny and 0 <= b[0] < nx and 0 <= b[1] < ny):
+        return []
+    came = {a: a}
+    todo = deque([a])
+    while todo:
+        c = todo.popleft()
+        if c == b:
+            out = [c]
+            while out[-1] != a:
+                out.append(came[out[-1]])
+            return out[::-1]
+        for dx in (-1, 0, 1):
+            for dy in (-1, 0, 1):
+                n = (c[0] + dx, c[1] + dy)
+                if n not in came and 0 <= n[0] < nx and 0 <= n[1] < ny and (free[n] or n == b):
+                    came[n] = c
+                    todo.append(n)
+    return []
+
+
 def hidden(rng: np.random.Generator) -> World | None:
-    """A ``rooms`` world with boxes unknown to the planner, most near the line from the start to the goals."""
+    """A ``rooms`` world with boxes unknown to the planner, most on the short way from the start to the goals."""
     world = rooms(rng)
     if world is None:
         return None
     keep = _witness_region(world).buffer(KEEP_OFF)
     known = shapely.union_all(world.obstacles) if world.obstacles else shapely.GeometryCollection()
-    line = shapely.LineString([world.start[:2], *[g[:2] for g in world.goals]])
+    line = _short_way(world)
     boxes: list[Polygon] = []
     count = int(rng.integers(4, 13))
     for _ in range(count * 30):
         if len(boxes) == count:
             break
         w, h = rng.uniform(6.0, 24.0, 2)
-        if rng.random() < 0.85:  # near the straight way, where a plan on the known map would go
+        if rng.random() < 0.85:  # on the short way, where a plan on the known map would go
             p = line.interpolate(float(rng.random()), normalized=True)
-            cx, cy = p.x + rng.normal(0, 8), p.y + rng.normal(0, 8)
+            cx, cy = p.x + rng.normal(0, 4), p.y + rng.normal(0, 4)
         else:
             cx, cy = rng.uniform(0, world.width), rng.uniform(0, world.height)
         b = box(round(cx - w / 2, 1), round(cy - h / 2, 1), round(cx + w / 2, 1), round(cy + h / 2, 1))

@@ -71,8 +71,17 @@ class Settings:
     #: The time limit (s) of a planning call while a known obstacle moves: a call that finds no way in it
     #: is not final (the obstacles move on), the robot waits and tries again.
     moving_time_limit: float = 0.25
-    #: The robot steps back when a moving obstacle would come to it within this many seconds.
+    #: The robot steps out of the way when a moving obstacle would come to it within this many seconds.
     evade_within: float = 3.0
+    #: A sensed obstacle on the plan: first a detour back onto the plan this many states after the last state
+    #: it meets (before the end of that leg), planned with at most ``detour_time_limit`` seconds.
+    rejoin: int = 30
+    detour_time_limit: float = 0.2
+    #: The robot stops only where the moving obstacles leave it alone until they stop, or for this many
+    #: horizons (obstacles that move for ever).
+    stand_horizons: float = 6.0
+    #: At most this many steps back along the states driven to get out of a moving obstacle's way.
+    evade_steps: int = 40
 
 
 class PlannerCache:
@@ -180,12 +189,13 @@ class Simulation:
             # else it is at the robot or a goal now: left to the check of each step at its time
         return sweeps
 
-    def plan(self, reason: str, old: Route | None = None, conflict: int = -1) -> bool:
+    def plan(self, reason: str, old: Route | None = None, conflict: int = -1, local: bool = False) -> bool:
         """Plan from the current state (or the start) through the goals left; whether a plan was made.
 
         With the route ``old`` whose states up to ``conflict`` are no longer safe, only the way to the end of
         that state's leg is planned again, and ``old``'s way on from there is kept (it is checked as the rest of
-        the route always is).
+        the route always is).  With ``local`` (a sensed static obstacle), a detour back onto ``old`` a little
+        after ``conflict`` is tried first (:meth:`_detour`).
         """
         first = self.plans == 0
         started = time.perf_counter()
@@ -199,11 +209,14 @@ class Simulation:
         world = replace(static, obstacles=static.obstacles + tuple(sweeps)) if sweeps else static
         upto = old.leg_goal(conflict) if old is not None and conflict >= 0 else len(self.problem.goals) - 1
         goals = list(self.problem.goals[self.goal:upto + 1])
+        detour = self._detour(old, conflict, world, (x, y, q)) if local and old is not None and not first else None
         try:
-            planner = self.planners.get(world)
-            result = planner.solve(Pose(float(x), float(y), tuple(float(v) for v in q)), goals,
-                                   time_limit=self._time_limit(),
-                                   max_expansions=self.problem.limits.max_expansions, name=self.problem.name)
+            if detour is not None:
+                result = detour
+            else:
+                result = self.planners.get(world).solve(
+                    Pose(float(x), float(y), tuple(float(v) for v in q)), goals, time_limit=self._time_limit(),
+                    max_expansions=self.problem.limits.max_expansions, name=self.problem.name)
         except InputError as exc:
             if first:
                 raise exc.located(file=self.problem.source) from None
@@ -216,7 +229,7 @@ class Simulation:
         if result is not None:
             self.expansions += int(result.stats.get("expansions", 0))
             if result.solved:
-                if old is not None and upto < len(self.problem.goals) - 1:
+                if detour is None and old is not None and upto < len(self.problem.goals) - 1:
                     result = old.spliced(result, self.goal, upto)
                 self.route = Route.of(result, self.problem, self.goal, self.t)
                 self.i = 0
@@ -231,11 +244,31 @@ class Simulation:
         if not solved:
             text += f" ({why})"
         self.event("planned" if first else "replanned", text + f" in {1000 * latency:.0f} ms", reason=reason,
-                   status=status, latency_s=round(latency, 6), moving_sweeps=len(sweeps))
+                   status=status, latency_s=round(latency, 6), moving_sweeps=len(sweeps), detour=detour is not None)
         if not solved:
             s = self.knowledge.surroundings
             self._failure = (status, why, any(s.moving[k].moves_after(self.t) for k in self.knowledge.known_moving))
         return solved
+
+    def _detour(self, old: Route, conflict: int, world: Map, here: tuple) -> Plan | None:
+        """A way from the robot's state back onto ``old`` ``rejoin`` states after ``conflict`` (before the next
+        goal), planned with at most ``detour_time_limit`` seconds, followed by the rest of ``old``; None
+        when there is none (the leg is then planned again)."""
+        end = old.goal_end(self.goal)  # the way to the next goal: a detour may not pass a goal by
+        m = conflict + self.settings.rejoin
+        if m >= end:
+            return None
+        p = old.plan
+        target = Pose(float(p.xs[m]), float(p.ys[m]), tuple(float(v) for v in p.qs[m]))
+        x, y, q = here
+        try:
+            way = self.planners.get(world).solve(Pose(float(x), float(y), tuple(float(v) for v in q)), [target],
+                                                 time_limit=min(self._time_limit(), self.settings.detour_time_limit),
+                                                 name=self.problem.name)
+        except InputError:
+            return None  # the state to rejoin lies in what was sensed
+        self.expansions += int(way.stats.get("expansions", 0))
+        return old.rejoined(way, m, self.goal) if way.solved else None
 
     def _time_limit(self) -> float:
         """A planning call's time limit: ``time_limit``; ``moving_time_limit`` while a known obstacle moves."""
@@ -294,36 +327,73 @@ class Simulation:
         if not known:
             return False
         x, y, q = self._here()
-        k = standing_conflict(self.problem, x, y, q, known, self.t, self.t + self.settings.evade_within)
-        if k < 0:
+        here = self._threat(x, y, q, self.t, known)
+        if here is None:
             return False
-        options = []
-        if len(self.trail) >= 2:
-            options.append(("back", self.trail[-2]))
-        r = self.route
-        if r is not None and self.i + 1 < len(r):
-            options.append(("on", (float(r.plan.xs[self.i + 1]), float(r.plan.ys[self.i + 1]), r.plan.qs[self.i + 1])))
-        for how, to in options:
-            duration = self._clear_step((x, y, q), to, known)
-            if duration is None:
-                continue
-            self.t += duration
-            self.driven.add(to[0], to[1], to[2], self.t)
-            if how == "back":
+        k, hit = here
+        way = self._way_back(known, hit)
+        if way:
+            for to, arrive in way:
                 self.trail.pop()
-                self.route = None  # off the plan: the next one starts here
-                self._replan_after = self.t
-            else:
-                self.i += 1
-                self.trail.append((to[0], to[1], np.asarray(to[2], dtype=float)))
-                r.retime(self.problem, self.i, self.t)  # type: ignore[union-attr]
-            self.event("evaded", f"stepped {how}: map.moving_obstacles[{k}] comes to the robot", obstacle=k)
+                self.t = arrive
+                self.driven.add(to[0], to[1], to[2], self.t)
+            self.route = None  # off the plan: the next one starts here
+            self._replan_after = self.t
+            self.event("evaded", f"stepped {len(way)} back: map.moving_obstacles[{k}] comes to the robot", obstacle=k)
             return True
-        return False
+        r = self.route
+        if r is None or self.i + 1 >= len(r):
+            return False
+        to = (float(r.plan.xs[self.i + 1]), float(r.plan.ys[self.i + 1]), r.plan.qs[self.i + 1])
+        duration = self._clear_step((x, y, q), to, known, self.t)
+        if duration is None:
+            return False
+        there = self._threat(to[0], to[1], to[2], self.t + duration, known)
+        if there is not None and there[1] <= hit + 1e-9:
+            return False  # no better there
+        self.t += duration
+        self.driven.add(to[0], to[1], to[2], self.t)
+        self.i += 1
+        self.trail.append((to[0], to[1], np.asarray(to[2], dtype=float)))
+        r.retime(self.problem, self.i, self.t)
+        self.event("evaded", f"stepped on: map.moving_obstacles[{k}] comes to the robot", obstacle=k)
+        return True
 
-    def _clear_step(self, a: tuple, b: tuple, known: list) -> float | None:
+    def _way_back(self, known: list, hit: float) -> list[tuple[tuple, float]]:
+        """The fewest steps back along the states driven (at most ``evade_steps``), each clear at its time, after
+        which the robot can stand for ``evade_within`` seconds or, failing that, longest; [] if none is better."""
+        best: list[tuple[tuple, float]] = []
+        best_hit = hit
+        way: list[tuple[tuple, float]] = []
+        at, t = self.trail[-1], self.t
+        for back in range(2, min(len(self.trail), self.settings.evade_steps + 1) + 1):
+            to = self.trail[-back]
+            duration = self._clear_step(at, to, known, t)
+            if duration is None:
+                break
+            t += duration
+            way.append((to, t))
+            there = self._threat(to[0], to[1], to[2], t, known)
+            if there is None:
+                return list(way)
+            if there[1] > best_hit + 1e-9:
+                best, best_hit = list(way), there[1]
+            at = to
+        return best
+
+    def _threat(self, x: float, y: float, q: np.ndarray, t: float, known: list) -> tuple[int, float] | None:
+        """The moving obstacle that comes to the robot standing at ``(x, y, q)`` from ``t`` within
+        ``evade_within`` seconds, and (roughly, from below) when; None if none does."""
+        span = self.settings.evade_within
+        for h in (span / 8, span / 4, span / 2, span):
+            k = standing_conflict(self.problem, x, y, q, known, t, t + h)
+            if k >= 0:
+                return k, t + h / 2
+        return None
+
+    def _clear_step(self, a: tuple, b: tuple, known: list, t: float) -> float | None:
         """The time the step from state ``a`` to ``b`` takes from rest to rest, if it is clear of the known map
-        and of the moving obstacles ``known`` during it; else None."""
+        and of the moving obstacles ``known`` during it, starting at time ``t``; else None."""
         xs, ys = np.array([a[0], b[0]], dtype=float), np.array([a[1], b[1]], dtype=float)
         qs = np.array([a[2], b[2]], dtype=float)
         if self._checker is None or self._checker[0] != self.knowledge.version:
@@ -335,7 +405,7 @@ class Simulation:
         duration = time_path(self.problem.robot, configs, np.ones(2, dtype=bool), self.problem.drive.limits).duration
         hull = step_footprints(self.problem, xs, ys, qs)[0]
         for _, ob in known:
-            if float(np.min(shapely.distance(hull, ob.sweep(self.t, self.t + duration)))) < \
+            if float(np.min(shapely.distance(hull, ob.sweep(t, t + duration)))) < \
                     self.problem.world.inflation + EPS:
                 return None
         return duration
@@ -391,7 +461,7 @@ class Simulation:
             if static:
                 self.route = None  # the rest of the plan meets a known obstacle: never driven
             if why and (static or self.t >= self._replan_after):
-                if not self.plan(why, old, j) and not self._may_wait():
+                if not self.plan(why, old, j, local=static) and not self._may_wait():
                     break
                 self._replan_after = self.t + min(horizon, self.settings.replan_every)
                 why = self.conflict([])[0] if self.route is not None else why
@@ -415,24 +485,40 @@ class Simulation:
     def _next_step_clear(self) -> bool:
         """Whether the robot may make the route's next step now.
 
-        Not when a known moving obstacle comes to it during the step; and when one is predicted on the route
-        further ahead (within the horizon), only onto a state where the robot could stand for the horizon:
-        the robot never stops where a moving obstacle is about to pass.
+        Not when a known moving obstacle comes to it during the step; and only when the route, clear of the
+        moving obstacles from here, holds a state within the horizon where the robot could stand until the
+        obstacles stop (:meth:`_stand_for`), or the mission's end: the robot never commits to a way on which
+        it might have to stop where a moving obstacle is about to pass (it crosses a lane only when it can
+        get to its other side).
         """
         r = self.route
         if r is None or self.i >= len(r) - 1:
             return False
         s = self.knowledge.surroundings
-        moving = [(k, s.moving[k]) for k in self.knowledge.known_moving]
-        j, _ = r.moving_conflict(self.problem, self.i, moving, self.t + s.sensor.horizon)
-        if j < 0:
+        moving = [(k, s.moving[k]) for k in self.knowledge.known_moving if s.moving[k].moves_after(self.t)]
+        if not moving:
             return True
+        horizon = s.sensor.horizon
+        j, _ = r.moving_conflict(self.problem, self.i, moving, self.t + horizon)
         if j == self.i:
             return False
-        nxt = self.i + 1
-        t = float(r.times[nxt])
+        last = j if j >= 0 else len(r) - 1
         p = r.plan
-        return standing_conflict(self.problem, p.xs[nxt], p.ys[nxt], p.qs[nxt], moving, t, t + s.sensor.horizon) < 0
+        stand = self._stand_for(moving)
+        for k in range(self.i + 1, last + 1):
+            t = float(r.times[k])
+            if t > self.t + horizon:
+                break
+            if k == len(r) - 1 or standing_conflict(self.problem, p.xs[k], p.ys[k], p.qs[k], moving, t, t + stand) < 0:
+                return True
+        return False
+
+    def _stand_for(self, moving: list) -> float:
+        """How long a place must stay clear of the moving obstacles for the robot to stop there: until they all
+        stop moving (a path's last time), at least the horizon, at most ``stand_horizons`` horizons."""
+        horizon = self.knowledge.surroundings.sensor.horizon
+        ends = [ob.path[-1][2] - self.t if ob.velocity is None else np.inf for _, ob in moving]
+        return float(min(max(max(ends, default=0.0), horizon), self.settings.stand_horizons * horizon))
 
     # -- the answer -----------------------------------------------------------------------------
     def result(self) -> Plan:

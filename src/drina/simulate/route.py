@@ -119,6 +119,15 @@ class Route:
         return replace(new, xs=np.concatenate((new.xs, old.xs[end + 1:])), ys=np.concatenate((new.ys, old.ys[end + 1:])),
                        qs=np.concatenate((new.qs, old.qs[end + 1:])), segments=segments)
 
+    def rejoined(self, way: Plan, m: int, goal: int) -> Plan:
+        """``way`` (from the robot's state to this route's state ``m``) followed by the route after ``m``, its
+        segments numbered from scenario goal ``goal``."""
+        old = self.plan
+        shift = len(way) - 1 - m
+        segments = [(g + self.first_goal - goal, max(a + shift, 0), b + shift) for g, a, b in old.segments if b > m]
+        return replace(way, xs=np.concatenate((way.xs, old.xs[m + 1:])), ys=np.concatenate((way.ys, old.ys[m + 1:])),
+                       qs=np.concatenate((way.qs, old.qs[m + 1:])), segments=segments)
+
     def goal_end(self, goal: int) -> int:
         """The state that reaches scenario goal ``goal`` (an index into this route), or -1."""
         for g, _, last in self.plan.segments:
