@@ -360,26 +360,42 @@ class Simulation:
         return True
 
     def _way_back(self, known: list, hit: float) -> list[tuple[tuple, float]]:
-        """The fewest steps back along the states driven (at most ``evade_steps``), each clear at its time, after
-        which the robot can stand for ``evade_within`` seconds or, failing that, longest; [] if none is better."""
-        best: list[tuple[tuple, float]] = []
-        best_hit = hit
-        way: list[tuple[tuple, float]] = []
-        at, t = self.trail[-1], self.t
-        for back in range(2, min(len(self.trail), self.settings.evade_steps + 1) + 1):
-            to = self.trail[-back]
-            duration = self._clear_step(at, to, known, t)
-            if duration is None:
-                break
-            t += duration
-            way.append((to, t))
-            there = self._threat(to[0], to[1], to[2], t, known)
-            if there is None:
-                return list(way)
-            if there[1] > best_hit + 1e-9:
-                best, best_hit = list(way), there[1]
-            at = to
-        return best
+        """Steps back along the states driven, as one motion from rest to rest (at most ``evade_steps``; fewer
+        when that is not clear), each step clear at its time, after which the robot is safe for
+        ``evade_within`` seconds or at least later than ``hit``; [] if there is no such way."""
+        count = min(len(self.trail) - 1, self.settings.evade_steps)
+        while count >= 1:
+            states = [self.trail[-1 - b] for b in range(count + 1)]
+            arrive = self._timed_clear(states, known)
+            if arrive is not None:
+                to = states[-1]
+                there = self._threat(to[0], to[1], to[2], arrive[-1], known)
+                if there is None or there[1] > hit + 1e-9:
+                    return list(zip(states[1:], arrive[1:], strict=True))
+            count //= 2
+        return []
+
+    def _timed_clear(self, states: list[tuple], known: list) -> list[float] | None:
+        """The times of ``states`` driven from the robot's (the first) from rest to rest, starting now, if every
+        step is clear of the known map and of the moving obstacles ``known`` at its time; else None."""
+        xs = np.array([s[0] for s in states], dtype=float)
+        ys = np.array([s[1] for s in states], dtype=float)
+        qs = np.array([s[2] for s in states], dtype=float)
+        if self._checker is None or self._checker[0] != self.knowledge.version:
+            self._checker = (self.knowledge.version, CollisionChecker(self.problem.robot, self.knowledge.static_map))
+        if not np.all(self._checker[1].steps_valid(xs[:-1], ys[:-1], qs[:-1], xs[1:], ys[1:], qs[1:])):
+            return None
+        configs = np.column_stack((xs, ys, qs))
+        configs[1:, 2] = configs[0, 2] + np.cumsum((np.diff(configs[:, 2]) + 180.0) % 360.0 - 180.0)
+        stops = np.zeros(len(states), dtype=bool)
+        timing = time_path(self.problem.robot, configs, stops, self.problem.drive.limits)
+        times = self.t + timing.t[timing.index]
+        hulls = step_footprints(self.problem, xs, ys, qs)
+        for _, ob in known:
+            sweeps = ob.sweeps(times[:-1], times[1:])
+            if float(np.min(shapely.distance(hulls, sweeps[:, None]))) < self.problem.world.inflation + EPS:
+                return None
+        return [float(v) for v in times]
 
     def _threat(self, x: float, y: float, q: np.ndarray, t: float, known: list) -> tuple[int, float] | None:
         """The moving obstacle that comes to the robot standing at ``(x, y, q)`` from ``t`` within
