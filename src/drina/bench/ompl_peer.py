@@ -245,31 +245,8 @@ def solve_with_ompl(
     validity = DrinaValidity(problem)  # the compiled geometry and loaded kernels: set-up, outside the budget
     prepare_s = time.perf_counter() - t_prep
     t_start = time.perf_counter()
-    robot = problem.robot
     dim = validity.dim
-    space = ob.RealVectorStateSpace(dim)
-    bounds = ob.RealVectorBounds(dim)
-    lows = [0.0, 0.0, HEADING_BOUNDS[0]] + [lo for lo, _ in robot.joint_limits]
-    highs = [problem.world.width, problem.world.height, HEADING_BOUNDS[1]] + [hi for _, hi in robot.joint_limits]
-    for i, (lo, hi) in enumerate(zip(lows, highs, strict=True)):
-        bounds.setLow(i, float(lo))
-        bounds.setHigh(i, float(hi))
-    space.setBounds(bounds)
-    si = ob.SpaceInformation(space)
-
-    check_state = validity.indexed_state_valid
-
-    def is_valid(state: Any) -> bool:
-        try:
-            return check_state(state)
-        except Exception as exc:  # never let an exception cross into OMPL's C++
-            validity.errors.append(f"state check failed: {exc!r}")
-            return False
-
-    si.setStateValidityChecker(is_valid)
-    motion_validator = _motion_validator_class()(si, validity)
-    si.setMotionValidator(motion_validator)
-    si.setup()
+    si, space, motion_validator, is_valid = _space_information(ob, problem, validity)
     threshold = min(float(problem.world.resolution), float(problem.angle_step))
 
     out: dict[str, Any] = {
@@ -345,18 +322,58 @@ def solve_with_ompl(
     del keep_alive
     if out["status"] != "solved":
         return out
+    out.update(_path_figures(validity, problem, final_paths, raw_paths, threshold))
+    return out
+
+
+def _space_information(ob: Any, problem: Problem, validity: DrinaValidity) -> tuple[Any, Any, Any, Any]:
+    """OMPL's state space (x, y, q1..qn within the map and the joint ranges) with drina's compiled checks as its
+    validity checker and motion validator: (space information, space, motion validator, state callback)."""
+    robot = problem.robot
+    dim = validity.dim
+    space = ob.RealVectorStateSpace(dim)
+    bounds = ob.RealVectorBounds(dim)
+    lows = [0.0, 0.0, HEADING_BOUNDS[0]] + [lo for lo, _ in robot.joint_limits]
+    highs = [problem.world.width, problem.world.height, HEADING_BOUNDS[1]] + [hi for _, hi in robot.joint_limits]
+    for i, (lo, hi) in enumerate(zip(lows, highs, strict=True)):
+        bounds.setLow(i, float(lo))
+        bounds.setHigh(i, float(hi))
+    space.setBounds(bounds)
+    si = ob.SpaceInformation(space)
+    check_state = validity.indexed_state_valid
+
+    def is_valid(state: Any) -> bool:
+        try:
+            return check_state(state)
+        except Exception as exc:  # never let an exception cross into OMPL's C++
+            validity.errors.append(f"state check failed: {exc!r}")
+            return False
+
+    si.setStateValidityChecker(is_valid)
+    motion_validator = _motion_validator_class()(si, validity)
+    si.setMotionValidator(motion_validator)
+    si.setup()
+    return si, space, motion_validator, is_valid
+
+
+def _path_figures(validity: DrinaValidity, problem: Problem, final_paths: list[NDArray[np.float64]],
+                  raw_paths: list[NDArray[np.float64]], threshold: float) -> dict[str, Any]:
+    """A solved mission's costs, sizes and verdict, from its paths after and before simplification."""
+    robot = problem.robot
     dense = _join([validity.interpolate(p) for p in final_paths])
     dense_raw = _join([validity.interpolate(p) for p in raw_paths])
     xs, ys, qs = dense[:, 0], dense[:, 1], dense[:, 2:]
-    out["module_travel"] = module_travel(robot, xs, ys, qs)
-    out["module_travel_raw"] = module_travel(robot, dense_raw[:, 0], dense_raw[:, 1], dense_raw[:, 2:])
-    out["paper_g"] = paper_g(robot, xs, ys, qs)
     waypoints = _join(final_paths)
-    out["solution_length"] = float(np.linalg.norm(np.diff(waypoints, axis=0), axis=1).sum()) if len(waypoints) > 1 else 0.0
-    out["path_states"] = int(len(dense))
-    out["verified"] = _verify(validity, dense, problem, threshold)
-    out["states"] = dense
-    return out
+    return {
+        "module_travel": module_travel(robot, xs, ys, qs),
+        "module_travel_raw": module_travel(robot, dense_raw[:, 0], dense_raw[:, 1], dense_raw[:, 2:]),
+        "paper_g": paper_g(robot, xs, ys, qs),
+        "solution_length": float(np.linalg.norm(np.diff(waypoints, axis=0), axis=1).sum()) if len(waypoints) > 1
+        else 0.0,
+        "path_states": int(len(dense)),
+        "verified": _verify(validity, dense, problem, threshold),
+        "states": dense,
+    }
 
 
 def _status_code(ob: Any, status: Any) -> int:
