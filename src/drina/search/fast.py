@@ -88,6 +88,11 @@ NO_WORK_LIMIT = 1 << 62
 FIRST_CHUNK = 256
 FIRST_CHUNK_MOVES = 1214
 
+#: A generous estimate of scipy's component labelling, per cell (22 ns measured on the 2-core development machine),
+#: which cannot look at the clock: a labelling that would end past the deadline is not started (25 M cells of a
+#: 50 m floor at 1 cm take about 0.55 s).
+LABEL_SECONDS_PER_CELL = 4e-8
+
 #: With ``successors="auto"``: the paper's set up to this many modules (1,214 moves for five), else ``local``.
 AUTO_PAPER_MAX_MODULES = 5
 
@@ -186,9 +191,9 @@ class FastEngine:
         # every module centre of a valid state lies within res/sqrt2 of a grid point of this mask
         relaxed = clearance >= robot.side / 2.0 - lattice.resolution / math.sqrt(2.0) - EPS
         del clearance
-        check_time(budget, "free-space components", segment, nx * ny)
+        check_time(budget, "free-space components", segment, nx * ny, LABEL_SECONDS_PER_CELL)
         labels, _ = ndimage.label(relaxed, structure=np.ones((3, 3), dtype=bool))
-        check_time(budget, "module 1's free-space components", segment, nx * ny)
+        check_time(budget, "module 1's free-space components", segment, nx * ny, LABEL_SECONDS_PER_CELL)
         labels4, _ = ndimage.label(free1)
         prep = _Prepared(geo, free1, relaxed, labels, labels4)
         self._prepared = {id(lattice): (lattice, prep)}

@@ -85,12 +85,15 @@ def make_field(free: NDArray[np.bool_], si: list, sj: list, sd: list, res: float
         raise OutOfTime(what) from None
 
 
-def check_time(budget: Budget | None, what: str, segment: int = 0, cells: float = 0.0) -> None:
-    """Between preparation steps: stop past the deadline, and report the phase to the progress callback."""
+def check_time(budget: Budget | None, what: str, segment: int = 0, cells: float = 0.0,
+               seconds_per_cell: float = 0.0) -> None:
+    """Between preparation steps: stop past the deadline, or when the next step (``cells`` at an estimated
+    ``seconds_per_cell``, for a step that cannot look at the clock itself) would end past it; and report the
+    phase to the progress callback."""
     if budget is None:
         return
     now = time.perf_counter()
-    if now >= budget.deadline:
+    if now + cells * seconds_per_cell >= budget.deadline:
         raise OutOfTime(what)
     if budget.on_progress is not None:
         budget.on_progress(Progress(0, 0, math.inf, now - budget.started, segment, phase="preparing",
