@@ -94,13 +94,22 @@ def _bfs(free: np.ndarray, a: tuple[int, int], b: tuple[int, int]) -> list[tuple
     return []
 
 
-def hidden(rng: np.random.Generator) -> World | None:
-    """A ``rooms`` world with boxes unknown to the planner, most on the short way from the start to the goals."""
+def _rooms_base(rng: np.random.Generator) -> tuple[World, shapely.Geometry, shapely.Geometry] | None:
+    """A ``rooms`` world, the region its witness needs kept clear (widened by KEEP_OFF) and its known obstacles."""
     world = rooms(rng)
     if world is None:
         return None
     keep = _witness_region(world).buffer(KEEP_OFF)
     known = shapely.union_all(world.obstacles) if world.obstacles else shapely.GeometryCollection()
+    return world, keep, known
+
+
+def hidden(rng: np.random.Generator) -> World | None:
+    """A ``rooms`` world with boxes unknown to the planner, most on the short way from the start to the goals."""
+    base = _rooms_base(rng)
+    if base is None:
+        return None
+    world, keep, known = base
     line = _short_way(world)
     boxes: list[Polygon] = []
     count = int(rng.integers(4, 13))
@@ -163,11 +172,10 @@ def _shuttle(world: World, rng: np.random.Generator, known: shapely.Geometry, ke
 
 def moving(rng: np.random.Generator) -> World | None:
     """A ``rooms`` world with boxes that shuttle across the route (known once sensed), then park off it."""
-    world = rooms(rng)
-    if world is None:
+    base = _rooms_base(rng)
+    if base is None:
         return None
-    keep = _witness_region(world).buffer(KEEP_OFF)
-    known = shapely.union_all(world.obstacles) if world.obstacles else shapely.GeometryCollection()
+    world, keep, known = base
     poses = _pose_region(world)
     count = int(rng.integers(1, 4))
     movers: list[dict] = []

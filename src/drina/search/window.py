@@ -154,27 +154,25 @@ def _inside(inner: tuple[int, int, int, int], outer: tuple[int, int, int, int]) 
     return outer[0] <= inner[0] and outer[1] <= inner[1] and inner[2] <= outer[2] and inner[3] <= outer[3]
 
 
-def lattice_bytes(lattice: Lattice, *, tube: bool = False) -> float:
-    """What preparing ``lattice`` allocates (memory_budget's estimates: its grids, two goals' module fields, and
-    with ``tube`` the refinement's path tube)."""
+def lattice_bytes(lattice: Lattice) -> float:
+    """What preparing ``lattice`` allocates (memory_budget's estimates: its grids and two goals' module fields)."""
     nx, ny = lattice.grid_shape
     k = field_scale(lattice)
     n = lattice.robot.modules
-    return prep_bytes(nx, ny, n, tube=tube) + 2 * field_bytes(math.ceil((nx - 1) / k) + 1,
+    return prep_bytes(nx, ny, n) + 2 * field_bytes(math.ceil((nx - 1) / k) + 1,
                                                               math.ceil((ny - 1) / k) + 1, n)
 
 
-def first_windows_bytes(robot: Any, world: Map, start: Pose, goals: tuple[Pose, ...], angle_step: float, *,
-                        tube: bool = False) -> float:
+def first_windows_bytes(robot: Any, world: Map, start: Pose, goals: tuple[Pose, ...], angle_step: float) -> float:
     """The largest first window's :func:`lattice_bytes` over a mission's legs (the whole map's on a small map)."""
     full = Lattice(robot, world, start, angle_step)
     if not is_big(full):
-        return lattice_bytes(full, tube=tube)
+        return lattice_bytes(full)
     keys = [full.key_of(p, field="start") for p in (start, *goals)]
     worst = 0.0
     for a, b in zip(keys, keys[1:], strict=False):
         cells = window_cells(full, a, b, first_margin(full, a, b))
-        worst = max(worst, lattice_bytes(full if cells is None else _Shape(full, cells), tube=tube))
+        worst = max(worst, lattice_bytes(full if cells is None else _Shape(full, cells)))
     return worst
 
 
