@@ -392,11 +392,13 @@ def parent_bounds(geo, w, corners_a, cen_a, hinges_a):  # noqa: ANN001, ANN201
 
 
 @kernel(inline=True)
-def _bounds_show_free(geo, w, cen_a, dk, dx, dy):  # noqa: ANN001, ANN202
+def _bounds_show_free(geo, rad, rhos, lb, wall, safe, cen_a, dk, dx, dy):  # noqa: ANN001, ANN202
     """The cheap whole-step bound: every point of module i stays within rho_i of where it starts (translation
     length plus arc lengths), and so do all the reference's hull points; a module is safe when its start
-    clearance exceeds rho_i (see parent_bounds).  Sets ``w.rho`` and ``w.safe``; True when the whole step
-    is free by the bounds alone (every module safe, no two modules that could meet)."""
+    clearance exceeds rho_i (see parent_bounds).  Sets ``rhos`` and ``safe`` (``w.rho``, ``w.safe``; ``rad``,
+    ``lb`` and ``wall`` are ``w``'s too: the step test's phases take arrays, not the tuples, whose every array
+    would have its reference count updated where the phase is inlined); True when the whole step is free by
+    the bounds alone (every module safe, no two modules that could meet)."""
     n = geo.ip[I_N]
     thr = geo.fp[F_OBS_THR]
     wthr = geo.fp[F_WALL_THR]
@@ -408,10 +410,10 @@ def _bounds_show_free(geo, w, cen_a, dk, dx, dy):  # noqa: ANN001, ANN202
         rho = tr
         for j in range(i + 1):
             if dk[j] != 0:
-                rho += abs(dk[j]) * step * w.rad[i, j]
-        w.rho[i] = rho
-        ok = w.lb[i] - rho >= thr and w.wall[i] - rho >= wthr
-        w.safe[i] = ok
+                rho += abs(dk[j]) * step * rad[i, j]
+        rhos[i] = rho
+        ok = lb[i] - rho >= thr and wall[i] - rho >= wthr
+        safe[i] = ok
         if not ok:
             all_safe = False
     if not all_safe:
@@ -423,19 +425,17 @@ def _bounds_show_free(geo, w, cen_a, dk, dx, dy):  # noqa: ANN001, ANN202
             for b in range(max(j, a + 2), n):
                 ex = cen_a[a, 0] - cen_a[b, 0]
                 ey = cen_a[a, 1] - cen_a[b, 1]
-                lim = 2.0 * rc + w.rho[a] + w.rho[b]
+                lim = 2.0 * rc + rhos[a] + rhos[b]
                 if ex * ex + ey * ey < lim * lim:
                     return False
     return True
 
 
 @kernel(inline=True)
-def _translation_clear(geo, w, corners_a, cen_a, dx, dy):  # noqa: ANN001, ANN202
+def _translation_clear(geo, pts, c0, safe, hull, corners_a, cen_a, dx, dy):  # noqa: ANN001, ANN202
     """The linear move: each module not safe by the bounds sweeps the hull of its corners before and after.
-    Leaves the corners after it in ``w.c0``."""
+    Leaves the corners after it in ``c0`` (``pts``, ``c0``, ``safe`` and ``hull`` are ``w``'s)."""
     n = geo.ip[I_N]
-    pts = w.pts
-    c0 = w.c0
     for i in range(n):
         for v in range(4):
             c0[i, v, 0] = corners_a[i, v, 0] + dx
@@ -443,7 +443,7 @@ def _translation_clear(geo, w, corners_a, cen_a, dx, dy):  # noqa: ANN001, ANN20
     if dx == 0.0 and dy == 0.0:
         return True
     for i in range(n):
-        if w.safe[i]:
+        if safe[i]:
             continue
         for v in range(4):
             pts[v, 0] = corners_a[i, v, 0]
@@ -455,7 +455,7 @@ def _translation_clear(geo, w, corners_a, cen_a, dx, dy):  # noqa: ANN001, ANN20
         fv, d = _field_near(geo.field, geo.fp[F_HF], cen_a[i, 0] + 0.5 * dx, cen_a[i, 1] + 0.5 * dy)
         if fv - d - geo.fp[F_RCIRC] - 0.5 * math.sqrt(dx * dx + dy * dy) >= geo.fp[F_OBS_THR]:
             continue
-        if not _poly_obstacles_clear(geo, w.pts, 8, False, w.hull):
+        if not _poly_obstacles_clear(geo, pts, 8, False, hull):
             return False
     return True
 
@@ -474,33 +474,38 @@ def _turn_points(pts, c0, c1, i, ccx, ccy, scale):  # noqa: ANN001, ANN202
 
 
 @kernel(inline=True)
-def _turn_misses_fixed(geo, w, cen_a, c0, c1, i, j, ccx, ccy, scale):  # noqa: ANN001, ANN202
-    """Whether module i's sweep in hinge j's turn (its 12 points in ``w.pts``) misses every fixed module a < j."""
-    pts = w.pts
-    rc = geo.fp[F_RCIRC]
-    # bounding disc of the 12 points (before hull_clear reorders them)
+def _disc(pts, k):  # noqa: ANN001, ANN202
+    """The centre and radius of a disc that holds the first k points (their mean; the farthest one's distance)."""
     bx = 0.0
     by = 0.0
-    for v in range(12):
+    for v in range(k):
         bx += pts[v, 0]
         by += pts[v, 1]
-    bx /= 12.0
-    by /= 12.0
+    bx /= k
+    by /= k
     r2 = 0.0
-    for v in range(12):
+    for v in range(k):
         ex = pts[v, 0] - bx
         ey = pts[v, 1] - by
         r2 = max(r2, ex * ex + ey * ey)
-    rb = math.sqrt(r2)
-    if not w.safe[i] and not hull_clear(geo, pts, 12, w.hull):
-        return False
+    return bx, by, math.sqrt(r2)
+
+
+@kernel(inline=True)
+def _turn_misses_fixed(pts, hull, rho, rc, side, cen_a, c0, c1, i, j, ccx, ccy, scale, bx, by, rb):  # noqa: ANN001, ANN202
+    """Whether module i's sweep in hinge j's turn (its 12 points in ``pts``, within the disc (bx, by, rb))
+    misses every fixed module a < j.
+
+    It takes ``w``'s arrays and ``geo``'s numbers, not the tuples: inlined in
+    the loop over modules, a tuple argument would update the reference count
+    of each of its arrays there."""
     hk = -1
     for a in range(0, j):
         if i <= a + 1:
             continue
         ex = cen_a[a, 0] - cen_a[i, 0]
         ey = cen_a[a, 1] - cen_a[i, 1]
-        lim = 2.0 * rc + w.rho[a] + w.rho[i]
+        lim = 2.0 * rc + rho[a] + rho[i]
         if ex * ex + ey * ey >= lim * lim:
             continue
         ax = 0.25 * (c0[a, 0, 0] + c0[a, 1, 0] + c0[a, 2, 0] + c0[a, 3, 0])
@@ -512,8 +517,8 @@ def _turn_misses_fixed(geo, w, cen_a, c0, c1, i, j, ccx, ccy, scale):  # noqa: A
         if hk < 0:
             # rebuild the 12 points (hull_clear may have sorted them) and their hull
             _turn_points(pts, c0, c1, i, ccx, ccy, scale)
-            hk = convex_hull(pts, 12, w.hull)
-        if hull_meets_inset_square(w.hull, hk, c0[a], geo.fp[F_SIDE]):
+            hk = convex_hull(pts, 12, hull)
+        if hull_meets_inset_square(hull, hk, c0[a], side):
             return False
     return True
 
@@ -533,14 +538,15 @@ def step_clear(geo, w, xa, ya, ma, corners_a, cen_a, xb, yb, dk):  # noqa: ANN00
     T = geo.ip[I_T]
     dx = xb - xa
     dy = yb - ya
-    if _bounds_show_free(geo, w, cen_a, dk, dx, dy):
+    m, pts, hull, safe, rho = w.m, w.pts, w.hull, w.safe, w.rho
+    c0, c1, h0, h1 = w.c0, w.c1, w.h0, w.h1
+    if _bounds_show_free(geo, w.rad, rho, w.lb, w.wall, safe, cen_a, dk, dx, dy):
         return True
-    if not _translation_clear(geo, w, corners_a, cen_a, dx, dy):
+    if not _translation_clear(geo, pts, c0, safe, hull, corners_a, cen_a, dx, dy):
         return False
-    m = w.m
+    rc, side = geo.fp[F_RCIRC], geo.fp[F_SIDE]
     for i in range(n):
         m[i] = ma[i]
-    c0, c1, h0, h1 = w.c0, w.c1, w.h0, w.h1
     have_h0 = False
     for j in range(n):
         s = dk[j]
@@ -556,8 +562,11 @@ def step_clear(geo, w, xa, ya, ma, corners_a, cen_a, xb, yb, dk):  # noqa: ANN00
         fk(geo, xb, yb, m, c1, h1)
         scale = geo.apex_scale[abs(s)]
         for i in range(j, n):
-            _turn_points(w.pts, c0, c1, i, ccx, ccy, scale)
-            if not _turn_misses_fixed(geo, w, cen_a, c0, c1, i, j, ccx, ccy, scale):
+            _turn_points(pts, c0, c1, i, ccx, ccy, scale)
+            bx, by, rb = _disc(pts, 12)  # (before hull_clear reorders the points)
+            if not safe[i] and not hull_clear(geo, pts, 12, hull):
+                return False
+            if not _turn_misses_fixed(pts, hull, rho, rc, side, cen_a, c0, c1, i, j, ccx, ccy, scale, bx, by, rb):
                 return False
         # the configuration after this phase becomes the next phase's start
         for i in range(n):
