@@ -87,6 +87,12 @@ NO_WORK_LIMIT = 1 << 62
 #: set); later chunks are sized to take about 0.1 s.  A larger set's chunks are at most 1/16 of as many children.
 FIRST_CHUNK = 256
 FIRST_CHUNK_MOVES = 1214
+#: A larger set's first call of the loop looks at this many children at most (about 30 ms for eight modules); later
+#: calls are sized to take about 0.1 s, and look at MIN_CHILDREN at least.
+FIRST_CHILDREN = 2048
+MIN_CHILDREN = 64
+#: The time one call of the loop is sized to take, in seconds (chunks of expansions, and of children for large sets).
+CALL_S = 0.1
 
 #: A generous estimate of scipy's component labelling, per cell (22 ns measured on the 2-core development machine),
 #: which cannot look at the clock: a labelling that would end past the deadline is not started (25 M cells of a
@@ -142,6 +148,8 @@ class _Run:
     status: str = NO_PATH
     message: str = "the search space was exhausted"
     t_loop: float = 0.0
+    #: children the loop may look at in one call (it may stop inside an expansion): bounded for large sets only
+    children: int = NO_WORK_LIMIT
 
 
 class FastEngine:
@@ -336,10 +344,13 @@ class FastEngine:
     def _iterations(self, run: _Run, budget: Budget) -> Generator[_Paused, int, None]:
         """The loop in chunks, to the first path and (anytime mode) through ARA*'s iterations; pauses as asked."""
         # the deadline is looked at between chunks only, and one expansion of a large set can cost a lot (eight
-        # modules' paper set, 32,804 children: up to 0.7 s), so the chunks of such a search are kept short
-        cap = max(1, FIRST_CHUNK * FIRST_CHUNK_MOVES // len(run.spec.moves) // 16) \
-            if len(run.spec.moves) > FIRST_CHUNK_MOVES else 1 << 20
+        # modules' paper set, 32,804 children: up to 0.7 s), so the chunks of such a search are kept short, and
+        # its calls of the loop end after so many children, inside an expansion if need be
+        big = len(run.spec.moves) > FIRST_CHUNK_MOVES
+        cap = max(1, FIRST_CHUNK * FIRST_CHUNK_MOVES // len(run.spec.moves) // 16) if big else 1 << 20
         chunk = min(FIRST_CHUNK, cap)
+        if big:
+            run.children = FIRST_CHILDREN
         slice_end = SLICE
         last_report = time.perf_counter()
         while True:
@@ -355,7 +366,7 @@ class FastEngine:
                 self._report(run, budget, now)
             before = int(st.ctr[K.C_EXP])
             slicing = run.sliced and run.best_path is None
-            if slicing and _work(st) >= slice_end:
+            if slicing and _work(st) >= slice_end and st.ctr[K.C_RESUME] < 0:
                 # another search's turn (see fast_pair.both_ways); resumed, its expansions come off the limit
                 run.limit -= yield _Paused(None, before, int(st.ctr[K.C_GEN]), _nbytes(st),
                                            time.perf_counter() - run.t_loop)
@@ -410,7 +421,9 @@ class FastEngine:
         if now >= run.seg_deadline:
             return "time limit reached"
         assert run.st is not None
-        return "expansion limit reached" if run.st.ctr[K.C_EXP] >= run.limit else ""
+        # (an expansion the loop left off is finished first: the limit counts whole expansions)
+        st = run.st
+        return "expansion limit reached" if st.ctr[K.C_EXP] >= run.limit and st.ctr[K.C_RESUME] < 0 else ""
 
     @staticmethod
     def _report(run: _Run, budget: Budget, now: float) -> None:
@@ -428,6 +441,8 @@ class FastEngine:
             return stop_at
         st = run.st
         assert st is not None
+        if st.ctr[K.C_RESUME] >= 0:
+            return before  # finish the expansion left off first: the probation is judged between expansions
         # the lazy steps' probation is judged at whole multiples of it, whatever the chunks' timing
         if before >= LAZY_PROBATION and before % LAZY_PROBATION == 0 and \
                 st.ctr[K.C_STEP_TESTS] > LAZY_MAX_STEPS_PER_EXPANSION * before:
@@ -501,19 +516,22 @@ class FastEngine:
         """One call of the compiled loop, up to ``limit`` expansions and ``work_limit`` state and step tests in all;
         (its code, state, next chunk).
 
-        The next chunk is sized to take about 0.1 s.  When the loop asks for
+        The next chunk is sized to take about CALL_S.  When the loop asks for
         room the state comes back grown, or None if that would pass the
         memory cap.
         """
         st = run.st
         assert st is not None
         t0 = time.perf_counter()
-        before = int(st.ctr[K.C_EXP])
-        code = K.run(st, run.spec, run.geo, run.work, run.scratch, limit, anytime, lazy, work_limit)
+        before, seen = int(st.ctr[K.C_EXP]), int(st.ctr[K.C_SEEN])
+        code = K.run(st, run.spec, run.geo, run.work, run.scratch, limit, anytime, lazy, work_limit, run.children)
         took = time.perf_counter() - t0
         done = int(st.ctr[K.C_EXP]) - before
         if done and took > 0:
-            chunk = int(min(max(1, done * 0.1 / took), 1 << 20))
+            chunk = int(min(max(1, done * CALL_S / took), 1 << 20))
+        seen = int(st.ctr[K.C_SEEN]) - seen
+        if run.children < NO_WORK_LIMIT and seen and took > 0:
+            run.children = int(min(max(MIN_CHILDREN, seen * CALL_S / took), 1 << 24))
         if code != K.NEED_ROOM:
             return code, st, chunk
         return code, _grow(st, run.cap, len(run.spec.moves)), chunk

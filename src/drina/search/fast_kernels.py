@@ -49,6 +49,9 @@ from drina.search.fast_layout import (  # noqa: F401 - the layout, used here and
     C_NINC,
     C_NODES,
     C_QUEUES,
+    C_RESUME,
+    C_RESUME_AT,
+    C_SEEN,
     C_STATE_TESTS,
     C_STATUS,
     C_STEP_TESTS,
@@ -167,6 +170,7 @@ def _repair(st, spec, geo, w, sc, u):  # noqa: ANN001, ANN202
     the new parent cannot close a cycle.
     """
     T = geo.ip[I_T]
+    st.ctr[C_SEEN] += spec.moves.shape[0]  # (a repair looks at every move into u: the loop's calls count them)
     cc, ucomps, cand_g, cand_p, cand_m = sc.t_cc, sc.r_u, sc.r_g, sc.r_p, sc.r_m
     dims = len(cc)
     bad_parent = st.npar[u]
@@ -311,6 +315,17 @@ def _close(st, spec, geo, w, sc, u):  # noqa: ANN001, ANN202
     xa, ya = pose_of_key(geo, spec, st.nkey[u], sc.comps, sc.ma, sc.corners_a, sc.hinges, sc.cen_a)
     parent_bounds(geo, w, sc.corners_a, sc.cen_a, sc.hinges)
     return xa, ya
+
+
+@kernel(inline=True)
+def _resume(st, spec, geo, w, sc):  # noqa: ANN001, ANN202
+    """The expansion the last call left off: its node (already closed and counted), g, position and next child;
+    its pose and bounds into the scratch again, as :func:`_close` put them."""
+    u = st.ctr[C_RESUME]
+    st.ctr[C_RESUME] = -1
+    xa, ya = pose_of_key(geo, spec, st.nkey[u], sc.comps, sc.ma, sc.corners_a, sc.hinges, sc.cen_a)
+    parent_bounds(geo, w, sc.corners_a, sc.cen_a, sc.hinges)
+    return u, st.ng[u], xa, ya, st.ctr[C_RESUME_AT]
 
 
 @kernel(inline=True)
@@ -474,7 +489,7 @@ def _relax(st, spec, geo, w, sc, c, u, gu, xa, ya, anytime, lazy, need_sum, two,
 
 # -- the loop ---------------------------------------------------------------------------
 @kernel
-def run(st, spec, geo, w, sc, exp_limit, anytime, lazy_steps, work_limit):  # noqa: ANN001, ANN201
+def run(st, spec, geo, w, sc, exp_limit, anytime, lazy_steps, work_limit, child_limit):  # noqa: ANN001, ANN201
     """Expand until solved, exhausted, ``exp_limit`` total expansions, ``work_limit`` state and step tests, or out
     of room; returns the reason.
 
@@ -488,6 +503,13 @@ def run(st, spec, geo, w, sc, exp_limit, anytime, lazy_steps, work_limit):  # no
     step from an already closed state (:func:`_repair`).  So only the steps
     of expanded states are ever checked, and every path of parent pointers
     from a closed state (or an accepted goal) consists of checked steps.
+
+    After ``child_limit`` children in this call (a repair counts the moves
+    it looks at) the loop stops between pops, or inside an expansion
+    (CHUNK_DONE, the place kept in ``C_RESUME``/``C_RESUME_AT``); the next
+    call finishes that expansion first.  So one call takes about as long as
+    that many children, however large the successor set, and the search is
+    the same wherever it stops.
     """
     # views without owners: the stages, which take these tuples, then make no atomic reference count
     # updates (see drina.compiled.borrowed); Python holds the arrays meanwhile
@@ -501,23 +523,36 @@ def run(st, spec, geo, w, sc, exp_limit, anytime, lazy_steps, work_limit):  # no
     M = spec.moves.shape[0]
     # the module sum: for the module heuristic and the second queue (the paper's heuristic needs none)
     need_sum = spec.hkind == H_MODULES or ctr[C_QUEUES] > 1
+    seen0 = ctr[C_SEEN]
     while True:
-        if ctr[C_EXP] >= exp_limit or ctr[C_STATE_TESTS] + ctr[C_STEP_TESTS] >= work_limit:
-            return CHUNK_DONE
-        if short_of_room(ctr, len(st.nkey), len(st.heap_f), len(st.heap2_f), len(st.htab), M) != ROOM_OK:
-            return NEED_ROOM
-        code, u, gu = _pop(st, spec, geo, w, sc)
-        if code == AGAIN:
-            continue
-        if code != EXPAND:
-            return code
-        if not _state_ok(st, spec, geo, sc, u):
-            continue
-        if (st.nflag[u] & UNVERIFIED) and not _step_ok_or_repaired(st, spec, geo, w, sc, u):
-            continue
-        xa, ya = _close(st, spec, geo, w, sc, u)
+        if ctr[C_RESUME] >= 0:
+            # (room for all M children was there when the expansion began; the rest need no more)
+            u, gu, xa, ya, first = _resume(st, spec, geo, w, sc)
+        else:
+            if (ctr[C_EXP] >= exp_limit or ctr[C_STATE_TESTS] + ctr[C_STEP_TESTS] >= work_limit
+                    or ctr[C_SEEN] - seen0 >= child_limit):
+                return CHUNK_DONE
+            if short_of_room(ctr, len(st.nkey), len(st.heap_f), len(st.heap2_f), len(st.htab), M) != ROOM_OK:
+                return NEED_ROOM
+            code, u, gu = _pop(st, spec, geo, w, sc)
+            if code == AGAIN:
+                continue
+            if code != EXPAND:
+                return code
+            if not _state_ok(st, spec, geo, sc, u):
+                continue
+            if (st.nflag[u] & UNVERIFIED) and not _step_ok_or_repaired(st, spec, geo, w, sc, u):
+                continue
+            xa, ya = _close(st, spec, geo, w, sc, u)
+            first = 0
         two = ctr[C_QUEUES] > 1
-        for c in range(_children(st, spec, sc, T)):
+        nc = _children(st, spec, sc, T)
+        for c in range(first, nc):
+            if c > first and ctr[C_SEEN] - seen0 >= child_limit:
+                ctr[C_RESUME] = u
+                ctr[C_RESUME_AT] = c
+                return CHUNK_DONE
+            ctr[C_SEEN] += 1
             _relax(st, spec, geo, w, sc, c, u, gu, xa, ya, anytime, lazy_steps, need_sum, two, T)
 
 
