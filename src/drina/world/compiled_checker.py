@@ -55,7 +55,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from drina.compiled import borrowed, kernel
 from drina.robot import JOINT_SLACK, Robot
-from drina.world.fast_geometry import F_STEP, I_N, Geo, build_geo, fk, make_work
+from drina.world.fast_geometry import F_OBS_THR, F_RCIRC, F_STEP, F_WALL_THR, I_N, Geo, build_geo, fk, make_work
 from drina.world.fast_validity import centres_of, parent_bounds, state_clear, step_clear
 from drina.world.map import Map
 
@@ -256,19 +256,29 @@ def _ctx_motion(c):  # noqa: ANN001, ANN202
 
 
 @kernel
-def _step_ok(geo, w, lo, hi, xa, ya, qa, xb, yb, qb, m0, dk, corners, hinges, cen, qcur):  # noqa: ANN001, ANN202
-    """One step: the linear move at a's angles, then each changed hinge in chain order (the reference's model)."""
+def _step_ok(geo, w, lo, hi, xa, ya, qa, xb, yb, qb, m0, dk, corners, hinges, cen, qcur, ready):  # noqa: ANN001, ANN202
+    """One step: the linear move at a's angles, then each changed hinge in chain order (the reference's model).
+
+    ``ready``: column 0 of the angle tables already holds a's angles and
+    ``corners``, ``hinges``, ``cen`` and the parent bounds in ``w`` are a's
+    (as :func:`_step_free_by_bounds` leaves them).  Each hinge phase starts
+    from the previous phase's column 1 (the same angles, so the same
+    numbers as loading them again) and recomputes only the angles of the
+    modules the hinge carries.
+    """
     n = geo.ip[I_N]
     if not (_joints_ok(lo, hi, qa) and _joints_ok(lo, hi, qb)):
         return False
     for i in range(n):
         dk[i] = 0
         qcur[i] = qa[i]
-    if xa != xb or ya != yb:
+    if not ready:
         _load(geo, qa, 0)
-        fk(geo, xa, ya, m0, corners, hinges)
-        centres_of(corners, cen)
-        parent_bounds(geo, w, corners, cen, hinges)
+    if xa != xb or ya != yb:
+        if not ready:
+            fk(geo, xa, ya, m0, corners, hinges)
+            centres_of(corners, cen)
+            parent_bounds(geo, w, corners, cen, hinges)
         if not step_clear(geo, w, xa, ya, m0, corners, cen, xb, yb, dk):
             return False
     for j in range(n):
@@ -277,9 +287,9 @@ def _step_ok(geo, w, lo, hi, xa, ya, qa, xb, yb, qb, m0, dk, corners, hinges, ce
             d = (d + 180.0) % 360.0 - 180.0
         if d == 0.0:
             continue
-        _load(geo, qcur, 0)
+        # column 0 holds qcur's angles; column 1 gets them after the turn (modules j.. change)
         qcur[j] += d
-        _load(geo, qcur, 1)
+        _load_tail(geo, qcur, j)
         turn = math.radians(abs(d))
         geo.fp[F_STEP] = turn
         geo.apex_scale[1] = 1.0 / math.cos(turn / 2.0) ** 2
@@ -291,7 +301,26 @@ def _step_ok(geo, w, lo, hi, xa, ya, qa, xb, yb, qb, m0, dk, corners, hinges, ce
         dk[j] = 0
         if not ok:
             return False
+        for i in range(j, n):  # the next phase starts from this one's end
+            geo.cos_t[i, 0] = geo.cos_t[i, 1]
+            geo.sin_t[i, 0] = geo.sin_t[i, 1]
     return True
+
+
+@kernel
+def _load_tail(geo, q, j):  # noqa: ANN001, ANN202
+    """Column 1 of the angle tables: column 0's for the modules before ``j``, ``q``'s cumulative angles from ``j``
+    on (summed as :func:`_load` sums them, so the same numbers)."""
+    acc = 0.0
+    for i in range(geo.ip[I_N]):
+        acc += q[i]
+        if i < j:
+            geo.cos_t[i, 1] = geo.cos_t[i, 0]
+            geo.sin_t[i, 1] = geo.sin_t[i, 0]
+        else:
+            t = math.radians(acc)
+            geo.cos_t[i, 1] = math.cos(t)
+            geo.sin_t[i, 1] = math.sin(t)
 
 
 @kernel
@@ -307,7 +336,7 @@ def _steps_ok(geo, w, lo, hi, xa, ya, qa, xb, yb, qb, m0, dk, corners, hinges, c
     out = np.zeros(len(xa), dtype=np.bool_)
     for t in range(len(xa)):
         out[t] = _step_ok(geo, w, lo, hi, xa[t], ya[t], qa[t], xb[t], yb[t], qb[t], m0, dk, corners, hinges, cen,
-                          qcur)
+                          qcur, False)
     return out
 
 
@@ -378,4 +407,66 @@ def _substep_ok(geo, w, lo, hi, a, b, t, steps, m0, dk, corners, hinges, cen, qc
     """The sub-step that ends at sub-step end ``t`` of the line a -> b."""
     xa, ya = _point(a, b, t - 1, steps, qa)
     xb, yb = _point(a, b, t, steps, qb)
-    return _step_ok(geo, w, lo, hi, xa, ya, qa, xb, yb, qb, m0, dk, corners, hinges, cen, qcur)
+    if not (_joints_ok(lo, hi, qa) and _joints_ok(lo, hi, qb)):
+        return False
+    if _step_free_by_bounds(geo, w, xa, ya, qa, xb, yb, qb, m0, corners, hinges, cen):
+        return True
+    return _step_ok(geo, w, lo, hi, xa, ya, qa, xb, yb, qb, m0, dk, corners, hinges, cen, qcur, True)
+
+
+@kernel
+def _step_free_by_bounds(geo, w, xa, ya, qa, xb, yb, qb, m0, corners, hinges, cen):  # noqa: ANN001, ANN202
+    """Whether the cheap bounds of :func:`step_clear` show the whole step a -> b free, all its phases at once.
+
+    :func:`_step_ok` runs the reference's phases (the linear move, then each
+    changed hinge in chain order) one :func:`step_clear` call each, and each
+    call starts with the forward kinematics, :func:`parent_bounds` and the
+    cheap bound of its own phase.  This is that bound for all the phases
+    together, from a's configuration: in phase ``j`` every point of module
+    ``i >= j`` (and every apex point of its sweep, within ``r tan(d/2) <= r
+    d`` of its corner) moves at most ``|d_j| * rad[i, j]``, where ``rad[i,
+    j]``, the largest distance from rotation centre ``j`` to a corner of
+    module ``i``, is the same at phase ``j``'s start as at a (the phases
+    before it move centre ``j`` and module ``i`` together); the linear move
+    shifts every point by its length.  So every point of module ``i`` stays
+    within ``rho_i`` (the move's length plus those arcs) of where it is at a
+    during the whole step, and the step is free when every module's clearance
+    at a exceeds its ``rho_i`` (obstacles and walls) and every pair that a
+    changed hinge moves apart keeps its centres ``2 r_circ + rho_a + rho_b``
+    apart: what :func:`step_clear`'s own bound asks of each phase, with each
+    phase's bound no larger than this one.  False sends the step to the
+    phase by phase test.
+    """
+    n = geo.ip[I_N]
+    _load(geo, qa, 0)
+    fk(geo, xa, ya, m0, corners, hinges)
+    centres_of(corners, cen)
+    parent_bounds(geo, w, corners, cen, hinges)
+    thr = geo.fp[F_OBS_THR]
+    wthr = geo.fp[F_WALL_THR]
+    rc = geo.fp[F_RCIRC]
+    dx = xb - xa
+    dy = yb - ya
+    tr = math.sqrt(dx * dx + dy * dy)
+    rho = w.rho
+    for i in range(n):
+        r = tr
+        for j in range(i + 1):
+            d = qb[j] - qa[j]
+            if j == 0:
+                d = (d + 180.0) % 360.0 - 180.0
+            r += math.radians(abs(d)) * w.rad[i, j]
+        rho[i] = r
+        if w.lb[i] - r < thr or w.wall[i] - r < wthr:
+            return False
+    for j in range(1, n):
+        if qb[j] == qa[j]:
+            continue
+        for p in range(j):
+            for q in range(max(j, p + 2), n):
+                ex = cen[p, 0] - cen[q, 0]
+                ey = cen[p, 1] - cen[q, 1]
+                lim = 2.0 * rc + rho[p] + rho[q]
+                if ex * ex + ey * ey < lim * lim:
+                    return False
+    return True
