@@ -91,6 +91,9 @@ def test_ompl_solves_the_tiny_case(planner: str, tiny_scenario: Path) -> None:
     assert row["module_travel_raw"] >= bound * (1 - 1e-3)
     assert row["state_checks"] + row["motion_checks"] > 0 and row["graph_states"] >= 2
     assert row["checks_per_s"] > 0
+    # every motion check tests at least its end state
+    assert row["motion_state_tests"] >= row["motion_checks"] and row["motion_step_tests"] >= 0
+    assert row["tests_per_s"] >= row["checks_per_s"] * (1 - 1e-6)
     assert 0 < row["time_s"] <= 20.0 + 1.0
     assert row["peak_rss_mb"] > 5
 

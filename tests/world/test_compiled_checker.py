@@ -6,11 +6,12 @@ import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
+from numba import njit
 from shapely.geometry import Polygon, box
 
 from drina.robot import ADJACENT, DIAGONAL, Robot
 from drina.world.collision import CollisionChecker
-from drina.world.compiled_checker import CompiledChecker
+from drina.world.compiled_checker import CompiledChecker, _step_free_by_bounds, _step_ok
 from drina.world.map import Map
 
 SETTINGS = settings(max_examples=20, deadline=None, suppress_health_check=[HealthCheck.too_slow])
@@ -198,3 +199,66 @@ def test_the_buffered_entry_points_read_their_buffers() -> None:
         checker.motion_in[0], checker.motion_in[1] = a, b
         assert checker.check_motion() is want
         assert checker.motion_valid(a, b) is want
+
+
+@njit
+def _bound_and_phases(ctx, a, b):  # noqa: ANN001, ANN202
+    """Per step a[t] -> b[t]: whether the one bound for all phases passes it, and whether the phase-by-phase test does."""
+    out = np.zeros((len(a), 2), dtype=np.bool_)
+    n = len(ctx.qa)
+    for t in range(len(a)):
+        for i in range(n):
+            ctx.qa[i] = a[t, 2 + i]
+            ctx.qb[i] = b[t, 2 + i]
+        out[t, 0] = _step_free_by_bounds(ctx.geo, ctx.work, a[t, 0], a[t, 1], ctx.qa, b[t, 0], b[t, 1], ctx.qb, ctx.m0,
+                                         ctx.corners, ctx.hinges, ctx.cen)
+        out[t, 1] = _step_ok(ctx.geo, ctx.work, ctx.lo, ctx.hi, a[t, 0], a[t, 1], ctx.qa, b[t, 0], b[t, 1], ctx.qb,
+                             ctx.m0, ctx.dk, ctx.corners, ctx.hinges, ctx.cen, ctx.qcur, False)
+    return out
+
+
+def _bound_never_passes_a_failing_step(checker: CompiledChecker, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    got = _bound_and_phases(checker._ctx, a, b)
+    assert not np.any(got[:, 0] & ~got[:, 1]), "the one bound passes a step the phase-by-phase test fails"
+    return got
+
+
+@SETTINGS
+@given(cases(), st.integers(0, 2**31))
+def test_the_one_bound_for_all_phases_passes_only_free_steps(case: tuple, seed: int) -> None:
+    """Sub-steps of up to one lattice step in every coordinate, between valid states, bent chains included."""
+    robot, world, res, step = case
+    checker = CompiledChecker(robot, world, res, step)
+    a, b = _steps(robot, world, checker, np.random.default_rng(seed), res, step, 300)
+    if len(a):
+        _bound_never_passes_a_failing_step(checker, a, b)
+
+
+def test_the_one_bound_decides_some_steps_and_leaves_the_tight_ones() -> None:
+    """Near a corridor and a post the bound passes some free steps, leaves others (close modules, obstacles near)
+    to the phases, and some steps fail."""
+    robot = Robot(4, 6.0)
+    world = Map(120.0, 60.0, (box(40, 0, 80, 20), box(40, 40, 80, 60), box(95, 25, 100, 35)), resolution=1.0,
+                inflation=1.0)
+    checker = CompiledChecker(robot, world, 1.0, 5.0)
+    rng = np.random.default_rng(3)
+    a = _random_states(robot, world, rng, 20000)
+    a = a[checker.states_valid(*_split(a))][:2000]
+    b = a + np.concatenate([rng.uniform(-1, 1, (len(a), 2)), rng.uniform(-5, 5, (len(a), 4))], axis=1)
+    keep = checker.states_valid(*_split(b))
+    got = _bound_never_passes_a_failing_step(checker, a[keep], b[keep])
+    assert got[:, 0].sum() > 20 and (got[:, 1] & ~got[:, 0]).sum() > 20 and (~got[:, 1]).sum() > 5, got.sum(axis=0)
+
+
+def test_a_motion_counts_the_tests_it_makes() -> None:
+    """A valid motion of k sub-steps tests k states and k sub-steps; one whose end is blocked stops after one state."""
+    robot = Robot(3, 5.0)
+    world = Map(100.0, 40.0, (box(48, 0, 52, 40),), resolution=1.0, inflation=1.0)
+    checker = CompiledChecker(robot, world, 1.0, 5.0)
+    start = np.array([20.0, 20.0, 0.0, 0.0, 0.0])
+    before = checker.motion_tests.copy()
+    assert checker.motion_valid(start, start + [10, -5, 60, -45, -30])
+    assert list(checker.motion_tests - before) == [12, 12]
+    before = checker.motion_tests.copy()
+    assert not checker.motion_valid(start, start + [30, 0, 0, 0, 0])  # module 1 ends inside the wall
+    assert list(checker.motion_tests - before) == [1, 0]

@@ -126,6 +126,8 @@ class DrinaValidity:
         self.compiled.state_valid(start)
         self.state_checks = 0
         self.motion_checks = 0
+        #: The compiled checker's count of tests inside motions when the planners start (the warm-up's made some).
+        self.tests_at_start = self.compiled.motion_tests.copy()
         self.errors: list[str] = []
         # the per-call path of OMPL's callbacks: the checker's input buffers and bound entry points
         self._coords = range(self.dim)
@@ -232,7 +234,10 @@ def solve_with_ompl(
     (``module_travel``, ``module_travel_raw``, ``paper_g``,
     ``solution_length``, ``path_states``), ``graph_states``, ``state_checks``,
     ``motion_checks``, ``checks_per_s`` (both counts over ``solve_s``),
-    ``prepare_s``, ``verified`` and ``message``.  ``states`` holds the
+    ``motion_state_tests`` and ``motion_step_tests`` (the sub-step end states
+    and sub-steps tested inside the motion checks), ``tests_per_s``
+    (``state_checks`` and both over ``solve_s``), ``prepare_s``, ``verified``
+    and ``message``.  ``states`` holds the
     interpolated path (rows ``x, y, q1..qn``) when solved.
     """
     from ompl import base as ob
@@ -317,6 +322,11 @@ def solve_with_ompl(
     out["motion_checks"] = validity.motion_checks
     checks = validity.state_checks + validity.motion_checks
     out["checks_per_s"] = round(checks / out["solve_s"], 1) if out["solve_s"] > 0 else None
+    sub_states, sub_steps = (int(k) - int(k0) for k, k0 in zip(validity.compiled.motion_tests, validity.tests_at_start,
+                                                                strict=True))
+    out["motion_state_tests"], out["motion_step_tests"] = sub_states, sub_steps
+    tests = validity.state_checks + sub_states + sub_steps
+    out["tests_per_s"] = round(tests / out["solve_s"], 1) if out["solve_s"] > 0 else None
     if validity.errors:
         out["message"] = (out["message"] + "; " if out["message"] else "") + validity.errors[0]
     del keep_alive

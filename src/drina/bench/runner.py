@@ -52,7 +52,7 @@ RUN_FIELDS = (
     "module_travel", "module_travel_raw", "lower_bound", "travel_ratio", "paper_g", "solution_length",
     "path_states", "graph_states", "state_checks", "motion_checks", "checks_per_s", "verified", "ompl_status", "message",
     "weight_reached", "world_family", "expect", "correct", "witness_travel", "witness_ratio",
-    "worker",
+    "worker", "motion_state_tests", "motion_step_tests", "tests_per_s",
 )
 
 

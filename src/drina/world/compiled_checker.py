@@ -26,7 +26,15 @@ call, coarse to fine so that an invalid motion fails early: the end state
 first, then the other sub-step ends in bisection order (the middle, the
 quarters, ...; as OMPL's ``DiscreteMotionValidator``), then the sub-steps
 themselves in the same order.  The verdict is the conjunction of the same
-tests in any order, so the order changes the time, not the answer.
+tests in any order, so the order changes the time, not the answer.  Each
+sub-step first tries one cheap bound for all its phases at once
+(:func:`_step_free_by_bounds`, from the sub-step's start: the clearance that
+:func:`step_clear`'s own bound asks of each phase, summed over the phases);
+only a sub-step it cannot show free runs the phases, which then compute only
+the angles a hinge changes.  The bound only ever passes sub-steps that the
+phases pass, so it too changes the time, not the answer.
+:attr:`CompiledChecker.motion_tests` counts the states and sub-steps tested
+inside motions.
 
 A call from Python to a compiled function costs more than a short test when
 its arguments are many arrays in tuples (numba works out their types and
@@ -56,6 +64,7 @@ from numpy.typing import ArrayLike, NDArray
 from drina.compiled import borrowed, kernel
 from drina.robot import JOINT_SLACK, Robot
 from drina.world.fast_geometry import F_OBS_THR, F_RCIRC, F_STEP, F_WALL_THR, I_N, Geo, build_geo, fk, make_work
+from drina.world.fast_primitives import sat_penetration
 from drina.world.fast_validity import centres_of, parent_bounds, state_clear, step_clear
 from drina.world.map import Map
 
@@ -90,8 +99,10 @@ class CompiledChecker:
         self.state_in = np.zeros(2 + n)
         #: Input of :meth:`check_motion`: row 0 the motion's start, row 1 its end.
         self.motion_in = np.zeros((2, 2 + n))
+        #: Tests made inside motion checks so far: ``[0]`` sub-step end states, ``[1]`` sub-steps (swept tests).
+        self.motion_tests = np.zeros(2, dtype=np.int64)
         self._ctx = _new_ctx(self.geo, self.work, self.lo, self.hi, self.max_step, s.m0, s.dk, s.corners, s.hinges,
-                             s.cen, s.qcur, s.qa, s.qb, self.state_in, self.motion_in)
+                             s.cen, s.qcur, s.qa, s.qb, self.state_in, self.motion_in, self.motion_tests)
         self._state_entry = _entry(_ctx_state, self._ctx)
         self._motion_entry = _entry(_ctx_motion, self._ctx)
 
@@ -173,14 +184,16 @@ class _Ctx(structref.StructRefProxy):
 
 
 _CTX_FIELDS = ["geo", "work", "lo", "hi", "max_step", "m0", "dk", "corners", "hinges", "cen", "qcur", "qa", "qb",
-               "state_in", "motion_in"]
+               "state_in", "motion_in", "motion_tests"]
 structref.define_proxy(_Ctx, _CtxType, _CTX_FIELDS)
 
 
 @kernel
-def _new_ctx(geo, work, lo, hi, max_step, m0, dk, corners, hinges, cen, qcur, qa, qb, state_in, motion_in):  # noqa: ANN001, ANN202
+def _new_ctx(geo, work, lo, hi, max_step, m0, dk, corners, hinges, cen, qcur, qa, qb, state_in, motion_in,  # noqa: ANN001, ANN202
+             motion_tests):
     """A :class:`_Ctx` built by compiled code numba caches on disk (``_Ctx(...)`` from Python compiles in every process)."""
-    return _Ctx(geo, work, lo, hi, max_step, m0, dk, corners, hinges, cen, qcur, qa, qb, state_in, motion_in)
+    return _Ctx(geo, work, lo, hi, max_step, m0, dk, corners, hinges, cen, qcur, qa, qb, state_in, motion_in,
+                motion_tests)
 
 
 def _entry(dispatcher: Any, ctx: _Ctx) -> Any:
@@ -252,7 +265,7 @@ def _ctx_state(c):  # noqa: ANN001, ANN202
 def _ctx_motion(c):  # noqa: ANN001, ANN202
     """The motion from ``c.motion_in[0]`` to ``c.motion_in[1]``."""
     return _motion_ok(borrowed(c.geo), borrowed(c.work), c.lo, c.hi, c.motion_in[0], c.motion_in[1], c.max_step,
-                      c.m0, c.dk, c.corners, c.hinges, c.cen, c.qcur, c.qa, c.qb)
+                      c.m0, c.dk, c.corners, c.hinges, c.cen, c.qcur, c.qa, c.qb, c.motion_tests)
 
 
 @kernel
@@ -371,7 +384,7 @@ def _point(a, b, t, steps, q):  # noqa: ANN001, ANN202
 
 
 @kernel
-def _motion_ok(geo, w, lo, hi, a, b, max_step, m0, dk, corners, hinges, cen, qcur, qa, qb):  # noqa: ANN001, ANN202
+def _motion_ok(geo, w, lo, hi, a, b, max_step, m0, dk, corners, hinges, cen, qcur, qa, qb, tests):  # noqa: ANN001, ANN202
     """Every sub-step of the line a -> b and every sub-step end is valid (a itself is not tested).
 
     Coarse to fine: the end state, then the other ends in bisection order
@@ -379,23 +392,28 @@ def _motion_ok(geo, w, lo, hi, a, b, max_step, m0, dk, corners, hinges, cen, qcu
     halving from :func:`_top` to 1: every ``t`` in ``1 .. steps-1`` once),
     then the sub-steps ending at those ``t`` in the same order.  States
     first: they are the cheaper test, and the step test assumes valid ends.
+    Counts the tests it makes in ``tests`` (states, sub-steps).
     """
     steps = _substep_count(a, b, max_step)
     x, y = _point(a, b, steps, steps, qb)
+    tests[0] += 1
     if not _state_ok(geo, lo, hi, x, y, qb, m0, corners, hinges, cen):
         return False
     s = _top(steps)
     while s >= 1:
         for t in range(s, steps, 2 * s):
             x, y = _point(a, b, t, steps, qb)
+            tests[0] += 1
             if not _state_ok(geo, lo, hi, x, y, qb, m0, corners, hinges, cen):
                 return False
         s //= 2
+    tests[1] += 1
     if not _substep_ok(geo, w, lo, hi, a, b, steps, steps, m0, dk, corners, hinges, cen, qcur, qa, qb):
         return False
     s = _top(steps)
     while s >= 1:
         for t in range(s, steps, 2 * s):
+            tests[1] += 1
             if not _substep_ok(geo, w, lo, hi, a, b, t, steps, m0, dk, corners, hinges, cen, qcur, qa, qb):
                 return False
         s //= 2
@@ -433,9 +451,12 @@ def _step_free_by_bounds(geo, w, xa, ya, qa, xb, yb, qb, m0, corners, hinges, ce
     during the whole step, and the step is free when every module's clearance
     at a exceeds its ``rho_i`` (obstacles and walls) and every pair that a
     changed hinge moves apart keeps its centres ``2 r_circ + rho_a + rho_b``
-    apart: what :func:`step_clear`'s own bound asks of each phase, with each
-    phase's bound no larger than this one.  False sends the step to the
-    phase by phase test.
+    apart (what :func:`step_clear`'s own bound asks of each phase, with each
+    phase's bound no larger than this one) or the two squares a gap wider than
+    ``rho_a + rho_b`` along one of their edge normals (the separating axes'
+    gap, a lower bound on their distance: every point of each stays within
+    its ``rho`` of its square at a).  False sends the step to the phase by
+    phase test.
     """
     n = geo.ip[I_N]
     _load(geo, qa, 0)
@@ -467,6 +488,6 @@ def _step_free_by_bounds(geo, w, xa, ya, qa, xb, yb, qb, m0, corners, hinges, ce
                 ex = cen[p, 0] - cen[q, 0]
                 ey = cen[p, 1] - cen[q, 1]
                 lim = 2.0 * rc + rho[p] + rho[q]
-                if ex * ex + ey * ey < lim * lim:
+                if ex * ex + ey * ey < lim * lim and -sat_penetration(corners[p], corners[q]) <= rho[p] + rho[q]:
                     return False
     return True
