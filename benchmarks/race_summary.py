@@ -1,12 +1,14 @@
 """Per family and planner: correct / runs, median time and median checks per second, from drina bench CSVs.
 
-    python benchmarks/race_summary.py benchmarks/ompl-race/*/results.csv
+    python benchmarks/race_summary.py benchmarks/ompl-race/*/results.csv [--misses]
 
 A second table puts drina's ``fast`` against the best OMPL planner of each
 family (the highest success rate, then the lowest median time): both rates,
 both medians and their ratio.  A third gives, per planner over every run, the
 checks per second: minimum, median, and how many runs made at least 20,000
-(the issue's target).
+(the issue's target), and the median tests per second where the CSV has
+``tests_per_s``.  ``--misses`` adds every OMPL run below 20,000 checks a
+second, with its tests a second and the states it tested per motion check.
 
 A run counts as correct when it solved (or, on an infeasible world, when it
 answered ``no_path``); the median time is over every run, a failed run with
@@ -56,6 +58,8 @@ def _median_time(rows: list[dict[str, str]]) -> float:
 def versus(paths: list[str], ours: str = "fast") -> str:
     """Per family: ``ours`` against the best OMPL planner (success rate first, then median time)."""
     runs, planners, families = _runs(paths)
+    if ours not in planners:
+        return f"(no `{ours}` runs in these files)"
     lines = ["| family | `fast`: correct, median s | best OMPL planner | its correct, median s | OMPL ÷ fast median |",
              "|---|---|---|---|---|"]
     for fam in families:
@@ -95,30 +99,61 @@ TARGET_CPS = 20_000.0
 
 
 def checks_table(paths: list[str]) -> str:
-    """Per planner: runs with a rate, min / median checks per second, runs at :data:`TARGET_CPS` or more."""
+    """Per planner: runs with a rate, min / median checks per second, runs at :data:`TARGET_CPS` or more, and the
+    median of the tests per second (``tests_per_s``: state checks and the tests inside motion checks) where the
+    CSV has it."""
     rates: dict[str, list[float]] = defaultdict(list)
+    tests: dict[str, list[float]] = defaultdict(list)
     runs: dict[str, int] = defaultdict(int)
-    for path in paths:
-        with open(path, newline="") as fh:
-            for row in csv.DictReader(fh):
-                runs[row["planner"]] += 1
-                if row.get("checks_per_s"):
-                    rates[row["planner"]].append(float(row["checks_per_s"]))
-    lines = ["| planner | runs (with a rate) | min checks/s | median checks/s | runs at 20k/s or more |",
-             "|---|---|---|---|---|"]
+    for row in _rows(paths):
+        runs[row["planner"]] += 1
+        if row.get("checks_per_s"):
+            rates[row["planner"]].append(float(row["checks_per_s"]))
+        if row.get("tests_per_s"):
+            tests[row["planner"]].append(float(row["tests_per_s"]))
+    lines = ["| planner | runs (with a rate) | min checks/s | median checks/s | runs at 20k/s or more | median tests/s |",
+             "|---|---|---|---|---|---|"]
     for p, n in runs.items():
         r = rates.get(p, [])
         if not r:
-            lines.append(f"| `{p}` | {n} (0) | – | – | – |")
+            lines.append(f"| `{p}` | {n} (0) | – | – | – | – |")
             continue
         met = sum(v >= TARGET_CPS for v in r)
-        lines.append(f"| `{p}` | {n} ({len(r)}) | {min(r):,.0f} | {statistics.median(r):,.0f} | {met}/{len(r)} |")
+        t = f"{statistics.median(tests[p]):,.0f}" if tests.get(p) else "–"
+        lines.append(f"| `{p}` | {n} ({len(r)}) | {min(r):,.0f} | {statistics.median(r):,.0f} | {met}/{len(r)} | {t} |")
     return "\n".join(lines)
 
 
+def misses(paths: list[str]) -> str:
+    """Every OMPL run below :data:`TARGET_CPS`: its rates, motion checks and states tested per motion check."""
+    lines = ["| world | planner | checks/s | tests/s | motion checks | states tested per motion check |",
+             "|---|---|---|---|---|---|"]
+    for row in _rows(paths):
+        cps = row.get("checks_per_s")
+        if row["family"] != "ompl" or not cps or float(cps) >= TARGET_CPS:
+            continue
+        mc = int(row["motion_checks"] or 0)
+        per = f"{int(row['motion_state_tests']) / mc:.1f}" if mc and row.get("motion_state_tests") else "–"
+        tps = f"{float(row['tests_per_s']):,.0f}" if row.get("tests_per_s") else "–"
+        lines.append(f"| {row['scenario']} | `{row['planner']}` | {float(cps):,.0f} | {tps} | {mc:,} | {per} |")
+    return "\n".join(lines)
+
+
+def _rows(paths: list[str]) -> list[dict[str, str]]:
+    out: list[dict[str, str]] = []
+    for path in paths:
+        with open(path, newline="") as fh:
+            out.extend(csv.DictReader(fh))
+    return out
+
+
 if __name__ == "__main__":
-    print(summary(sys.argv[1:]))
+    files = [a for a in sys.argv[1:] if a != "--misses"]
+    print(summary(files))
     print()
-    print(versus(sys.argv[1:]))
+    print(versus(files))
     print()
-    print(checks_table(sys.argv[1:]))
+    print(checks_table(files))
+    if "--misses" in sys.argv[1:]:
+        print()
+        print(misses(files))
