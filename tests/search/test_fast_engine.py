@@ -438,8 +438,8 @@ def test_a_weight_out_of_range_is_refused_with_its_range(weight: float) -> None:
 def test_a_large_successor_set_keeps_to_the_time_limit(options: dict) -> None:
     """The deadline is looked at between the loop's calls: an 8-module robot's paper set (32,804 children an
     expansion, each repair looking at as many moves) overran a 2 s limit by 35 s with 64-expansion chunks, and
-    by 2-14 s with chunks of one expansion; its calls now end after so many children, inside an expansion if
-    need be (about 0.1 s a call)."""
+    by 2-14 s with chunks of one expansion (the repairs between them); its calls now end after so many
+    children and repairs' moves (about 0.1 s a call, or one expansion)."""
     problem = drina.load_scenario(SCENARIOS / "eight-module.yaml").with_settings(limits=Limits(1.0, 10**9))
     plan = drina.plan(problem, **options)
     assert plan.stats["time_s"] < 1.0 + 1.0  # generous: the margin is a few calls of the loop
@@ -447,11 +447,10 @@ def test_a_large_successor_set_keeps_to_the_time_limit(options: dict) -> None:
 
 @pytest.mark.parametrize(("name", "options"), [("narrow-gap", {}), ("nook-goal", {}),
                                                ("paper-case1", {"successors": "paper"})])
-def test_calls_that_stop_inside_expansions_make_the_same_search(monkeypatch: pytest.MonkeyPatch, name: str,
+def test_calls_that_stop_at_any_pop_make_the_same_search(monkeypatch: pytest.MonkeyPatch, name: str,
                                                                  options: dict) -> None:
-    """The loop called for one expansion and one child at a time (so it stops inside every expansion, and
-    finishes it in the next call) makes the very search of the default calls: the same path, expansions,
-    children and tests."""
+    """The loop called for one expansion or one repair at a time (a budget of one child) makes the very search
+    of the default calls: the same path, expansions, children and tests."""
     from drina.search import fast
 
     path = Path(__file__).parent / "worlds" / f"{name}.yaml"
@@ -467,7 +466,7 @@ def test_calls_that_stop_inside_expansions_make_the_same_search(monkeypatch: pyt
     monkeypatch.setattr(fast, "FIRST_CHUNK_MOVES", 0)  # every set counts as large: its calls count children
     monkeypatch.setattr(fast, "FIRST_CHILDREN", 1)
     monkeypatch.setattr(fast, "MIN_CHILDREN", 1)
-    monkeypatch.setattr(fast, "CALL_S", 0.0)  # and every call is sized to the least: one expansion, one child
+    monkeypatch.setattr(fast, "CALL_S", 0.0)  # and every call is sized to the least: one pop
     cut = course(drina.plan(problem, **options))
     assert cut[:4] == ref[:4]
     assert np.array_equal(cut[4], ref[4])

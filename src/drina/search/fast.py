@@ -87,8 +87,8 @@ NO_WORK_LIMIT = 1 << 62
 #: set); later chunks are sized to take about 0.1 s.  A larger set's chunks are at most 1/16 of as many children.
 FIRST_CHUNK = 256
 FIRST_CHUNK_MOVES = 1214
-#: A larger set's first call of the loop looks at this many children at most (about 30 ms for eight modules); later
-#: calls are sized to take about 0.1 s, and look at MIN_CHILDREN at least.
+#: A larger set's first call of the loop stops before the next pop once it has looked at this many children (and
+#: repairs' moves); later calls are sized to take about 0.1 s, and look at MIN_CHILDREN at least.
 FIRST_CHILDREN = 2048
 MIN_CHILDREN = 64
 #: The time one call of the loop is sized to take, in seconds (chunks of expansions, and of children for large sets).
@@ -148,7 +148,7 @@ class _Run:
     status: str = NO_PATH
     message: str = "the search space was exhausted"
     t_loop: float = 0.0
-    #: children the loop may look at in one call (it may stop inside an expansion): bounded for large sets only
+    #: children (and repairs' moves) the loop may look at in one call: bounded for large sets only
     children: int = NO_WORK_LIMIT
 
 
@@ -344,8 +344,8 @@ class FastEngine:
     def _iterations(self, run: _Run, budget: Budget) -> Generator[_Paused, int, None]:
         """The loop in chunks, to the first path and (anytime mode) through ARA*'s iterations; pauses as asked."""
         # the deadline is looked at between chunks only, and one expansion of a large set can cost a lot (eight
-        # modules' paper set, 32,804 children: up to 0.7 s), so the chunks of such a search are kept short, and
-        # its calls of the loop end after so many children, inside an expansion if need be
+        # modules' paper set, 32,804 children: up to 0.7 s; and a repair looks at as many moves), so the chunks of
+        # such a search are kept short, and its calls of the loop end after so many children and repairs
         big = len(run.spec.moves) > FIRST_CHUNK_MOVES
         cap = max(1, FIRST_CHUNK * FIRST_CHUNK_MOVES // len(run.spec.moves) // 16) if big else 1 << 20
         chunk = min(FIRST_CHUNK, cap)
@@ -366,7 +366,7 @@ class FastEngine:
                 self._report(run, budget, now)
             before = int(st.ctr[K.C_EXP])
             slicing = run.sliced and run.best_path is None
-            if slicing and _work(st) >= slice_end and st.ctr[K.C_RESUME] < 0:
+            if slicing and _work(st) >= slice_end:
                 # another search's turn (see fast_pair.both_ways); resumed, its expansions come off the limit
                 run.limit -= yield _Paused(None, before, int(st.ctr[K.C_GEN]), _nbytes(st),
                                            time.perf_counter() - run.t_loop)
@@ -421,9 +421,7 @@ class FastEngine:
         if now >= run.seg_deadline:
             return "time limit reached"
         assert run.st is not None
-        # (an expansion the loop left off is finished first: the limit counts whole expansions)
-        st = run.st
-        return "expansion limit reached" if st.ctr[K.C_EXP] >= run.limit and st.ctr[K.C_RESUME] < 0 else ""
+        return "expansion limit reached" if run.st.ctr[K.C_EXP] >= run.limit else ""
 
     @staticmethod
     def _report(run: _Run, budget: Budget, now: float) -> None:
@@ -441,8 +439,6 @@ class FastEngine:
             return stop_at
         st = run.st
         assert st is not None
-        if st.ctr[K.C_RESUME] >= 0:
-            return before  # finish the expansion left off first: the probation is judged between expansions
         # the lazy steps' probation is judged at whole multiples of it, whatever the chunks' timing
         if before >= LAZY_PROBATION and before % LAZY_PROBATION == 0 and \
                 st.ctr[K.C_STEP_TESTS] > LAZY_MAX_STEPS_PER_EXPANSION * before:

@@ -49,8 +49,6 @@ from drina.search.fast_layout import (  # noqa: F401 - the layout, used here and
     C_NINC,
     C_NODES,
     C_QUEUES,
-    C_RESUME,
-    C_RESUME_AT,
     C_SEEN,
     C_STATE_TESTS,
     C_STATUS,
@@ -318,17 +316,6 @@ def _close(st, spec, geo, w, sc, u):  # noqa: ANN001, ANN202
 
 
 @kernel(inline=True)
-def _resume(st, spec, geo, w, sc):  # noqa: ANN001, ANN202
-    """The expansion the last call left off: its node (already closed and counted), g, position and next child;
-    its pose and bounds into the scratch again, as :func:`_close` put them."""
-    u = st.ctr[C_RESUME]
-    st.ctr[C_RESUME] = -1
-    xa, ya = pose_of_key(geo, spec, st.nkey[u], sc.comps, sc.ma, sc.corners_a, sc.hinges, sc.cen_a)
-    parent_bounds(geo, w, sc.corners_a, sc.cen_a, sc.hinges)
-    return u, st.ng[u], xa, ya, st.ctr[C_RESUME_AT]
-
-
-@kernel(inline=True)
 def _children(st, spec, sc, T):  # noqa: ANN001, ANN202
     """The expanded state's children in the lattice's bounds: their moves, keys, nodes and hash slots (scratch
     ``c_*``); returns how many.  The keys and slots first, then the probes in a loop of their own: the probes
@@ -504,12 +491,11 @@ def run(st, spec, geo, w, sc, exp_limit, anytime, lazy_steps, work_limit, child_
     of expanded states are ever checked, and every path of parent pointers
     from a closed state (or an accepted goal) consists of checked steps.
 
-    After ``child_limit`` children in this call (a repair counts the moves
-    it looks at) the loop stops between pops, or inside an expansion
-    (CHUNK_DONE, the place kept in ``C_RESUME``/``C_RESUME_AT``); the next
-    call finishes that expansion first.  So one call takes about as long as
-    that many children, however large the successor set, and the search is
-    the same wherever it stops.
+    After ``child_limit`` children in this call (an expansion counts its
+    children, a repair the moves it looks at) the loop stops before the next
+    pop (CHUNK_DONE): so one call takes about as long as that many children,
+    and with a large successor set it can end between repairs.  Wherever a
+    call ends, the search is the same.
     """
     # views without owners: the stages, which take these tuples, then make no atomic reference count
     # updates (see drina.compiled.borrowed); Python holds the arrays meanwhile
@@ -525,35 +511,26 @@ def run(st, spec, geo, w, sc, exp_limit, anytime, lazy_steps, work_limit, child_
     need_sum = spec.hkind == H_MODULES or ctr[C_QUEUES] > 1
     seen0 = ctr[C_SEEN]
     while True:
-        if ctr[C_RESUME] >= 0:
-            # (room for all M children was there when the expansion began; the rest need no more)
-            u, gu, xa, ya, first = _resume(st, spec, geo, w, sc)
-        else:
-            if (ctr[C_EXP] >= exp_limit or ctr[C_STATE_TESTS] + ctr[C_STEP_TESTS] >= work_limit
-                    or ctr[C_SEEN] - seen0 >= child_limit):
-                return CHUNK_DONE
-            if short_of_room(ctr, len(st.nkey), len(st.heap_f), len(st.heap2_f), len(st.htab), M) != ROOM_OK:
-                return NEED_ROOM
-            code, u, gu = _pop(st, spec, geo, w, sc)
-            if code == AGAIN:
-                continue
-            if code != EXPAND:
-                return code
-            if not _state_ok(st, spec, geo, sc, u):
-                continue
-            if (st.nflag[u] & UNVERIFIED) and not _step_ok_or_repaired(st, spec, geo, w, sc, u):
-                continue
-            xa, ya = _close(st, spec, geo, w, sc, u)
-            first = 0
+        if (ctr[C_EXP] >= exp_limit or ctr[C_STATE_TESTS] + ctr[C_STEP_TESTS] >= work_limit
+                or ctr[C_SEEN] - seen0 >= child_limit):
+            return CHUNK_DONE
+        if short_of_room(ctr, len(st.nkey), len(st.heap_f), len(st.heap2_f), len(st.htab), M) != ROOM_OK:
+            return NEED_ROOM
+        code, u, gu = _pop(st, spec, geo, w, sc)
+        if code == AGAIN:
+            continue
+        if code != EXPAND:
+            return code
+        if not _state_ok(st, spec, geo, sc, u):
+            continue
+        if (st.nflag[u] & UNVERIFIED) and not _step_ok_or_repaired(st, spec, geo, w, sc, u):
+            continue
+        xa, ya = _close(st, spec, geo, w, sc, u)
         two = ctr[C_QUEUES] > 1
         nc = _children(st, spec, sc, T)
-        for c in range(first, nc):
-            if c > first and ctr[C_SEEN] - seen0 >= child_limit:
-                ctr[C_RESUME] = u
-                ctr[C_RESUME_AT] = c
-                return CHUNK_DONE
-            ctr[C_SEEN] += 1
+        for c in range(nc):
             _relax(st, spec, geo, w, sc, c, u, gu, xa, ya, anytime, lazy_steps, need_sum, two, T)
+        ctr[C_SEEN] += nc
 
 
 # -- between the loop's calls -------------------------------------------------------------

@@ -15,9 +15,8 @@ CHECKED, VALID, CLOSED, INCONS, UNVERIFIED, HAVE, EAGER, EXPANDED = 1, 2, 4, 8, 
 # (CLOSED: expanded in this ARA* iteration; EXPANDED: in any iteration, so its own path is checked)
 # ctr slots
 (C_NODES, C_HEAP, C_EXP, C_GEN, C_GOAL, C_NINC, C_STATUS, C_HEAP2, C_QUEUES, C_STATE_TESTS, C_STEP_TESTS, C_BLOCKED,
- C_RESUME, C_RESUME_AT, C_SEEN) = range(15)
-# (C_BLOCKED: hash entries of BLOCKED states; C_RESUME: the node whose expansion a call of the loop left off, or
-# -1, and C_RESUME_AT its next child; C_SEEN: children looked at, and moves by repairs, in all)
+ C_SEEN) = range(13)
+# (C_BLOCKED: hash entries of BLOCKED states; C_SEEN: children of expansions, and moves looked at by repairs, in all)
 #: The hash table's node for a state its module centres alone show blocked: such a state gets no node, only its
 #: entry (which the table's spare slots hold; a rehash forgets them, and a state forgotten is tested again).
 BLOCKED = -2
@@ -87,7 +86,7 @@ def new_state(nodes: int, heap: int, hash_slots: int, weight: float, queues: int
         np.zeros(nodes, dtype=np.int64), np.full(nodes, np.inf), np.zeros(nodes), np.full(nodes, -1, dtype=np.int64),
         np.zeros(nodes, dtype=np.uint8), np.full((hash_slots, 2), -1, dtype=np.int64),
         np.zeros(heap), np.zeros(heap), np.zeros(heap, dtype=np.int64), np.zeros(nodes, dtype=np.int64),
-        np.array([0, 0, 0, 0, -1, 0, RUNNING, 0, queues, 0, 0, 0, -1, 0, 0], dtype=np.int64),
+        np.array([0, 0, 0, 0, -1, 0, RUNNING, 0, queues, 0, 0, 0, 0], dtype=np.int64),
         np.array([weight, np.inf, np.inf, np.inf]),
         np.zeros(nodes), np.zeros(heap2), np.zeros(heap2), np.zeros(heap2, dtype=np.int64),
         np.zeros((nodes, modules, 2)), np.full(nodes, -1, dtype=np.int64),
