@@ -44,14 +44,16 @@ from drina.plan import Plan
 from drina.planner import Planner
 from drina.problem import Pose, Problem
 from drina.search.base import LIMIT_REACHED, NO_PATH, SOLVED
-from drina.simulate.route import Route, standing_conflict, step_footprints
+from drina.simulate.evade import Evader
+from drina.simulate.local import back_in_map, in_window, shifted, window_margin, window_rect
+from drina.simulate.route import Route, standing_conflict
 from drina.simulate.sensing import Knowledge
-from drina.trajectory.timing import time_path
-from drina.world.collision import EPS, CollisionChecker
 from drina.world.map import Map
 
 #: A simulated run's planner name in its plan file's ``stats.planner``.
 PLANNER_NAME = "drina-simulate"
+#: The waits (s) tried before replanning for a moving obstacle (up to ``Settings.wait_first``).
+WAITS = (0.5, 1.0, 2.0, 3.0, 4.0, 6.0, 8.0, 10.0, 15.0, 20.0, 30.0)
 
 
 @dataclass(frozen=True)
@@ -65,6 +67,8 @@ class Settings:
     max_time: float = 3600.0
     #: Planners kept (one per known map).
     planners: int = 4
+    #: A plan that meets a moving obstacle is not replanned when waiting at most this long (s) clears it.
+    wait_first: float = 10.0
     #: At most one replanning for moving obstacles alone in this many simulated seconds (sensing a new
     #: obstacle on the plan replans at once).
     replan_every: float = 2.0
@@ -72,7 +76,7 @@ class Settings:
     #: is not final (the obstacles move on), the robot waits and tries again.
     moving_time_limit: float = 0.25
     #: The robot steps out of the way when a moving obstacle would come to it within this many seconds.
-    evade_within: float = 3.0
+    evade_within: float = 5.0
     #: A sensed obstacle on the plan: first a detour back onto the plan this many states after the last state
     #: it meets (before the end of that leg), planned with at most ``detour_time_limit`` seconds.
     rejoin: int = 30
@@ -80,8 +84,6 @@ class Settings:
     #: The robot stops only where the moving obstacles leave it alone until they stop, or for this many
     #: horizons (obstacles that move for ever).
     stand_horizons: float = 6.0
-    #: At most this many steps back along the states driven to get out of a moving obstacle's way.
-    evade_steps: int = 40
 
 
 class PlannerCache:
@@ -100,14 +102,30 @@ class PlannerCache:
             self._planners.move_to_end(key)
             self.reused += 1
             return hit
-        options = {k: v for k, v in self.problem.options.items() if k != "engine"}
-        planner = Planner(self.problem.robot, world, engine=self.problem.options.get("engine") or "fast",
-                          angle_step=self.problem.angle_step, **options)
-        self.made += 1
+        planner = self.fresh(world)
         self._planners[key] = planner
         while len(self._planners) > self.size:
             self._planners.popitem(last=False)
         return planner
+
+
+    def fresh(self, world: Map) -> Planner:
+        """A Planner for ``world``, not kept (a window's: no later query is made on the same one)."""
+        options = {k: v for k, v in self.problem.options.items() if k != "engine"}
+        self.made += 1
+        return Planner(self.problem.robot, world, engine=self.problem.options.get("engine") or "fast",
+                       angle_step=self.problem.angle_step, **options)
+
+
+@dataclass(frozen=True)
+class Fix:
+    """What a replanning mends: the route ``old``, its states ``first`` to ``last`` no longer safe (``first`` -1:
+    unknown), and the robot's state on it (``at``; None when the robot left it to get out of an obstacle's way)."""
+
+    old: Route
+    first: int
+    last: int
+    at: int | None
 
 
 @dataclass
@@ -154,7 +172,11 @@ class Simulation:
         self._replan_after = -1.0  # no replanning for moving obstacles alone before this time (s)
         self._failure: tuple[str, str, bool] = (SOLVED, "", False)  # the last failed planning: status, why, moving
         self.trail: list[tuple[float, float, np.ndarray]] = []  # the way back: the states driven forward
-        self._checker: tuple[int, CollisionChecker] | None = None  # of the known static map, by its version
+        self.evader = Evader(problem)
+        #: the plan the robot left (got out of an obstacle's way, or it meets a sensed obstacle) and the last of its
+        #: states no longer to be driven: a replanning plans the way back onto it, or its leg, and keeps the rest
+        self._left: Fix | None = None
+        self._unchecked: list[int] = []  # static obstacles sensed and not yet checked against the plan
 
     # -- events --------------------------------------------------------------------------
     def event(self, what: str, message: str, **fields: Any) -> None:
@@ -189,14 +211,16 @@ class Simulation:
             # else it is at the robot or a goal now: left to the check of each step at its time
         return sweeps
 
-    def plan(self, reason: str, old: Route | None = None, conflict: int = -1, local: bool = False) -> bool:
+    def plan(self, reason: str, fix: Fix | None = None, local: bool = False) -> bool:
         """Plan from the current state (or the start) through the goals left; whether a plan was made.
 
-        With the route ``old`` whose states up to ``conflict`` are no longer safe, only the way to the end of
-        that state's leg is planned again, and ``old``'s way on from there is kept (it is checked as the rest of
-        the route always is).  With ``local`` (a sensed static obstacle), a detour back onto ``old`` a little
-        after ``conflict`` is tried first (:meth:`_detour`).
+        With ``fix`` (a route whose states up to ``fix.last`` are no longer safe), only the way to the end of
+        that state's leg is planned again, and the old route's way on from there is kept (it is checked as the
+        rest of the route always is).  With ``local``, a detour round the states that are no longer safe, back
+        onto the old route, is tried first (:meth:`_detour`).
         """
+        old = fix.old if fix is not None else None
+        conflict = fix.last if fix is not None else -1
         first = self.plans == 0
         started = time.perf_counter()
         if first:
@@ -209,7 +233,7 @@ class Simulation:
         world = replace(static, obstacles=static.obstacles + tuple(sweeps)) if sweeps else static
         upto = old.leg_goal(conflict) if old is not None and conflict >= 0 else len(self.problem.goals) - 1
         goals = list(self.problem.goals[self.goal:upto + 1])
-        detour = self._detour(old, conflict, world, (x, y, q)) if local and old is not None and not first else None
+        detour = self._detour(fix, world, (x, y, q)) if local and fix is not None and not first else None
         try:
             if detour is not None:
                 result = detour
@@ -250,25 +274,50 @@ class Simulation:
             self._failure = (status, why, any(s.moving[k].moves_after(self.t) for k in self.knowledge.known_moving))
         return solved
 
-    def _detour(self, old: Route, conflict: int, world: Map, here: tuple) -> Plan | None:
-        """A way from the robot's state back onto ``old`` ``rejoin`` states after ``conflict`` (before the next
-        goal), planned with at most ``detour_time_limit`` seconds, followed by the rest of ``old``; None
-        when there is none (the leg is then planned again)."""
-        end = old.goal_end(self.goal)  # the way to the next goal: a detour may not pass a goal by
-        m = conflict + self.settings.rejoin
-        if m >= end:
+    def _detour(self, fix: Fix, world: Map, here: tuple) -> Plan | None:
+        """The old route mended round its states that are no longer safe: from ``rejoin`` states before the first
+        of them (the robot's state at the earliest; the robot's state when it is off the route) to ``rejoin``
+        states after the last, within their leg (:meth:`_way_to`); None when there is none (the leg is then
+        planned again)."""
+        old, rejoin = fix.old, self.settings.rejoin
+        if fix.at is None:  # off the route: back onto it, before the next goal
+            a = i = fix.last
+            first, last = old.leg_of(a)
+            start = Pose(float(here[0]), float(here[1]), tuple(float(v) for v in here[2]))
+        else:
+            i = fix.at
+            first, last = old.leg_of(max(fix.first, i))
+            if old.leg_of(fix.last) != (first, last) or fix.first <= i:
+                return None  # the states to mend span a goal, or begin at the robot's
+            a = max(i, fix.first - rejoin, first)
+            p = old.plan
+            start = Pose(float(p.xs[a]), float(p.ys[a]), tuple(float(v) for v in p.qs[a]))
+        m = min(fix.last + rejoin, last)
+        if m <= a:
             return None
         p = old.plan
         target = Pose(float(p.xs[m]), float(p.ys[m]), tuple(float(v) for v in p.qs[m]))
-        x, y, q = here
+        way = self._way_to(world, start, target)
+        return old.repaired(i, a, way, m, self.goal) if way is not None else None
+
+    def _way_to(self, world: Map, start: Pose, target: Pose) -> Plan | None:
+        """A way from ``start`` to ``target`` on ``world`` planned in a window about them (:mod:`drina.simulate.local`;
+        the whole map for a raster map), with at most ``detour_time_limit`` seconds; None if none was found."""
+        limit = min(self._time_limit(), self.settings.detour_time_limit)
+        corner = (0.0, 0.0)
+        if world.raster is None:
+            rect = window_rect(self.problem, world, [start, target], window_margin(self.problem))
+            world, corner = in_window(world, rect)
+            planner = self.planners.fresh(world)
+        else:
+            planner = self.planners.get(world)
         try:
-            way = self.planners.get(world).solve(Pose(float(x), float(y), tuple(float(v) for v in q)), [target],
-                                                 time_limit=min(self._time_limit(), self.settings.detour_time_limit),
-                                                 name=self.problem.name)
+            way = planner.solve(shifted(start, corner), [shifted(target, corner)], time_limit=limit,
+                                name=self.problem.name)
         except InputError:
             return None  # the state to rejoin lies in what was sensed
         self.expansions += int(way.stats.get("expansions", 0))
-        return old.rejoined(way, m, self.goal) if way.solved else None
+        return back_in_map(way, corner) if way.solved else None
 
     def _time_limit(self) -> float:
         """A planning call's time limit: ``time_limit``; ``moving_time_limit`` while a known obstacle moves."""
@@ -286,22 +335,25 @@ class Simulation:
             self.event("sensed", f"sensed {name}[{f.index}]", kind=f.kind, obstacle=f.index)
         return found
 
-    def conflict(self, found: list) -> tuple[str, bool, int]:
+    def conflict(self, found: list) -> tuple[str, bool, int, int]:
         """Why the rest of the route is no longer safe ("" if it is), whether a static obstacle is the reason,
-        and the route's last state that must be planned again (-1 if none is known)."""
+        and the route's first and last state that must be planned again (-1 if not known)."""
         r = self.route
-        if r is None:
-            return "no plan", False, -1
+        self._unchecked += [f.index for f in found if f.kind == "unknown"]
+        if r is None:  # checked against the plan made next (which may keep some of the plan it left)
+            return "no plan", False, -1, -1
         s = self.knowledge.surroundings
-        new_static = [s.unknown[f.index] for f in found if f.kind == "unknown"]
+        new_static = [s.unknown[i] for i in self._unchecked]
+        self._unchecked = []
         j, last = r.static_conflict(self.problem, self.i, new_static)
-        if j >= 0:  # replanned up to the end of the last leg that meets it
-            return f"the plan meets a sensed obstacle at its state {j - self.i} ahead", True, last
+        if j >= 0:  # a detour round the first run of states that meet it, else that run's leg planned again
+            return f"the plan meets a sensed obstacle at its state {j - self.i} ahead", True, j, last
         moving = [(k, s.moving[k]) for k in self.knowledge.known_moving]
         j, k = r.moving_conflict(self.problem, self.i, moving, self.t + s.sensor.horizon)
         if j >= 0:
-            return f"map.moving_obstacles[{k}] is predicted on the plan {r.times[j] - self.t:.2f} s ahead", False, j + 1
-        return "", False, -1
+            why = f"map.moving_obstacles[{k}] is predicted on the plan {r.times[j] - self.t:.2f} s ahead"
+            return why, False, -1, j + 1
+        return "", False, -1, -1
 
     # -- moving ----------------------------------------------------------------------------
     def step(self) -> None:
@@ -315,116 +367,50 @@ class Simulation:
         self.waited = 0.0
 
     def evade(self) -> bool:
-        """When a known moving obstacle is about to come to the standing robot: step out of its way; whether
-        the robot did.
-
-        The robot steps back along the states it drove (each of them free of the static obstacles, which do
-        not move), else on along its route; each step is checked on the known map and against the moving
-        obstacles at its time.
-        """
+        """When a known moving obstacle is about to come to the standing robot (within ``evade_within``
+        seconds): get out of its way, back along the states driven, aside, or one step on
+        (:class:`~drina.simulate.evade.Evader`); whether the robot moved."""
         s = self.knowledge.surroundings
         known = [(k, s.moving[k]) for k in self.knowledge.known_moving]
         if not known:
             return False
-        x, y, q = self._here()
-        here = self._threat(x, y, q, self.t, known)
-        if here is None:
+        here = self._here()
+        span = self.settings.evade_within
+        threat = self.evader.threat(here, self.t, known, span)
+        if threat is None:
             return False
-        k, hit = here
-        way = self._way_back(known, hit)
-        if way:
-            for to, arrive in way:
+        k, hit = threat
+        r = self.route
+        ahead = None
+        if r is not None and self.i + 1 < len(r):
+            p = r.plan
+            ahead = (float(p.xs[self.i + 1]), float(p.ys[self.i + 1]), np.asarray(p.qs[self.i + 1], dtype=float))
+        checker = self.evader.checker(self.knowledge.static_map, self.knowledge.version)
+        stand = self._stand_for([(j, ob) for j, ob in known if ob.moves_after(self.t)])
+        escape = self.evader.best(here, self.t, known, checker, trail=self.trail, ahead=ahead, hit=hit, stand=stand,
+                                  span=span)
+        if escape is None:
+            return False
+        for state, arrive in zip(escape.states, escape.times, strict=True):
+            if escape.kind == "back":
                 self.trail.pop()
-                self.t = arrive
-                self.driven.add(to[0], to[1], to[2], self.t)
+            else:
+                self.trail.append(state)
+            self.t = arrive
+            self.driven.add(state[0], state[1], state[2], self.t)
+        if escape.kind == "on" and r is not None:
+            self.i += 1
+            r.retime(self.problem, self.i, self.t)
+        else:
+            if r is not None:
+                self._left = Fix(r, self.i, self.i, None)
             self.route = None  # off the plan: the next one starts here
             self._replan_after = self.t
-            self.event("evaded", f"stepped {len(way)} back: map.moving_obstacles[{k}] comes to the robot", obstacle=k)
-            return True
-        r = self.route
-        if r is None or self.i + 1 >= len(r):
-            return False
-        to = (float(r.plan.xs[self.i + 1]), float(r.plan.ys[self.i + 1]), r.plan.qs[self.i + 1])
-        duration = self._clear_step((x, y, q), to, known, self.t)
-        if duration is None:
-            return False
-        there = self._threat(to[0], to[1], to[2], self.t + duration, known)
-        if there is not None and there[1] <= hit + 1e-9:
-            return False  # no better there
-        self.t += duration
-        self.driven.add(to[0], to[1], to[2], self.t)
-        self.i += 1
-        self.trail.append((to[0], to[1], np.asarray(to[2], dtype=float)))
-        r.retime(self.problem, self.i, self.t)
-        self.event("evaded", f"stepped on: map.moving_obstacles[{k}] comes to the robot", obstacle=k)
+        how = {"back": f"stepped {len(escape.states)} back", "aside": f"moved {len(escape.states)} steps aside",
+               "on": "stepped on"}[escape.kind]
+        self.event("evaded", f"{how}: map.moving_obstacles[{k}] comes to the robot", obstacle=k, how=escape.kind,
+                   safe=escape.safe)
         return True
-
-    def _way_back(self, known: list, hit: float) -> list[tuple[tuple, float]]:
-        """Steps back along the states driven, as one motion from rest to rest (at most ``evade_steps``; fewer
-        when that is not clear), each step clear at its time, after which the robot is safe for
-        ``evade_within`` seconds or at least later than ``hit``; [] if there is no such way."""
-        count = min(len(self.trail) - 1, self.settings.evade_steps)
-        while count >= 1:
-            states = [self.trail[-1 - b] for b in range(count + 1)]
-            arrive = self._timed_clear(states, known)
-            if arrive is not None:
-                to = states[-1]
-                there = self._threat(to[0], to[1], to[2], arrive[-1], known)
-                if there is None or there[1] > hit + 1e-9:
-                    return list(zip(states[1:], arrive[1:], strict=True))
-            count //= 2
-        return []
-
-    def _timed_clear(self, states: list[tuple], known: list) -> list[float] | None:
-        """The times of ``states`` driven from the robot's (the first) from rest to rest, starting now, if every
-        step is clear of the known map and of the moving obstacles ``known`` at its time; else None."""
-        xs = np.array([s[0] for s in states], dtype=float)
-        ys = np.array([s[1] for s in states], dtype=float)
-        qs = np.array([s[2] for s in states], dtype=float)
-        if self._checker is None or self._checker[0] != self.knowledge.version:
-            self._checker = (self.knowledge.version, CollisionChecker(self.problem.robot, self.knowledge.static_map))
-        if not np.all(self._checker[1].steps_valid(xs[:-1], ys[:-1], qs[:-1], xs[1:], ys[1:], qs[1:])):
-            return None
-        configs = np.column_stack((xs, ys, qs))
-        configs[1:, 2] = configs[0, 2] + np.cumsum((np.diff(configs[:, 2]) + 180.0) % 360.0 - 180.0)
-        stops = np.zeros(len(states), dtype=bool)
-        timing = time_path(self.problem.robot, configs, stops, self.problem.drive.limits)
-        times = self.t + timing.t[timing.index]
-        hulls = step_footprints(self.problem, xs, ys, qs)
-        for _, ob in known:
-            sweeps = ob.sweeps(times[:-1], times[1:])
-            if float(np.min(shapely.distance(hulls, sweeps[:, None]))) < self.problem.world.inflation + EPS:
-                return None
-        return [float(v) for v in times]
-
-    def _threat(self, x: float, y: float, q: np.ndarray, t: float, known: list) -> tuple[int, float] | None:
-        """The moving obstacle that comes to the robot standing at ``(x, y, q)`` from ``t`` within
-        ``evade_within`` seconds, and (roughly, from below) when; None if none does."""
-        span = self.settings.evade_within
-        for h in (span / 8, span / 4, span / 2, span):
-            k = standing_conflict(self.problem, x, y, q, known, t, t + h)
-            if k >= 0:
-                return k, t + h / 2
-        return None
-
-    def _clear_step(self, a: tuple, b: tuple, known: list, t: float) -> float | None:
-        """The time the step from state ``a`` to ``b`` takes from rest to rest, if it is clear of the known map
-        and of the moving obstacles ``known`` during it, starting at time ``t``; else None."""
-        xs, ys = np.array([a[0], b[0]], dtype=float), np.array([a[1], b[1]], dtype=float)
-        qs = np.array([a[2], b[2]], dtype=float)
-        if self._checker is None or self._checker[0] != self.knowledge.version:
-            self._checker = (self.knowledge.version, CollisionChecker(self.problem.robot, self.knowledge.static_map))
-        if not self._checker[1].steps_valid(xs[:1], ys[:1], qs[:1], xs[1:], ys[1:], qs[1:])[0]:
-            return None
-        configs = np.column_stack((xs, ys, qs))
-        configs[1, 2] = configs[0, 2] + (configs[1, 2] - configs[0, 2] + 180.0) % 360.0 - 180.0
-        duration = time_path(self.problem.robot, configs, np.ones(2, dtype=bool), self.problem.drive.limits).duration
-        hull = step_footprints(self.problem, xs, ys, qs)[0]
-        for _, ob in known:
-            if float(np.min(shapely.distance(hull, ob.sweep(t, t + duration)))) < \
-                    self.problem.world.inflation + EPS:
-                return None
-        return duration
 
     def wait(self, why: str) -> bool:
         """Stand still for a tick; False when the robot has waited too long (the run stops)."""
@@ -472,15 +458,22 @@ class Simulation:
         horizon = self.knowledge.surroundings.sensor.horizon
         while not self.reached():
             found = self.sense()
-            why, static, j = self.conflict(found)
+            why, static, first, j = self.conflict(found)
             old = self.route
             if static:
                 self.route = None  # the rest of the plan meets a known obstacle: never driven
+            fix = Fix(old, first, j, self.i) if old is not None and j >= 0 else None
+            if static and fix is not None:
+                self._left = fix
             if why and (static or self.t >= self._replan_after):
-                if not self.plan(why, old, j, local=static) and not self._may_wait():
-                    break
-                self._replan_after = self.t + min(horizon, self.settings.replan_every)
-                why = self.conflict([])[0] if self.route is not None else why
+                if not static and old is not None and self._waiting_clears(old):  # no other way is looked for
+                    self._replan_after = self.t + min(horizon, self.settings.replan_every)
+                else:
+                    if not self._replan(why, fix, static):
+                        break
+                    self._replan_after = self.t + min(horizon, self.settings.replan_every)
+                    if self.route is not None:
+                        continue  # the new plan is checked as any plan is, before a step is made
             if self.t > self.settings.max_time:
                 self.stop(LIMIT_REACHED, f"the run passed {self.settings.max_time:g} simulated seconds")
                 break
@@ -489,6 +482,28 @@ class Simulation:
             elif not self.evade() and not self.wait(why or "the way ahead is blocked"):
                 break
         return self.result()
+
+    def _replan(self, why: str, fix: Fix | None, static: bool) -> bool:
+        """Replan (:meth:`plan`); whether the run goes on.  Off its plan (it got out of an obstacle's way, or a
+        sensed obstacle meets the plan and no replanning has yet found a way), the robot mends the plan it left
+        (:attr:`_left`) rather than planning every goal again."""
+        local = static
+        if fix is None and self._left is not None:
+            fix, local = self._left, True
+        if self.plan(why, fix, local=local):
+            self._left = None
+            if fix is not None:  # the plan keeps some of the old one: checked again against what is known
+                self._unchecked = list(self.knowledge.known_unknown)
+            return True
+        return self._may_wait()
+
+    def _waiting_clears(self, r: Route) -> bool:
+        """Whether, after waiting where it is (up to ``wait_first`` s), the robot may drive on along the route
+        (:meth:`_may_go`): then the moving obstacles pass by, and no other way is looked for."""
+        if self.i >= len(r) - 1:
+            return False
+        base = r.times_from_rest(self.problem, self.i, self.t)
+        return any(self._may_go(r, base + w, self.t + w) for w in WAITS if w <= self.settings.wait_first)
 
     def _may_wait(self) -> bool:
         """After a failed replanning: whether the run goes on (waiting for moving obstacles to pass) or stops."""
@@ -510,30 +525,37 @@ class Simulation:
         r = self.route
         if r is None or self.i >= len(r) - 1:
             return False
+        return self._may_go(r, r.times, self.t)
+
+    def _may_go(self, r: Route, times: np.ndarray, now: float) -> bool:
+        """Whether the robot at the route's state ``self.i`` may step on at ``now``, the states then reached at
+        ``times`` (see :meth:`_next_step_clear`)."""
         s = self.knowledge.surroundings
-        moving = [(k, s.moving[k]) for k in self.knowledge.known_moving if s.moving[k].moves_after(self.t)]
+        moving = [(k, s.moving[k]) for k in self.knowledge.known_moving if s.moving[k].moves_after(now)]
         if not moving:
             return True
         horizon = s.sensor.horizon
-        j, _ = r.moving_conflict(self.problem, self.i, moving, self.t + horizon)
+        j, _ = r.moving_conflict(self.problem, self.i, moving, now + horizon, times)
         if j == self.i:
             return False
         last = j if j >= 0 else len(r) - 1
         p = r.plan
-        stand = self._stand_for(moving)
+        stand = self._stand_for(moving, now)
         for k in range(self.i + 1, last + 1):
-            t = float(r.times[k])
-            if t > self.t + horizon:
+            t = float(times[k])
+            if t > now + horizon:
                 break
             if k == len(r) - 1 or standing_conflict(self.problem, p.xs[k], p.ys[k], p.qs[k], moving, t, t + stand) < 0:
                 return True
         return False
 
-    def _stand_for(self, moving: list) -> float:
-        """How long a place must stay clear of the moving obstacles for the robot to stop there: until they all
-        stop moving (a path's last time), at least the horizon, at most ``stand_horizons`` horizons."""
+    def _stand_for(self, moving: list, now: float | None = None) -> float:
+        """How long a place must stay clear of the moving obstacles for the robot to stop there (from ``now``,
+        default the clock): until they all stop moving (a path's last time), at least the horizon, at most
+        ``stand_horizons`` horizons."""
         horizon = self.knowledge.surroundings.sensor.horizon
-        ends = [ob.path[-1][2] - self.t if ob.velocity is None else np.inf for _, ob in moving]
+        now = self.t if now is None else now
+        ends = [ob.path[-1][2] - now if ob.velocity is None else np.inf for _, ob in moving]
         return float(min(max(max(ends, default=0.0), horizon), self.settings.stand_horizons * horizon))
 
     # -- the answer -----------------------------------------------------------------------------

@@ -33,6 +33,8 @@ from drina.world.map import Map
 
 #: Footprints are made for this many steps at a time.
 CHUNK = 32
+#: Colliding states fewer than this many states apart belong to one run (one detour gets round them).
+BLOCK_GAP = 10
 
 
 def step_footprints(problem: Problem, xs: NDArray, ys: NDArray, qs: NDArray) -> NDArray:
@@ -100,6 +102,16 @@ class Route:
         timing = time_path(problem.robot, configs, stops, problem.drive.limits)
         self.times[i:] = t + timing.t[timing.index]
 
+    def times_from_rest(self, problem: Problem, i: int, t: float) -> NDArray[np.float64]:
+        """The states' times if the robot left state ``i`` from rest at time ``t`` (the route's own are kept)."""
+        if self.rest_at == i:
+            return self.times + (t - self.times[i])
+        saved = self.times.copy(), self.rest_at
+        self.retime(problem, i, t)
+        out = self.times.copy()
+        self.times, self.rest_at = saved
+        return out
+
     def leg_goal(self, state: int) -> int:
         """The scenario goal whose leg holds ``state`` (the last goal when past them all)."""
         for g, _, last in self.plan.segments:
@@ -119,14 +131,29 @@ class Route:
         return replace(new, xs=np.concatenate((new.xs, old.xs[end + 1:])), ys=np.concatenate((new.ys, old.ys[end + 1:])),
                        qs=np.concatenate((new.qs, old.qs[end + 1:])), segments=segments)
 
-    def rejoined(self, way: Plan, m: int, goal: int) -> Plan:
-        """``way`` (from the robot's state to this route's state ``m``) followed by the route after ``m``, its
-        segments numbered from scenario goal ``goal``."""
+    def repaired(self, i: int, a: int, way: Plan, m: int, goal: int) -> Plan:
+        """This route's states ``i`` to ``a`` (without ``a``), then ``way`` (from state ``a``, or from elsewhere when
+        ``i == a``: the robot's state off the route), then the route after state ``m`` (where ``way`` ends), its
+        segments numbered from scenario goal ``goal``.  No goal lies strictly between ``a`` and ``m``."""
         old = self.plan
-        shift = len(way) - 1 - m
-        segments = [(g + self.first_goal - goal, max(a + shift, 0), b + shift) for g, a, b in old.segments if b > m]
-        return replace(way, xs=np.concatenate((way.xs, old.xs[m + 1:])), ys=np.concatenate((way.ys, old.ys[m + 1:])),
-                       qs=np.concatenate((way.qs, old.qs[m + 1:])), segments=segments)
+        tail = (a - i) + len(way) - 1 - m  # an old state k >= m is new state k + tail
+
+        def new(k: int) -> int:
+            return k - i if k <= a else k + tail
+
+        segments = [(g + self.first_goal - goal, max(new(f), 0), new(last)) for g, f, last in old.segments
+                    if g + self.first_goal >= goal]
+        return replace(way, xs=np.concatenate((old.xs[i:a], way.xs, old.xs[m + 1:])),
+                       ys=np.concatenate((old.ys[i:a], way.ys, old.ys[m + 1:])),
+                       qs=np.concatenate((old.qs[i:a], way.qs, old.qs[m + 1:])), segments=segments)
+
+    def leg_of(self, state: int) -> tuple[int, int]:
+        """The first and the last state of the leg (segment) that holds ``state`` (past every goal: the last leg)."""
+        for _, first, last in self.plan.segments:
+            if last >= state:
+                return first, last
+        _, first, last = self.plan.segments[-1]
+        return first, last
 
     def goal_end(self, goal: int) -> int:
         """The state that reaches scenario goal ``goal`` (an index into this route), or -1."""
@@ -136,8 +163,9 @@ class Route:
         return -1
 
     def static_conflict(self, problem: Problem, i: int, obstacles: list[Polygon]) -> tuple[int, int]:
-        """The first and the last state at or after ``i`` (or step ending there) that collide with one of
-        ``obstacles``; ``(-1, -1)`` if none does."""
+        """The first state at or after ``i`` (or step ending there) that collides with one of ``obstacles``, and
+        the last of the run of such states it begins (runs less than BLOCK_GAP states apart are one);
+        ``(-1, -1)`` if none does."""
         if not obstacles or i >= len(self):
             return -1, -1
         w = problem.world
@@ -148,15 +176,19 @@ class Route:
         if len(p) - i > 1:
             ok[1:] &= checker.steps_valid(p.xs[i:-1], p.ys[i:-1], p.qs[i:-1], p.xs[i + 1:], p.ys[i + 1:], p.qs[i + 1:])
         bad = np.flatnonzero(~ok)
-        return (int(bad[0]) + i, int(bad[-1]) + i) if len(bad) else (-1, -1)
+        if not len(bad):
+            return -1, -1
+        breaks = np.flatnonzero(np.diff(bad) >= BLOCK_GAP)
+        return int(bad[0]) + i, int(bad[breaks[0]] if len(breaks) else bad[-1]) + i
 
-    def moving_conflict(self, problem: Problem, i: int, moving: list, until: float) -> tuple[int, int]:
+    def moving_conflict(self, problem: Problem, i: int, moving: list, until: float,
+                        times: NDArray[np.float64] | None = None) -> tuple[int, int]:
         """The first step ``j >= i`` starting before ``until`` whose footprint a moving obstacle of ``moving``
         (pairs ``(index, MovingObstacle)``) comes within the inflation of, during the step's time, and that
-        obstacle's index; ``(-1, -1)`` if none."""
+        obstacle's index; ``(-1, -1)`` if none.  ``times``: the states' times, if not the route's own."""
         if not moving or i >= len(self) - 1:
             return -1, -1
-        t = self.times
+        t = self.times if times is None else times
         last = int(np.searchsorted(t, until, side="right"))
         steps = np.arange(i, min(max(last, i + 1), len(self) - 1))
         infl = problem.world.inflation
