@@ -360,7 +360,7 @@ class Simulation:
         r = self.route
         assert r is not None
         self.i += 1
-        self.t = float(r.times[self.i])
+        self.t = r.time_of(self.i)
         p = r.plan
         self.driven.add(p.xs[self.i], p.ys[self.i], p.qs[self.i], self.t)
         self.trail.append((float(p.xs[self.i]), float(p.ys[self.i]), np.asarray(p.qs[self.i], dtype=float)))
@@ -502,7 +502,8 @@ class Simulation:
         (:meth:`_may_go`): then the moving obstacles pass by, and no other way is looked for."""
         if self.i >= len(r) - 1:
             return False
-        base = r.times_from_rest(self.problem, self.i, self.t)
+        horizon = self.knowledge.surroundings.sensor.horizon
+        base = r.times_from_rest(self.problem, self.i, self.t, self.t + self.settings.wait_first + horizon)
         return any(self._may_go(r, base + w, self.t + w) for w in WAITS if w <= self.settings.wait_first)
 
     def _may_wait(self) -> bool:
@@ -525,7 +526,7 @@ class Simulation:
         r = self.route
         if r is None or self.i >= len(r) - 1:
             return False
-        return self._may_go(r, r.times, self.t)
+        return self._may_go(r, r.timed_until(self.t + self.knowledge.surroundings.sensor.horizon), self.t)
 
     def _may_go(self, r: Route, times: np.ndarray, now: float) -> bool:
         """Whether the robot at the route's state ``self.i`` may step on at ``now``, the states then reached at
@@ -543,7 +544,7 @@ class Simulation:
         stand = self._stand_for(moving, now)
         for k in range(self.i + 1, last + 1):
             t = float(times[k])
-            if t > now + horizon:
+            if not t <= now + horizon:  # (NaN: not timed, beyond the horizon)
                 break
             if k == len(r) - 1 or standing_conflict(self.problem, p.xs[k], p.ys[k], p.qs[k], moving, t, t + stand) < 0:
                 return True

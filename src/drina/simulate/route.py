@@ -65,12 +65,16 @@ class Route:
     times: NDArray[np.float64]
     #: the state the robot rests at (its times counted from rest there), -1 when it is moving
     rest_at: int = -1
+    #: the last state whose time is predicted: the later ones are timed when first needed, stop to stop
+    timed_to: int = -1
     #: the steps' footprints (:func:`step_footprints`), made when first needed, CHUNK steps at a time
     _hulls: dict[int, NDArray] = field(default_factory=dict)
+    #: the timings of stretches from rest to rest: ``(a, b)`` -> the times of states ``a..b`` from ``a``'s
+    _pieces: dict[tuple[int, int], NDArray] = field(default_factory=dict)
 
     @classmethod
     def of(cls, plan: Plan, problem: Problem, first_goal: int, t: float) -> Route:
-        route = cls(plan, first_goal, problem, np.zeros(len(plan)))
+        route = cls(plan, first_goal, problem, np.full(len(plan), np.nan))
         route.retime(problem, 0, t)
         return route
 
@@ -88,28 +92,55 @@ class Route:
         return len(self.plan)
 
     def retime(self, problem: Problem, i: int, t: float) -> None:
-        """Predict the times of states ``i..`` when the robot leaves state ``i`` from rest at time ``t``."""
+        """Predict the times of states ``i..`` when the robot leaves state ``i`` from rest at time ``t`` (the
+        stretch to the next waypoint now, the later ones when first needed: :meth:`timed_until`)."""
         if self.rest_at == i:  # timed from rest there already: only later
-            self.times[i:] += t - self.times[i]
+            self.times[i:self.timed_to + 1] += t - self.times[i]
             return
-        self.rest_at = i
-        configs = configs_of(self.plan)[i:]
-        stops = np.zeros(len(configs), dtype=bool)
-        for _, first, last in self.plan.segments:
-            for k in (first - i, last - i):
-                if 0 <= k < len(stops):
-                    stops[k] = True  # the robot rests at each waypoint (as an exported trajectory does)
-        timing = time_path(problem.robot, configs, stops, problem.drive.limits)
-        self.times[i:] = t + timing.t[timing.index]
+        self.rest_at, self.timed_to = i, i
+        self.times[i] = t
+        self.times[i + 1:] = np.nan
+        self._extend()
 
-    def times_from_rest(self, problem: Problem, i: int, t: float) -> NDArray[np.float64]:
-        """The states' times if the robot left state ``i`` from rest at time ``t`` (the route's own are kept)."""
+    def _extend(self) -> bool:
+        """Time the stretch after ``timed_to``, to the next waypoint (where the robot rests, so that what comes
+        after does not change it: the trajectory package's timing from rest to rest); False at the end."""
+        a = self.timed_to
+        if a >= len(self) - 1:
+            return False
+        ends = [last for _, _, last in self.plan.segments if last > a]
+        b = min(ends) if ends else len(self) - 1
+        piece = self._pieces.get((a, b))
+        if piece is None:
+            configs = configs_of(self.plan)[a:b + 1]
+            timing = time_path(self.problem.robot, configs, np.zeros(len(configs), dtype=bool),
+                               self.problem.drive.limits)
+            piece = self._pieces[(a, b)] = timing.t[timing.index]
+        self.times[a:b + 1] = self.times[a] + piece
+        self.timed_to = b
+        return True
+
+    def timed_until(self, until: float) -> NDArray[np.float64]:
+        """The states' times, predicted at least up to time ``until`` (or the end); NaN beyond."""
+        while self.times[self.timed_to] < until and self._extend():
+            pass
+        return self.times
+
+    def time_of(self, k: int) -> float:
+        """State ``k``'s predicted time."""
+        while self.timed_to < k and self._extend():
+            pass
+        return float(self.times[k])
+
+    def times_from_rest(self, problem: Problem, i: int, t: float, until: float) -> NDArray[np.float64]:
+        """The states' times (up to time ``until`` at least) if the robot left state ``i`` from rest at time ``t``;
+        the route's own are kept."""
         if self.rest_at == i:
-            return self.times + (t - self.times[i])
-        saved = self.times.copy(), self.rest_at
+            return self.timed_until(until - t + self.times[i]) + (t - self.times[i])
+        saved = self.times.copy(), self.rest_at, self.timed_to
         self.retime(problem, i, t)
-        out = self.times.copy()
-        self.times, self.rest_at = saved
+        out = self.timed_until(until).copy()
+        self.times, self.rest_at, self.timed_to = saved
         return out
 
     def leg_goal(self, state: int) -> int:
@@ -188,9 +219,10 @@ class Route:
         obstacle's index; ``(-1, -1)`` if none.  ``times``: the states' times, if not the route's own."""
         if not moving or i >= len(self) - 1:
             return -1, -1
-        t = self.times if times is None else times
-        last = int(np.searchsorted(t, until, side="right"))
-        steps = np.arange(i, min(max(last, i + 1), len(self) - 1))
+        t = self.timed_until(until) if times is None else times
+        known = int(np.flatnonzero(~np.isnan(t))[-1])  # the last state timed
+        last = int(np.searchsorted(t[:known + 1], until, side="right"))
+        steps = np.arange(i, min(max(last, i + 1), known))
         infl = problem.world.inflation
         hulls = self.hulls(steps)
         first = None
