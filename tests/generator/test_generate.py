@@ -116,3 +116,19 @@ def test_simulation_families_hide_or_move_obstacles_off_the_witness(tmp_path, fa
 
         parked = replace(problem.world, obstacles=problem.world.obstacles + tuple(s.moving_at(1e6)))
         assert validate_plan(witness, problem.with_settings(world=parked), sample_mm=5.0) == []
+
+
+def test_moving_obstacles_keep_to_free_space_over_their_whole_motion(tmp_path):
+    # every place a generated moving obstacle takes (its sweep from before its first time to after its last)
+    # keeps clear of the walls and furniture and stays inside the map: no box passes through a wall
+    import shapely
+
+    for path in generate("moving", 3, 4, tmp_path):
+        problem = drina.load_scenario(path)
+        w = problem.world
+        walls = shapely.union_all(w.obstacles)
+        for k, ob in enumerate(problem.surroundings.moving):
+            sweep = ob.sweep(ob.path[0][2] - 1.0, ob.path[-1][2] + 1.0)
+            assert shapely.distance(sweep, walls) >= w.inflation, (path.name, k)
+            x0, y0, x1, y1 = sweep.bounds
+            assert x0 >= 0 and y0 >= 0 and x1 <= w.width and y1 <= w.height, (path.name, k)

@@ -46,7 +46,7 @@ from drina.problem import Pose, Problem
 from drina.search.base import LIMIT_REACHED, NO_PATH, SOLVED
 from drina.simulate.evade import Evader
 from drina.simulate.local import back_in_map, in_window, shifted, window_margin, window_rect
-from drina.simulate.route import Route, standing_conflict
+from drina.simulate.route import Route, standing_clear, standing_conflict
 from drina.simulate.sensing import Knowledge
 from drina.world.map import Map
 
@@ -203,6 +203,9 @@ class Simulation:
         room = self.problem.world.inflation + 1e-6
         sweeps = []
         for k in self.knowledge.known_moving:
+            if not s.moving[k].moves_after(self.t):  # it has stopped: an obstacle like any other
+                sweeps.append(s.moving[k].at(self.t))
+                continue
             for h in [s.sensor.horizon / 2**e for e in range(5)] + [0.0]:
                 sweep = s.moving[k].sweep(self.t, self.t + h)
                 if shapely.distance(sweep, free) >= room:
@@ -532,23 +535,26 @@ class Simulation:
         """Whether the robot at the route's state ``self.i`` may step on at ``now``, the states then reached at
         ``times`` (see :meth:`_next_step_clear`)."""
         s = self.knowledge.surroundings
-        moving = [(k, s.moving[k]) for k in self.knowledge.known_moving if s.moving[k].moves_after(now)]
-        if not moving:
+        known = [(k, s.moving[k]) for k in self.knowledge.known_moving]
+        if not known:
             return True
         horizon = s.sensor.horizon
-        j, _ = r.moving_conflict(self.problem, self.i, moving, now + horizon, times)
+        j, _ = r.moving_conflict(self.problem, self.i, known, now + horizon, times)  # (those that stopped too)
         if j == self.i:
             return False
+        moving = [(k, ob) for k, ob in known if ob.moves_after(now)]
+        if not moving:
+            return j < 0
         last = j if j >= 0 else len(r) - 1
+        ahead = np.arange(self.i + 1, last + 1)
+        within = times[ahead] <= now + horizon  # (NaN: not timed, beyond the horizon)
+        ahead = ahead[:len(within) if within.all() else int(np.argmin(within))]
+        if len(ahead) and ahead[-1] == len(r) - 1:
+            return True
         p = r.plan
-        stand = self._stand_for(moving, now)
-        for k in range(self.i + 1, last + 1):
-            t = float(times[k])
-            if not t <= now + horizon:  # (NaN: not timed, beyond the horizon)
-                break
-            if k == len(r) - 1 or standing_conflict(self.problem, p.xs[k], p.ys[k], p.qs[k], moving, t, t + stand) < 0:
-                return True
-        return False
+        t = times[ahead]
+        return bool(standing_clear(self.problem, p.xs[ahead], p.ys[ahead], p.qs[ahead], moving, t,
+                                   t + self._stand_for(moving, now)).any())
 
     def _stand_for(self, moving: list, now: float | None = None) -> float:
         """How long a place must stay clear of the moving obstacles for the robot to stop there (from ``now``,

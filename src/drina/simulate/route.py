@@ -248,3 +248,20 @@ def standing_conflict(problem: Problem, x: float, y: float, q: NDArray, moving: 
                 float(np.max(shapely.area(shapely.intersection(squares, sweep)))) > EPS:
             return int(k)
     return -1
+
+
+def standing_clear(problem: Problem, xs: NDArray, ys: NDArray, qs: NDArray, moving: list, t0: NDArray,
+                   t1: NDArray) -> NDArray[np.bool_]:
+    """For each state ``k`` (``xs[k], ys[k], qs[k]``), whether every moving obstacle of ``moving`` keeps the
+    inflation from the robot standing there during ``[t0[k], t1[k]]`` (:func:`standing_conflict`, for many)."""
+    ok = np.ones(len(xs), dtype=bool)
+    if not len(xs):
+        return ok
+    squares = shapely.polygons(module_corners(problem.robot, np.asarray(xs, dtype=float), np.asarray(ys, dtype=float),
+                                              np.asarray(qs, dtype=float)))  # (m, n)
+    infl = problem.world.inflation
+    for _, ob in moving:
+        sweeps = ob.sweeps(t0, t1)[:, None]
+        ok &= np.min(shapely.distance(squares, sweeps), axis=1) >= infl - EPS
+        ok &= np.max(shapely.area(shapely.intersection(squares, sweeps)), axis=1) <= EPS
+    return ok
