@@ -14,7 +14,9 @@ every moving obstacle at the driven times.  The table gives, per family: the
 runs that reached every goal, the replans (median and largest), the
 replanning latency over all replannings of the family (p50, p95, largest:
 the wall-clock time of one replanning, this machine's, whatever else it is
-doing) and the runs whose driven states collide with the true map.
+doing; and the processor time of the same replannings, which a loaded
+machine's waits do not inflate) and the runs whose driven states collide with
+the true map or with a moving obstacle.
 """
 
 from __future__ import annotations
@@ -55,20 +57,25 @@ def run_family(paths: list[Path], time_limit: float) -> dict:
         problems = run_problems(plan, problem)
         s = plan.stats
         rows.append({"world": path.stem, "status": plan.status, "message": plan.message, "replans": s["replans"],
-                     "replan_s": s["replan_s"], "sim_time_s": s["sim_time_s"], "wall_s": round(wall, 3),
+                     "replan_s": s["replan_s"], "replan_cpu_s": s["replan_cpu_s"], "sim_time_s": s["sim_time_s"],
+                     "wall_s": round(wall, 3),
                      "states": len(plan), "collisions": problems[:3], "planners_made": s["planners_made"],
                      "planners_reused": s["planners_reused"]})
         print(f"  {path.stem}: {plan.status}, {s['replans']} replans, {len(plan)} states, "
               f"{'collides: ' + problems[0] if problems else 'no collision'}", file=sys.stderr)
     latencies = np.array([v for r in rows for v in r["replan_s"]], dtype=float)
+    cpu = np.array([v for r in rows for v in r["replan_cpu_s"]], dtype=float)
     replans = np.array([r["replans"] for r in rows])
 
-    def pct(p: float) -> float | None:
-        return round(float(np.percentile(latencies, p)) * 1000, 1) if len(latencies) else None
+    def pct(p: float, values: np.ndarray = latencies) -> float | None:
+        return round(float(np.percentile(values, p)) * 1000, 1) if len(values) else None
 
     return {"runs": len(rows), "reached": sum(r["status"] == "solved" for r in rows),
             "replans_median": float(np.median(replans)), "replans_max": int(replans.max()),
             "replannings": int(len(latencies)), "latency_ms": {"p50": pct(50), "p95": pct(95), "max": pct(100)},
+            "cpu_ms": {"p50": pct(50, cpu), "p95": pct(95, cpu), "max": pct(100, cpu)},
+            "wall_s_median": round(float(np.median([r["wall_s"] for r in rows])), 2),
+            "sim_time_s_median": round(float(np.median([r["sim_time_s"] for r in rows])), 1),
             "colliding_runs": sum(bool(r["collisions"]) for r in rows), "rows": rows}
 
 
@@ -128,12 +135,15 @@ def main(argv: list[str] | None = None) -> int:
             "machine": f"{platform.machine()}, {platform.processor() or '?'}, "
                        f"{len(__import__('os').sched_getaffinity(0))} cores, Python {platform.python_version()}"}
     print("| family | runs | reached every goal | replans median (max) | replannings | latency p50 | p95 | max "
-          "| runs colliding with the true map |")
-    print("|---|---:|---:|---:|---:|---:|---:|---:|---:|")
+          "| processor time p50 | p95 | runs colliding |")
+    print("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
     for family, r in results.items():
-        lat = r["latency_ms"]
+        lat, cpu = r["latency_ms"], r["cpu_ms"]
         print(f"| {family} | {r['runs']} | {r['reached']} | {r['replans_median']:g} ({r['replans_max']}) | "
-              f"{r['replannings']} | {lat['p50']} ms | {lat['p95']} ms | {lat['max']} ms | {r['colliding_runs']} |")
+              f"{r['replannings']} | {lat['p50']} ms | {lat['p95']} ms | {lat['max']} ms | {cpu['p50']} ms | "
+              f"{cpu['p95']} ms | {r['colliding_runs']} |")
+        print(f"  {family}: wall-clock time of a run (simulating) median {r['wall_s_median']} s, "
+              f"simulated time median {r['sim_time_s_median']} s", file=sys.stderr)
     print(f"\nA Planner per known map, on the {reuse['worlds']} hidden worlds' true maps (medians): making one "
           f"{reuse['new_planner_ms']} ms; solving on a map it has not prepared {reuse['new_map_solve_ms']} ms, "
           f"the same query again on a prepared map {reuse['same_map_solve_ms']} ms.")

@@ -9,9 +9,12 @@
    against the steps the robot makes in that time, at their times
    (:class:`~drina.simulate.route.Route`).
 3. When the rest of the plan conflicts, the robot replans from its current
-   state (every plan after the first counts in ``replans``).  The map it plans
-   on is the known one, with each known moving obstacle's sweep over the
-   horizon as an obstacle (a shorter sweep for one that would otherwise
+   state (every plan after the first counts in ``replans``), mending the plan
+   where it can: a detour round the states that conflict, planned in a window
+   of the map (:mod:`drina.simulate.local`), else the legs that conflict; for
+   a moving obstacle it first waits, if waiting lets it drive on.  The map it
+   plans on is the known one, with each known moving obstacle's sweep over
+   the horizon as an obstacle (a shorter sweep for one that would otherwise
    cover the robot or a goal, down to none).  Planners are kept per known
    map (:class:`PlannerCache`), so that a replanning on a map already
    planned on reuses its preparation.
@@ -19,8 +22,10 @@
    static ones by the plan (made on a map holding them), of the moving ones
    at the step's time.  When the next step is not clear, or no plan gets
    past the moving obstacles, the robot waits (``tick`` seconds at a time,
-   at most ``max_wait`` in a row) and tries again.  When no path remains on
-   the known map, or a planning call reaches its limit, it stops and says why.
+   at most ``max_wait`` in a row) and tries again, getting out of a moving
+   obstacle's way when it comes to the robot (:mod:`drina.simulate.evade`).
+   When no path remains on the known map, or a planning call reaches its
+   limit, it stops and says why.
 
 Planning time is not simulated time: the simulated clock advances by the
 motion's timing and the waits only, so that a run is the same on any machine
@@ -77,9 +82,9 @@ class Settings:
     moving_time_limit: float = 0.25
     #: The robot steps out of the way when a moving obstacle would come to it within this many seconds.
     evade_within: float = 5.0
-    #: A sensed obstacle on the plan: first a detour back onto the plan this many states after the last state
-    #: it meets (before the end of that leg), planned with at most ``detour_time_limit`` seconds.
-    rejoin: int = 30
+    #: A sensed obstacle on the plan: first a detour from this many states before the first state that meets it
+    #: to this many after the last (within their leg), planned in a window with at most ``detour_time_limit`` s.
+    rejoin: int = 15
     detour_time_limit: float = 0.2
     #: The robot stops only where the moving obstacles leave it alone until they stop, or for this many
     #: horizons (obstacles that move for ever).
@@ -160,6 +165,7 @@ class Simulation:
         self.driven = Driven()
         self.events: list[dict[str, Any]] = []
         self.replan_s: list[float] = []
+        self.replan_cpu_s: list[float] = []  # the processor time of each (this thread's: a loaded machine's waits left out)
         self.plans = 0
         self.expansions = 0
         self.t = 0.0
@@ -214,18 +220,19 @@ class Simulation:
             # else it is at the robot or a goal now: left to the check of each step at its time
         return sweeps
 
-    def plan(self, reason: str, fix: Fix | None = None, local: bool = False) -> bool:
+    def plan(self, reason: str, fix: Fix | None = None, local: bool = False, leg: bool = True) -> bool:
         """Plan from the current state (or the start) through the goals left; whether a plan was made.
 
         With ``fix`` (a route whose states up to ``fix.last`` are no longer safe), only the way to the end of
         that state's leg is planned again, and the old route's way on from there is kept (it is checked as the
         rest of the route always is).  With ``local``, a detour round the states that are no longer safe, back
-        onto the old route, is tried first (:meth:`_detour`).
+        onto the old route, is tried first (:meth:`_detour`; for a moving obstacle, round the states its
+        predicted sweep covers); without ``leg``, only that.
         """
         old = fix.old if fix is not None else None
         conflict = fix.last if fix is not None else -1
         first = self.plans == 0
-        started = time.perf_counter()
+        started, cpu = time.perf_counter(), time.thread_time()
         if first:
             x, y, q = self.problem.start.x, self.problem.start.y, np.asarray(self.problem.start.q, dtype=float)
             sweeps: list = []
@@ -236,10 +243,15 @@ class Simulation:
         world = replace(static, obstacles=static.obstacles + tuple(sweeps)) if sweeps else static
         upto = old.leg_goal(conflict) if old is not None and conflict >= 0 else len(self.problem.goals) - 1
         goals = list(self.problem.goals[self.goal:upto + 1])
+        if local and fix is not None and fix.first < 0 and fix.at is not None:  # round what the sweeps cover
+            a, b = fix.old.static_conflict(self.problem, fix.at, list(sweeps)) if sweeps else (-1, -1)
+            fix = Fix(fix.old, a, b, fix.at) if a > fix.at else None
         detour = self._detour(fix, world, (x, y, q)) if local and fix is not None and not first else None
         try:
             if detour is not None:
                 result = detour
+            elif not leg:
+                result, why = None, "no way round it near the robot"
             else:
                 result = self.planners.get(world).solve(
                     Pose(float(x), float(y), tuple(float(v) for v in q)), goals, time_limit=self._time_limit(),
@@ -263,6 +275,7 @@ class Simulation:
         latency = time.perf_counter() - started
         if not first:
             self.replan_s.append(round(latency, 6))
+            self.replan_cpu_s.append(round(time.thread_time() - cpu, 6))
         solved = result is not None and result.solved
         status = result.status if result is not None else NO_PATH
         if result is not None and not solved:
@@ -490,10 +503,14 @@ class Simulation:
         """Replan (:meth:`plan`); whether the run goes on.  Off its plan (it got out of an obstacle's way, or a
         sensed obstacle meets the plan and no replanning has yet found a way), the robot mends the plan it left
         (:attr:`_left`) rather than planning every goal again."""
-        local = static
+        leg = True
         if fix is None and self._left is not None:
-            fix, local = self._left, True
-        if self.plan(why, fix, local=local):
+            fix = self._left
+        elif fix is not None and not static:  # a moving obstacle: a way round it near the robot, else wait for it
+            ks = self.knowledge.known_moving
+            leg = self.waited >= self.settings.wait_first or \
+                not any(self.knowledge.surroundings.moving[k].moves_after(self.t) for k in ks)
+        if self.plan(why, fix, local=fix is not None, leg=leg):
             self._left = None
             if fix is not None:  # the plan keeps some of the old one: checked again against what is known
                 self._unchecked = list(self.knowledge.known_unknown)
@@ -580,6 +597,7 @@ class Simulation:
             "angle_step": self.problem.angle_step,
             "replans": self.plans - 1 if self.plans else 0,
             "replan_s": self.replan_s,
+            "replan_cpu_s": self.replan_cpu_s,
             "planners_made": self.planners.made,
             "planners_reused": self.planners.reused,
             "sim_time_s": round(self.t, 6),

@@ -28,7 +28,7 @@ from drina.search.window import window_world
 from drina.world.map import Map
 
 #: A window's margin about the two robots (cm) is this many robot lengths (modules x side) ...
-MARGIN_ROBOTS = 1.0
+MARGIN_ROBOTS = 0.5
 
 
 def window_rect(problem: Problem, world: Map, poses: list[Pose], margin: float) -> tuple[float, float, float, float]:
