@@ -220,14 +220,13 @@ class Simulation:
             # else it is at the robot or a goal now: left to the check of each step at its time
         return sweeps
 
-    def plan(self, reason: str, fix: Fix | None = None, local: bool = False, leg: bool = True) -> bool:
+    def plan(self, reason: str, fix: Fix | None = None, local: bool = False) -> bool:
         """Plan from the current state (or the start) through the goals left; whether a plan was made.
 
         With ``fix`` (a route whose states up to ``fix.last`` are no longer safe), only the way to the end of
         that state's leg is planned again, and the old route's way on from there is kept (it is checked as the
         rest of the route always is).  With ``local``, a detour round the states that are no longer safe, back
-        onto the old route, is tried first (:meth:`_detour`; for a moving obstacle, round the states its
-        predicted sweep covers); without ``leg``, only that.
+        onto the old route, is tried first (:meth:`_detour`).
         """
         old = fix.old if fix is not None else None
         conflict = fix.last if fix is not None else -1
@@ -243,15 +242,10 @@ class Simulation:
         world = replace(static, obstacles=static.obstacles + tuple(sweeps)) if sweeps else static
         upto = old.leg_goal(conflict) if old is not None and conflict >= 0 else len(self.problem.goals) - 1
         goals = list(self.problem.goals[self.goal:upto + 1])
-        if local and fix is not None and fix.first < 0 and fix.at is not None:  # round what the sweeps cover
-            a, b = fix.old.static_conflict(self.problem, fix.at, list(sweeps)) if sweeps else (-1, -1)
-            fix = Fix(fix.old, a, b, fix.at) if a > fix.at else None
         detour = self._detour(fix, world, (x, y, q)) if local and fix is not None and not first else None
         try:
             if detour is not None:
                 result = detour
-            elif not leg:
-                result, why = None, "no way round it near the robot"
             else:
                 result = self.planners.get(world).solve(
                     Pose(float(x), float(y), tuple(float(v) for v in q)), goals, time_limit=self._time_limit(),
@@ -503,14 +497,10 @@ class Simulation:
         """Replan (:meth:`plan`); whether the run goes on.  Off its plan (it got out of an obstacle's way, or a
         sensed obstacle meets the plan and no replanning has yet found a way), the robot mends the plan it left
         (:attr:`_left`) rather than planning every goal again."""
-        leg = True
+        local = static
         if fix is None and self._left is not None:
-            fix = self._left
-        elif fix is not None and not static:  # a moving obstacle: a way round it near the robot, else wait for it
-            ks = self.knowledge.known_moving
-            leg = self.waited >= self.settings.wait_first or \
-                not any(self.knowledge.surroundings.moving[k].moves_after(self.t) for k in ks)
-        if self.plan(why, fix, local=fix is not None, leg=leg):
+            fix, local = self._left, True
+        if self.plan(why, fix, local=local):
             self._left = None
             if fix is not None:  # the plan keeps some of the old one: checked again against what is known
                 self._unchecked = list(self.knowledge.known_unknown)
