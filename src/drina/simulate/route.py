@@ -33,6 +33,8 @@ from drina.world.map import Map
 
 #: Footprints are made for this many steps at a time.
 CHUNK = 32
+#: Colliding states fewer than this many states apart belong to one run (one detour gets round them).
+BLOCK_GAP = 10
 
 
 def step_footprints(problem: Problem, xs: NDArray, ys: NDArray, qs: NDArray) -> NDArray:
@@ -63,12 +65,16 @@ class Route:
     times: NDArray[np.float64]
     #: the state the robot rests at (its times counted from rest there), -1 when it is moving
     rest_at: int = -1
+    #: the last state whose time is predicted: the later ones are timed when first needed, stop to stop
+    timed_to: int = -1
     #: the steps' footprints (:func:`step_footprints`), made when first needed, CHUNK steps at a time
     _hulls: dict[int, NDArray] = field(default_factory=dict)
+    #: the timings of stretches from rest to rest: ``(a, b)`` -> the times of states ``a..b`` from ``a``'s
+    _pieces: dict[tuple[int, int], NDArray] = field(default_factory=dict)
 
     @classmethod
     def of(cls, plan: Plan, problem: Problem, first_goal: int, t: float) -> Route:
-        route = cls(plan, first_goal, problem, np.zeros(len(plan)))
+        route = cls(plan, first_goal, problem, np.full(len(plan), np.nan))
         route.retime(problem, 0, t)
         return route
 
@@ -86,19 +92,56 @@ class Route:
         return len(self.plan)
 
     def retime(self, problem: Problem, i: int, t: float) -> None:
-        """Predict the times of states ``i..`` when the robot leaves state ``i`` from rest at time ``t``."""
+        """Predict the times of states ``i..`` when the robot leaves state ``i`` from rest at time ``t`` (the
+        stretch to the next waypoint now, the later ones when first needed: :meth:`timed_until`)."""
         if self.rest_at == i:  # timed from rest there already: only later
-            self.times[i:] += t - self.times[i]
+            self.times[i:self.timed_to + 1] += t - self.times[i]
             return
-        self.rest_at = i
-        configs = configs_of(self.plan)[i:]
-        stops = np.zeros(len(configs), dtype=bool)
-        for _, first, last in self.plan.segments:
-            for k in (first - i, last - i):
-                if 0 <= k < len(stops):
-                    stops[k] = True  # the robot rests at each waypoint (as an exported trajectory does)
-        timing = time_path(problem.robot, configs, stops, problem.drive.limits)
-        self.times[i:] = t + timing.t[timing.index]
+        self.rest_at, self.timed_to = i, i
+        self.times[i] = t
+        self.times[i + 1:] = np.nan
+        self._extend()
+
+    def _extend(self) -> bool:
+        """Time the stretch after ``timed_to``, to the next waypoint (where the robot rests, so that what comes
+        after does not change it: the trajectory package's timing from rest to rest); False at the end."""
+        a = self.timed_to
+        if a >= len(self) - 1:
+            return False
+        ends = [last for _, _, last in self.plan.segments if last > a]
+        b = min(ends) if ends else len(self) - 1
+        piece = self._pieces.get((a, b))
+        if piece is None:
+            configs = configs_of(self.plan)[a:b + 1]
+            timing = time_path(self.problem.robot, configs, np.zeros(len(configs), dtype=bool),
+                               self.problem.drive.limits)
+            piece = self._pieces[(a, b)] = timing.t[timing.index]
+        self.times[a:b + 1] = self.times[a] + piece
+        self.timed_to = b
+        return True
+
+    def timed_until(self, until: float) -> NDArray[np.float64]:
+        """The states' times, predicted at least up to time ``until`` (or the end); NaN beyond."""
+        while self.times[self.timed_to] < until and self._extend():
+            pass
+        return self.times
+
+    def time_of(self, k: int) -> float:
+        """State ``k``'s predicted time."""
+        while self.timed_to < k and self._extend():
+            pass
+        return float(self.times[k])
+
+    def times_from_rest(self, problem: Problem, i: int, t: float, until: float) -> NDArray[np.float64]:
+        """The states' times (up to time ``until`` at least) if the robot left state ``i`` from rest at time ``t``;
+        the route's own are kept."""
+        if self.rest_at == i:
+            return self.timed_until(until - t + self.times[i]) + (t - self.times[i])
+        saved = self.times.copy(), self.rest_at, self.timed_to
+        self.retime(problem, i, t)
+        out = self.timed_until(until).copy()
+        self.times, self.rest_at, self.timed_to = saved
+        return out
 
     def leg_goal(self, state: int) -> int:
         """The scenario goal whose leg holds ``state`` (the last goal when past them all)."""
@@ -119,14 +162,29 @@ class Route:
         return replace(new, xs=np.concatenate((new.xs, old.xs[end + 1:])), ys=np.concatenate((new.ys, old.ys[end + 1:])),
                        qs=np.concatenate((new.qs, old.qs[end + 1:])), segments=segments)
 
-    def rejoined(self, way: Plan, m: int, goal: int) -> Plan:
-        """``way`` (from the robot's state to this route's state ``m``) followed by the route after ``m``, its
-        segments numbered from scenario goal ``goal``."""
+    def repaired(self, i: int, a: int, way: Plan, m: int, goal: int) -> Plan:
+        """This route's states ``i`` to ``a`` (without ``a``), then ``way`` (from state ``a``, or from elsewhere when
+        ``i == a``: the robot's state off the route), then the route after state ``m`` (where ``way`` ends), its
+        segments numbered from scenario goal ``goal``.  No goal lies strictly between ``a`` and ``m``."""
         old = self.plan
-        shift = len(way) - 1 - m
-        segments = [(g + self.first_goal - goal, max(a + shift, 0), b + shift) for g, a, b in old.segments if b > m]
-        return replace(way, xs=np.concatenate((way.xs, old.xs[m + 1:])), ys=np.concatenate((way.ys, old.ys[m + 1:])),
-                       qs=np.concatenate((way.qs, old.qs[m + 1:])), segments=segments)
+        tail = (a - i) + len(way) - 1 - m  # an old state k >= m is new state k + tail
+
+        def new(k: int) -> int:
+            return k - i if k <= a else k + tail
+
+        segments = [(g + self.first_goal - goal, max(new(f), 0), new(last)) for g, f, last in old.segments
+                    if g + self.first_goal >= goal]
+        return replace(way, xs=np.concatenate((old.xs[i:a], way.xs, old.xs[m + 1:])),
+                       ys=np.concatenate((old.ys[i:a], way.ys, old.ys[m + 1:])),
+                       qs=np.concatenate((old.qs[i:a], way.qs, old.qs[m + 1:])), segments=segments)
+
+    def leg_of(self, state: int) -> tuple[int, int]:
+        """The first and the last state of the leg (segment) that holds ``state`` (past every goal: the last leg)."""
+        for _, first, last in self.plan.segments:
+            if last >= state:
+                return first, last
+        _, first, last = self.plan.segments[-1]
+        return first, last
 
     def goal_end(self, goal: int) -> int:
         """The state that reaches scenario goal ``goal`` (an index into this route), or -1."""
@@ -136,8 +194,9 @@ class Route:
         return -1
 
     def static_conflict(self, problem: Problem, i: int, obstacles: list[Polygon]) -> tuple[int, int]:
-        """The first and the last state at or after ``i`` (or step ending there) that collide with one of
-        ``obstacles``; ``(-1, -1)`` if none does."""
+        """The first state at or after ``i`` (or step ending there) that collides with one of ``obstacles``, and
+        the last of the run of such states it begins (runs less than BLOCK_GAP states apart are one);
+        ``(-1, -1)`` if none does."""
         if not obstacles or i >= len(self):
             return -1, -1
         w = problem.world
@@ -148,17 +207,22 @@ class Route:
         if len(p) - i > 1:
             ok[1:] &= checker.steps_valid(p.xs[i:-1], p.ys[i:-1], p.qs[i:-1], p.xs[i + 1:], p.ys[i + 1:], p.qs[i + 1:])
         bad = np.flatnonzero(~ok)
-        return (int(bad[0]) + i, int(bad[-1]) + i) if len(bad) else (-1, -1)
+        if not len(bad):
+            return -1, -1
+        breaks = np.flatnonzero(np.diff(bad) >= BLOCK_GAP)
+        return int(bad[0]) + i, int(bad[breaks[0]] if len(breaks) else bad[-1]) + i
 
-    def moving_conflict(self, problem: Problem, i: int, moving: list, until: float) -> tuple[int, int]:
+    def moving_conflict(self, problem: Problem, i: int, moving: list, until: float,
+                        times: NDArray[np.float64] | None = None) -> tuple[int, int]:
         """The first step ``j >= i`` starting before ``until`` whose footprint a moving obstacle of ``moving``
         (pairs ``(index, MovingObstacle)``) comes within the inflation of, during the step's time, and that
-        obstacle's index; ``(-1, -1)`` if none."""
+        obstacle's index; ``(-1, -1)`` if none.  ``times``: the states' times, if not the route's own."""
         if not moving or i >= len(self) - 1:
             return -1, -1
-        t = self.times
-        last = int(np.searchsorted(t, until, side="right"))
-        steps = np.arange(i, min(max(last, i + 1), len(self) - 1))
+        t = self.timed_until(until) if times is None else times
+        known = int(np.flatnonzero(~np.isnan(t))[-1])  # the last state timed
+        last = int(np.searchsorted(t[:known + 1], until, side="right"))
+        steps = np.arange(i, min(max(last, i + 1), known))
         infl = problem.world.inflation
         hulls = self.hulls(steps)
         first = None
@@ -184,3 +248,20 @@ def standing_conflict(problem: Problem, x: float, y: float, q: NDArray, moving: 
                 float(np.max(shapely.area(shapely.intersection(squares, sweep)))) > EPS:
             return int(k)
     return -1
+
+
+def standing_clear(problem: Problem, xs: NDArray, ys: NDArray, qs: NDArray, moving: list, t0: NDArray,
+                   t1: NDArray) -> NDArray[np.bool_]:
+    """For each state ``k`` (``xs[k], ys[k], qs[k]``), whether every moving obstacle of ``moving`` keeps the
+    inflation from the robot standing there during ``[t0[k], t1[k]]`` (:func:`standing_conflict`, for many)."""
+    ok = np.ones(len(xs), dtype=bool)
+    if not len(xs):
+        return ok
+    squares = shapely.polygons(module_corners(problem.robot, np.asarray(xs, dtype=float), np.asarray(ys, dtype=float),
+                                              np.asarray(qs, dtype=float)))  # (m, n)
+    infl = problem.world.inflation
+    for _, ob in moving:
+        sweeps = ob.sweeps(t0, t1)[:, None]
+        ok &= np.min(shapely.distance(squares, sweeps), axis=1) >= infl - EPS
+        ok &= np.max(shapely.area(shapely.intersection(squares, sweeps)), axis=1) <= EPS
+    return ok
