@@ -83,12 +83,12 @@ SLICE = 60_000
 #: (a work limit that never stops the loop)
 NO_WORK_LIMIT = 1 << 62
 
-#: The loop's first chunk, in expansions, for a successor set of up to FIRST_CHUNK_MOVES moves (five modules' paper
-#: set); later chunks are sized to take about 0.1 s.  A larger set's chunks are at most 1/16 of as many children.
+#: The loop's first chunk, in expansions; later chunks are sized to take about CALL_S.
 FIRST_CHUNK = 256
+#: A successor set of more than FIRST_CHUNK_MOVES moves (five modules' paper set) is also called for a number of
+#: children: its first call stops before the next pop once it has looked at FIRST_CHILDREN children (and repairs'
+#: moves), later calls are sized to take about CALL_S and look at MIN_CHILDREN at least.
 FIRST_CHUNK_MOVES = 1214
-#: A larger set's first call of the loop stops before the next pop once it has looked at this many children (and
-#: repairs' moves); later calls are sized to take about 0.1 s, and look at MIN_CHILDREN at least.
 FIRST_CHILDREN = 2048
 MIN_CHILDREN = 64
 #: The time one call of the loop is sized to take, in seconds (chunks of expansions, and of children for large sets).
@@ -343,13 +343,11 @@ class FastEngine:
 
     def _iterations(self, run: _Run, budget: Budget) -> Generator[_Paused, int, None]:
         """The loop in chunks, to the first path and (anytime mode) through ARA*'s iterations; pauses as asked."""
-        # the deadline is looked at between chunks only, and one expansion of a large set can cost a lot (eight
-        # modules' paper set, 32,804 children: up to 0.7 s; and a repair looks at as many moves), so the chunks of
-        # such a search are kept short, and its calls of the loop end after so many children and repairs
-        big = len(run.spec.moves) > FIRST_CHUNK_MOVES
-        cap = max(1, FIRST_CHUNK * FIRST_CHUNK_MOVES // len(run.spec.moves) // 16) if big else 1 << 20
-        chunk = min(FIRST_CHUNK, cap)
-        if big:
+        # the deadline is looked at between calls only, and one expansion of a large set can cost a lot (eight
+        # modules' paper set, 32,804 children: up to 0.7 s; and a repair looks at as many moves), so the calls of
+        # such a search end after so many children and repairs' moves, whatever their chunk of expansions
+        chunk = FIRST_CHUNK
+        if len(run.spec.moves) > FIRST_CHUNK_MOVES:
             run.children = FIRST_CHILDREN
         slice_end = SLICE
         last_report = time.perf_counter()
@@ -377,7 +375,6 @@ class FastEngine:
             # whose descendants may lie on the returned path, so they check every step when they offer it
             code, grown, chunk = self._chunk(run, stop_at, chunk, self.anytime, run.lazy and not run.completed,
                                              slice_end if slicing else NO_WORK_LIMIT)
-            chunk = min(chunk, cap)
             if code == K.NEED_ROOM:
                 if grown is None:
                     run.status, run.message = LIMIT_REACHED, f"memory limit ({run.cap / 1e9:g} GB) reached"
