@@ -11,12 +11,13 @@ valid and the invalid motions apart (at most 20,000 of each), the best of
 * ``check_motion`` called from Python as OMPL's callback calls it (the two
   states copied into the checker's buffer first);
 * the same motions in one compiled loop (no Python per motion);
-* every sub-step end state test alone, and every sub-step (swept) test alone,
-  in compiled loops: what a valid motion must run in full;
+* every sub-step end state test alone, and every sub-step (swept) test alone
+  by the phases, in compiled loops: what a motion would run without the
+  span bounds;
 * an empty compiled call with the checker's record (the call's overhead).
 
-Also the share of sub-steps that the one bound for all phases
-(``_step_free_by_bounds``) decides.  Prints one Markdown table.  A timing on a
+Also the share of the sub-step ends that the motion test state-tests, and of
+the sub-steps that the span bounds (``_span_free``) hold.  Prints one Markdown table.  A timing on a
 shared machine is noisy: compare the rows of one run.
 """
 
@@ -61,8 +62,8 @@ def record(scenario: str, planner: str, extension_range: float, time_limit: floa
 
 @njit
 def _parts(c, a_rows, b_rows, which):  # noqa: ANN001, ANN202
-    """Over the motions (rows): 0 the whole motion test, 1 every sub-step end state, 2 every sub-step, 3 the sub-steps
-    the one bound decides; returns how many passed (or were decided)."""
+    """Over the motions (rows): 0 the whole motion test, 1 every sub-step end state, 2 every sub-step by the phases;
+    returns how many passed."""
     geo = borrowed(c.geo)
     w = borrowed(c.work)
     count = 0
@@ -70,21 +71,18 @@ def _parts(c, a_rows, b_rows, which):  # noqa: ANN001, ANN202
         a = a_rows[r]
         b = b_rows[r]
         if which == 0:
-            count += cc._motion_ok(geo, w, c.lo, c.hi, a, b, c.max_step, c.m0, c.dk, c.corners, c.hinges, c.cen,
-                                   c.qcur, c.qa, c.qb, c.motion_tests)
+            count += cc._motion_ok(geo, w, borrowed(c.span), c.lo, c.hi, a, b, c.max_step, c.m0, c.dk, c.corners,
+                                   c.hinges, c.cen, c.qcur, c.qa, c.qb, c.motion_tests)
             continue
         steps = cc._substep_count(a, b, c.max_step)
         for t in range(1, steps + 1):
+            x, y = cc._point(a, b, t, steps, c.qb)
             if which == 1:
-                x, y = cc._point(a, b, t, steps, c.qb)
                 count += cc._state_ok(geo, c.lo, c.hi, x, y, c.qb, c.m0, c.corners, c.hinges, c.cen)
-            elif which == 2:
-                count += cc._substep_ok(geo, w, c.lo, c.hi, a, b, t, steps, c.m0, c.dk, c.corners, c.hinges, c.cen,
-                                        c.qcur, c.qa, c.qb)
             else:
                 xa, ya = cc._point(a, b, t - 1, steps, c.qa)
-                xb, yb = cc._point(a, b, t, steps, c.qb)
-                count += cc._step_free_by_bounds(geo, w, xa, ya, c.qa, xb, yb, c.qb, c.m0, c.corners, c.hinges, c.cen)
+                count += cc._step_ok(geo, w, c.lo, c.hi, xa, ya, c.qa, x, y, c.qb, c.m0, c.dk, c.corners, c.hinges,
+                                     c.cen, c.qcur, False)
     return count
 
 
@@ -109,8 +107,8 @@ def table(problem: Any, motions: np.ndarray, repeat: int) -> str:
     chk, d = v.compiled, v.dim
     ctx = chk._ctx
     lines = ["| motions | count | sub-steps per motion | from Python, µs | compiled loop, µs | all end states, µs "
-             "(per test) | all sub-steps, µs (per test) | sub-steps the one bound decides |",
-             "|---|---|---|---|---|---|---|---|"]
+             "(per test) | all sub-steps, µs (per test) | ends state-tested | sub-steps the spans hold |",
+             "|---|---|---|---|---|---|---|---|---|"]
     for name, sel in (("valid", motions[:, -1] > 0), ("invalid", motions[:, -1] <= 0)):
         a = np.ascontiguousarray(motions[sel][:MOST, :d])
         b = np.ascontiguousarray(motions[sel][:MOST, d:2 * d])
@@ -128,10 +126,14 @@ def table(problem: Any, motions: np.ndarray, repeat: int) -> str:
 
         t_py = _best(from_python, repeat)
         t_loop, t_states, t_steps = (_best(lambda w=w, a=a, b=b: _parts(ctx, a, b, w), repeat) for w in (0, 1, 2))
-        decided = _parts(ctx, a, b, 3) / k
+        before = chk.motion_tests.copy()
+        _parts(ctx, a, b, 0)
+        done = chk.motion_tests - before
+        states, decided = done[0] / k, done[2] / k
         lines.append(f"| {name} | {n:,} | {k / n:.1f} | {1e6 * t_py / n:.1f} | {1e6 * t_loop / n:.1f} | "
                      f"{1e6 * t_states / n:.1f} ({1e9 * t_states / k:.0f} ns) | "
-                     f"{1e6 * t_steps / n:.1f} ({1e9 * t_steps / k:.0f} ns) | {100 * decided:.0f} % |")
+                     f"{1e6 * t_steps / n:.1f} ({1e9 * t_steps / k:.0f} ns) | {100 * states:.0f} % | "
+                     f"{100 * decided:.0f} % |")
     empty = cc._entry(_empty, ctx)  # the compiled entry point, as the checker calls its tests
     t_call = _best(lambda: [empty(ctx) for _ in range(20_000)], repeat) / 20_000
     lines.append("")

@@ -9,9 +9,19 @@ from hypothesis import strategies as st
 from numba import njit
 from shapely.geometry import Polygon, box
 
+from drina.kinematics import module_corners
 from drina.robot import ADJACENT, DIAGONAL, Robot
 from drina.world.collision import CollisionChecker
-from drina.world.compiled_checker import CompiledChecker, _step_free_by_bounds, _step_ok
+from drina.world.compiled_checker import (
+    CompiledChecker,
+    _largest_free_span,
+    _point,
+    _span_rho,
+    _span_setup,
+    _state_ok,
+    _step_ok,
+    _substep_moves,
+)
 from drina.world.map import Map
 
 SETTINGS = settings(max_examples=20, deadline=None, suppress_health_check=[HealthCheck.too_slow])
@@ -125,6 +135,40 @@ def test_a_motion_is_its_substeps(case: tuple, seed: int) -> None:
         assert checker.motion_valid(u, v) == want
 
 
+@njit
+def _plain_motion(ctx, a, b, steps):  # noqa: ANN001, ANN202
+    """The definition: every sub-step end (not a) passes the state test and every sub-step the phase by phase one."""
+    for t in range(1, steps + 1):
+        xa, ya = _point(a, b, t - 1, steps, ctx.qa)
+        xb, yb = _point(a, b, t, steps, ctx.qb)
+        if not _state_ok(ctx.geo, ctx.lo, ctx.hi, xb, yb, ctx.qb, ctx.m0, ctx.corners, ctx.hinges, ctx.cen):
+            return False
+        if not _step_ok(ctx.geo, ctx.work, ctx.lo, ctx.hi, xa, ya, ctx.qa, xb, yb, ctx.qb, ctx.m0, ctx.dk,
+                        ctx.corners, ctx.hinges, ctx.cen, ctx.qcur, False):
+            return False
+    return True
+
+
+@SETTINGS
+@given(cases(), st.integers(0, 2**31))
+def test_a_motion_is_every_state_and_step_test_of_its_substeps(case: tuple, seed: int) -> None:
+    """motion_valid (coarse ends, then spans and phases, ends inside spans untested) against its definition, on
+    motions of up to a dozen lattice steps, from valid and from invalid starts."""
+    robot, world, res, step = case
+    rng = np.random.default_rng(seed)
+    checker = CompiledChecker(robot, world, res, step)
+    a = _random_states(robot, world, rng, 300)
+    d = np.concatenate([rng.uniform(-12 * res, 12 * res, (len(a), 2)),
+                        rng.uniform(-12 * step, 12 * step, (len(a), robot.modules))], axis=1)
+    d[rng.random(d.shape) < 0.3] = 0.0
+    valid = _steps(robot, world, checker, rng, 1.0, 1.0, len(a) // 2)[0]
+    a[: len(valid)] = valid
+    b = a + d
+    got = np.array([checker.motion_valid(u, v) for u, v in zip(a, b, strict=True)])
+    want = np.array([_plain_motion(checker._ctx, u, v, checker.substeps(u, v)) for u, v in zip(a, b, strict=True)])
+    assert np.array_equal(got, want), np.flatnonzero(got != want)
+
+
 def test_a_motion_through_a_wall_fails_and_one_beside_it_passes() -> None:
     robot = Robot(3, 5.0)
     world = Map(100.0, 40.0, (box(48, 0, 52, 40),), resolution=1.0, inflation=1.0)
@@ -202,41 +246,124 @@ def test_the_buffered_entry_points_read_their_buffers() -> None:
 
 
 @njit
-def _bound_and_phases(ctx, a, b):  # noqa: ANN001, ANN202
-    """Per step a[t] -> b[t]: whether the one bound for all phases passes it, and whether the phase-by-phase test does."""
-    out = np.zeros((len(a), 2), dtype=np.bool_)
+def _span_and_phases(ctx, a, b, steps):  # noqa: ANN001, ANN202
+    """Per motion a[t] -> b[t] of steps[t] sub-steps: the largest span the bounds show free from a, and how many
+    sub-steps from a the phase-by-phase test passes before its first failure."""
+    out = np.zeros((len(a), 2), dtype=np.int64)
     n = len(ctx.qa)
+    geo, w, sp = ctx.geo, ctx.work, ctx.span
     for t in range(len(a)):
         for i in range(n):
             ctx.qa[i] = a[t, 2 + i]
-            ctx.qb[i] = b[t, 2 + i]
-        out[t, 0] = _step_free_by_bounds(ctx.geo, ctx.work, a[t, 0], a[t, 1], ctx.qa, b[t, 0], b[t, 1], ctx.qb, ctx.m0,
-                                         ctx.corners, ctx.hinges, ctx.cen)
-        out[t, 1] = _step_ok(ctx.geo, ctx.work, ctx.lo, ctx.hi, a[t, 0], a[t, 1], ctx.qa, b[t, 0], b[t, 1], ctx.qb,
-                             ctx.m0, ctx.dk, ctx.corners, ctx.hinges, ctx.cen, ctx.qcur, False)
+        _substep_moves(sp, a[t], b[t], steps[t], n)
+        _span_setup(geo, w, sp, a[t, 0], a[t, 1], ctx.qa, ctx.m0, ctx.corners, ctx.hinges, ctx.cen)
+        k = _largest_free_span(geo, w, sp, ctx.corners, steps[t])
+        out[t, 0] = k
+        for u in range(steps[t]):
+            xa, ya = _point(a[t], b[t], u, steps[t], ctx.qa)
+            xb, yb = _point(a[t], b[t], u + 1, steps[t], ctx.qb)
+            if not _step_ok(geo, w, ctx.lo, ctx.hi, xa, ya, ctx.qa, xb, yb, ctx.qb, ctx.m0, ctx.dk, ctx.corners,
+                            ctx.hinges, ctx.cen, ctx.qcur, False):
+                break
+            out[t, 1] += 1
     return out
 
 
-def _bound_never_passes_a_failing_step(checker: CompiledChecker, a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    got = _bound_and_phases(checker._ctx, a, b)
-    assert not np.any(got[:, 0] & ~got[:, 1]), "the one bound passes a step the phase-by-phase test fails"
-    return got
+def _spans_hold_only_free_steps(checker: CompiledChecker, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    steps = np.array([checker.substeps(u, v) for u, v in zip(a, b, strict=True)], dtype=np.int64)
+    got = _span_and_phases(checker._ctx, a, b, steps)
+    bad = got[:, 0] > got[:, 1]
+    assert not bad.any(), f"a span holds a sub-step the phase-by-phase test fails: {a[bad][0]} -> {b[bad][0]}"
+    return np.column_stack([got, steps])
+
+
+@njit
+def _span_terms(ctx, a, b, steps):  # noqa: ANN001, ANN202
+    """``rho`` of :func:`_span_free` for the whole motion a -> b, and its terms per rotation centre."""
+    n = len(ctx.qa)
+    for i in range(n):
+        ctx.qa[i] = a[2 + i]
+    _substep_moves(ctx.span, a, b, steps, n)
+    _span_setup(ctx.geo, ctx.work, ctx.span, a[0], a[1], ctx.qa, ctx.m0, ctx.corners, ctx.hinges, ctx.cen)
+    _span_rho(ctx.work, ctx.span, steps, n)
+    return ctx.work.rho.copy(), ctx.span.term.copy()
+
+
+def _phase_samples(a: np.ndarray, b: np.ndarray, steps: int, fine: int = 6) -> np.ndarray:
+    """States along the reference's execution of the motion: per sub-step the linear move, then each angle in
+    chain order, each cut ``fine`` times."""
+    out = [a]
+    for u in range(steps):
+        s0, s1 = a + (b - a) * u / steps, a + (b - a) * (u + 1) / steps
+        cur = s0.copy()
+        for f in range(1, fine + 1):
+            out.append(np.concatenate([s0[:2] + (s1[:2] - s0[:2]) * f / fine, cur[2:]]))
+        cur[:2] = s1[:2]
+        for j in range(2, len(a)):
+            for f in range(1, fine + 1):
+                v = cur.copy()
+                v[j] = s0[j] + (s1[j] - s0[j]) * f / fine
+                out.append(v)
+            cur[j] = s1[j]
+    return np.array(out)
+
+
+def _in_frame(corners: np.ndarray, p: int) -> np.ndarray:
+    """Every module's corners in module p's frame (origin its first corner, x along its first edge)."""
+    o = corners[..., p, 0:1, :]
+    e = corners[..., p, 1, :] - corners[..., p, 0, :]
+    c, s = (e / np.linalg.norm(e, axis=-1, keepdims=True))[..., None, None, :].transpose(-1, 0, 1, 2)[[0, 1]]
+    rel = corners - o[..., None, :, :]
+    return np.stack([c * rel[..., 0] + s * rel[..., 1], -s * rel[..., 0] + c * rel[..., 1]], axis=-1)
 
 
 @SETTINGS
-@given(cases(), st.integers(0, 2**31))
-def test_the_one_bound_for_all_phases_passes_only_free_steps(case: tuple, seed: int) -> None:
-    """Sub-steps of up to one lattice step in every coordinate, between valid states, bent chains included."""
+@given(st.integers(2, 6), st.sampled_from((ADJACENT, DIAGONAL)), st.integers(0, 2**31))
+def test_the_span_bounds_bound_every_points_travel(n: int, kind: str, seed: int) -> None:
+    """Against the kinematics (:func:`drina.kinematics.module_corners`) along the reference's phases, sampled: no
+    corner of module i travels further than rho_i, and in module p's frame no corner of a module q >= p + 2
+    further than the terms of the hinges between them (the sampled path, a chord at a time, is a lower bound)."""
+    robot = Robot(n, 4.0, tuple(kind if i % 2 else ADJACENT for i in range(n - 1)))
+    world = Map(400.0, 400.0, (), resolution=1.0, inflation=0.5)
+    checker = CompiledChecker(robot, world, 1.0, 5.0)
+    rng = np.random.default_rng(seed)
+    for _ in range(12):
+        lo, hi = np.array(robot.joint_limits).T
+        a = np.concatenate([[200.0, 200.0, rng.uniform(-180, 180)], rng.uniform(lo, hi)])
+        keep = [rng.random(2 + n) < 0.7, np.arange(2 + n) < 2, np.arange(2 + n) == rng.integers(2, 2 + n),
+                (np.arange(2 + n) < 2) | (np.arange(2 + n) == rng.integers(2, 2 + n))][rng.integers(4)]
+        d = np.concatenate([rng.uniform(-10, 10, 2), rng.uniform(-40, 40, n)]) * keep  # all, moves, one angle, both
+        b = a.copy()
+        b[:3] += d[:3]
+        b[3:] = np.clip(a[3:] + d[3:], lo, hi)
+        steps = checker.substeps(a, b)
+        rho, term = _span_terms(checker._ctx, a, b, steps)
+        pts = _phase_samples(a, b, steps)
+        corners = module_corners(robot, pts[:, 0], pts[:, 1], pts[:, 2:])
+        travel = np.linalg.norm(np.diff(corners, axis=0), axis=-1).sum(axis=0).max(axis=1)
+        assert np.all(travel <= rho + 1e-9), (travel, rho)
+        for p in range(n):
+            framed = _in_frame(corners, p)
+            drift = np.linalg.norm(np.diff(framed, axis=0), axis=-1).sum(axis=0).max(axis=1)
+            for q in range(p + 2, n):
+                assert drift[q] <= term[q, p + 1:q + 1].sum() + 1e-9, (p, q, drift[q], term[q])
+
+
+@SETTINGS
+@given(cases(), st.integers(0, 2**31), st.sampled_from((1, 4, 12)))
+def test_the_span_bounds_hold_only_free_sub_steps(case: tuple, seed: int, reach: int) -> None:
+    """Motions of one to a dozen lattice steps in every coordinate from valid states, bent chains included: every
+    sub-step of the span the bounds show free passes the phase-by-phase test."""
     robot, world, res, step = case
     checker = CompiledChecker(robot, world, res, step)
-    a, b = _steps(robot, world, checker, np.random.default_rng(seed), res, step, 300)
+    a, b = _steps(robot, world, checker, np.random.default_rng(seed), reach * res, reach * step, 200)
     if len(a):
-        _bound_never_passes_a_failing_step(checker, a, b)
+        _spans_hold_only_free_steps(checker, a, b)
 
 
-def test_the_one_bound_decides_some_steps_and_leaves_the_tight_ones() -> None:
-    """Near a corridor and a post the bound passes some free steps, leaves others (close modules, obstacles near)
-    to the phases, and some steps fail."""
+def test_the_span_bounds_decide_long_spans_and_leave_the_tight_ones() -> None:
+    """Near a corridor and a post the bounds show whole motions free, parts of others, and leave the tight
+    sub-steps (close modules, obstacles near) to the phases: some of those pass, some fail."""
     robot = Robot(4, 6.0)
     world = Map(120.0, 60.0, (box(40, 0, 80, 20), box(40, 40, 80, 60), box(95, 25, 100, 35)), resolution=1.0,
                 inflation=1.0)
@@ -244,21 +371,27 @@ def test_the_one_bound_decides_some_steps_and_leaves_the_tight_ones() -> None:
     rng = np.random.default_rng(3)
     a = _random_states(robot, world, rng, 20000)
     a = a[checker.states_valid(*_split(a))][:2000]
-    b = a + np.concatenate([rng.uniform(-1, 1, (len(a), 2)), rng.uniform(-5, 5, (len(a), 4))], axis=1)
+    b = a + np.concatenate([rng.uniform(-6, 6, (len(a), 2)), rng.uniform(-15, 15, (len(a), 4))], axis=1)
     keep = checker.states_valid(*_split(b))
-    got = _bound_never_passes_a_failing_step(checker, a[keep], b[keep])
-    assert got[:, 0].sum() > 20 and (got[:, 1] & ~got[:, 0]).sum() > 20 and (~got[:, 1]).sum() > 5, got.sum(axis=0)
+    got = _spans_hold_only_free_steps(checker, a[keep], b[keep])
+    span, free, steps = got.T
+    whole, part = (span == steps).sum(), ((span > 0) & (span < steps)).sum()
+    left_free, left_blocked = ((span == 0) & (free > 0)).sum(), ((span == 0) & (free == 0)).sum()
+    assert min(whole, part, left_free) > 20 and left_blocked > 5, (whole, part, left_free, left_blocked)
 
 
 def test_a_motion_counts_the_tests_it_makes() -> None:
-    """A valid motion of k sub-steps tests k states and k sub-steps; one whose end is blocked stops after one state."""
+    """A valid motion of k sub-steps tests k sub-steps and the states the spans do not hold; one whose end is
+    blocked stops after one state."""
     robot = Robot(3, 5.0)
     world = Map(100.0, 40.0, (box(48, 0, 52, 40),), resolution=1.0, inflation=1.0)
     checker = CompiledChecker(robot, world, 1.0, 5.0)
     start = np.array([20.0, 20.0, 0.0, 0.0, 0.0])
     before = checker.motion_tests.copy()
     assert checker.motion_valid(start, start + [10, -5, 60, -45, -30])
-    assert list(checker.motion_tests - before) == [12, 12]
+    # the end, the ends at even sub-steps (the coarse stride is 2 for 12 sub-steps), then a; the spans hold the rest
+    done = checker.motion_tests - before
+    assert list(done[:2]) == [7, 12] and 6 <= done[2] <= 12  # the spans hold most sub-steps here, open space
     before = checker.motion_tests.copy()
     assert not checker.motion_valid(start, start + [30, 0, 0, 0, 0])  # module 1 ends inside the wall
-    assert list(checker.motion_tests - before) == [1, 0]
+    assert list(checker.motion_tests - before) == [1, 0, 0]

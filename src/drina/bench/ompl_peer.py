@@ -322,8 +322,8 @@ def solve_with_ompl(
     out["motion_checks"] = validity.motion_checks
     checks = validity.state_checks + validity.motion_checks
     out["checks_per_s"] = round(checks / out["solve_s"], 1) if out["solve_s"] > 0 else None
-    sub_states, sub_steps = (int(k) - int(k0) for k, k0 in zip(validity.compiled.motion_tests, validity.tests_at_start,
-                                                                strict=True))
+    done = validity.compiled.motion_tests - validity.tests_at_start
+    sub_states, sub_steps = int(done[0]), int(done[1])
     out["motion_state_tests"], out["motion_step_tests"] = sub_states, sub_steps
     tests = validity.state_checks + sub_states + sub_steps
     out["tests_per_s"] = round(tests / out["solve_s"], 1) if out["solve_s"] > 0 else None

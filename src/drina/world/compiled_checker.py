@@ -22,17 +22,21 @@ The same guarantee as the fast engine's: the answers are the reference's
 (with ``inflation == 0`` a subset of them, see :mod:`drina.world.fast_geometry`).
 :meth:`CompiledChecker.motion_valid` checks one straight-line motion cut into
 sub-steps of at most one lattice step in every coordinate, in one compiled
-call, coarse to fine so that an invalid motion fails early: the end state
-first, then the other sub-step ends in bisection order (the middle, the
+call.  Its verdict is that of testing every sub-step end (the state test)
+and every sub-step (the phases), but it makes far fewer tests, and it makes
+them coarse to fine so that an invalid motion fails early: the end state,
+then up to about eight other ends in bisection order (the middle, the
 quarters, ...; as OMPL's ``DiscreteMotionValidator``), then the sub-steps
-themselves in the same order.  The verdict is the conjunction of the same
-tests in any order, so the order changes the time, not the answer.  Each
-sub-step first tries one cheap bound for all its phases at once
-(:func:`_step_free_by_bounds`, from the sub-step's start: the clearance that
-:func:`step_clear`'s own bound asks of each phase, summed over the phases);
-only a sub-step it cannot show free runs the phases, which then compute only
-the angles a hinge changes.  The bound only ever passes sub-steps that the
-phases pass, so it too changes the time, not the answer.
+from the start on, a span at a time.  From each place, bounds on how far
+every point of every module can travel (:func:`_span_free`: the linear move
+plus each hinge's arcs, with the arcs' radii allowed to grow as the hinges
+further down the chain unfold) against its clearance, and on how far each
+pair of modules can move relative to each other against their gap, show as
+many sub-steps free at once as they can, with one set of forward kinematics;
+their ends then need no state test either.  Only a sub-step the bounds
+cannot show free runs the phases (which compute only the angles a hinge
+changes), and its end the state test.  The bounds only ever hold sub-steps
+the phases pass, so they change the time, not the answer.
 :attr:`CompiledChecker.motion_tests` counts the states and sub-steps tested
 inside motions.
 
@@ -53,6 +57,7 @@ tables); the compiled calls hold the GIL.
 from __future__ import annotations
 
 import math
+from collections import namedtuple
 from typing import Any
 
 import numpy as np
@@ -70,6 +75,10 @@ from drina.world.map import Map
 
 #: Largest angle sub-step of a motion, degrees (the reference's apex points need a turn below 180 degrees).
 MAX_ANGLE_STEP = 90.0
+
+#: The span bounds' scratch (see :func:`_span_setup`, :func:`_span_free`): one sub-step's turns and move
+#: (``turn``, n + 1), and per module pair ``rb``, ``cgap``, ``sgap`` and the terms of ``rho`` (``term``).
+Span = namedtuple("Span", ["turn", "rb", "cgap", "sgap", "term"])
 
 
 class CompiledChecker:
@@ -99,9 +108,10 @@ class CompiledChecker:
         self.state_in = np.zeros(2 + n)
         #: Input of :meth:`check_motion`: row 0 the motion's start, row 1 its end.
         self.motion_in = np.zeros((2, 2 + n))
-        #: Tests made inside motion checks so far: ``[0]`` sub-step end states, ``[1]`` sub-steps (swept tests).
-        self.motion_tests = np.zeros(2, dtype=np.int64)
-        self._ctx = _new_ctx(self.geo, self.work, self.lo, self.hi, self.max_step, s.m0, s.dk, s.corners, s.hinges,
+        #: Tests made inside motion checks so far: ``[0]`` sub-step end states, ``[1]`` sub-steps (swept tests),
+        #: ``[2]`` of those sub-steps, the ones the span bounds held (the rest ran the phases).
+        self.motion_tests = np.zeros(3, dtype=np.int64)
+        self._ctx = _new_ctx(self.geo, self.work, s.span, self.lo, self.hi, self.max_step, s.m0, s.dk, s.corners, s.hinges,
                              s.cen, s.qcur, s.qa, s.qb, self.state_in, self.motion_in, self.motion_tests)
         self._state_entry = _entry(_ctx_state, self._ctx)
         self._motion_entry = _entry(_ctx_motion, self._ctx)
@@ -169,6 +179,7 @@ class _Scratch:
         self.qcur = np.zeros(n)
         self.qa = np.zeros(n)
         self.qb = np.zeros(n)
+        self.span = Span(np.zeros(n + 1), np.zeros((n, n)), np.zeros((n, n)), np.zeros((n, n)), np.zeros((n, n)))
 
 
 @structref.register
@@ -183,16 +194,16 @@ class _Ctx(structref.StructRefProxy):
     """One checker's tables, scratch arrays and input buffers as one compiled record (one cheap argument)."""
 
 
-_CTX_FIELDS = ["geo", "work", "lo", "hi", "max_step", "m0", "dk", "corners", "hinges", "cen", "qcur", "qa", "qb",
+_CTX_FIELDS = ["geo", "work", "span", "lo", "hi", "max_step", "m0", "dk", "corners", "hinges", "cen", "qcur", "qa", "qb",
                "state_in", "motion_in", "motion_tests"]
 structref.define_proxy(_Ctx, _CtxType, _CTX_FIELDS)
 
 
 @kernel
-def _new_ctx(geo, work, lo, hi, max_step, m0, dk, corners, hinges, cen, qcur, qa, qb, state_in, motion_in,  # noqa: ANN001, ANN202
+def _new_ctx(geo, work, span, lo, hi, max_step, m0, dk, corners, hinges, cen, qcur, qa, qb, state_in, motion_in,  # noqa: ANN001, ANN202
              motion_tests):
     """A :class:`_Ctx` built by compiled code numba caches on disk (``_Ctx(...)`` from Python compiles in every process)."""
-    return _Ctx(geo, work, lo, hi, max_step, m0, dk, corners, hinges, cen, qcur, qa, qb, state_in, motion_in,
+    return _Ctx(geo, work, span, lo, hi, max_step, m0, dk, corners, hinges, cen, qcur, qa, qb, state_in, motion_in,
                 motion_tests)
 
 
@@ -264,7 +275,7 @@ def _ctx_state(c):  # noqa: ANN001, ANN202
 @kernel
 def _ctx_motion(c):  # noqa: ANN001, ANN202
     """The motion from ``c.motion_in[0]`` to ``c.motion_in[1]``."""
-    return _motion_ok(borrowed(c.geo), borrowed(c.work), c.lo, c.hi, c.motion_in[0], c.motion_in[1], c.max_step,
+    return _motion_ok(borrowed(c.geo), borrowed(c.work), borrowed(c.span), c.lo, c.hi, c.motion_in[0], c.motion_in[1], c.max_step,
                       c.m0, c.dk, c.corners, c.hinges, c.cen, c.qcur, c.qa, c.qb, c.motion_tests)
 
 
@@ -384,110 +395,226 @@ def _point(a, b, t, steps, q):  # noqa: ANN001, ANN202
 
 
 @kernel
-def _motion_ok(geo, w, lo, hi, a, b, max_step, m0, dk, corners, hinges, cen, qcur, qa, qb, tests):  # noqa: ANN001, ANN202
-    """Every sub-step of the line a -> b and every sub-step end is valid (a itself is not tested).
+def _motion_ok(geo, w, sp, lo, hi, a, b, max_step, m0, dk, corners, hinges, cen, qcur, qa, qb, tests):  # noqa: ANN001, ANN202
+    """Every sub-step of the line a -> b and every sub-step end is valid (a itself is not required to be).
 
-    Coarse to fine: the end state, then the other ends in bisection order
-    (sub-step end ``t`` for ``t`` an odd multiple of the stride, the stride
-    halving from :func:`_top` to 1: every ``t`` in ``1 .. steps-1`` once),
-    then the sub-steps ending at those ``t`` in the same order.  States
-    first: they are the cheaper test, and the step test assumes valid ends.
-    Counts the tests it makes in ``tests`` (states, sub-steps).
+    Coarse to fine, so that most invalid motions fail early: the end state,
+    then the sub-step ends at multiples of a coarse stride (see
+    :func:`_coarse`) in bisection order.  Then the sub-steps from a on, a
+    span at a time: from each place the bounds of :func:`_span_free` show as
+    many sub-steps free at once as they can (:func:`_largest_free_span`);
+    where they show none, the next sub-step runs the phase by phase test.
+    The ends inside a span need no state test when the span starts at a
+    valid state: the bounds keep every module clear of obstacles and walls,
+    and every pair that moves relative to each other apart, and the pairs
+    that do not move keep the start's relative pose (the joint ranges hold
+    on the line between two ends that keep them).  So a is tested first (it
+    is a tree state for OMPL, almost always valid); if it is not, every end
+    is tested.  The verdict is the conjunction of the same tests as testing
+    every end and every sub-step.  Counts the tests it makes in ``tests``
+    (states; sub-steps, a span of k counting k and its ends none; sub-steps the spans held).
     """
+    n = geo.ip[I_N]
     steps = _substep_count(a, b, max_step)
     x, y = _point(a, b, steps, steps, qb)
     tests[0] += 1
     if not _state_ok(geo, lo, hi, x, y, qb, m0, corners, hinges, cen):
         return False
+    coarse = _coarse(steps)
     s = _top(steps)
-    while s >= 1:
+    while s >= coarse:
         for t in range(s, steps, 2 * s):
             x, y = _point(a, b, t, steps, qb)
             tests[0] += 1
             if not _state_ok(geo, lo, hi, x, y, qb, m0, corners, hinges, cen):
                 return False
         s //= 2
-    tests[1] += 1
-    if not _substep_ok(geo, w, lo, hi, a, b, steps, steps, m0, dk, corners, hinges, cen, qcur, qa, qb):
+    x, y = _point(a, b, 0, steps, qa)
+    if not _joints_ok(lo, hi, qa):  # the sub-steps ask it of both their ends; a is the one not tested above
         return False
-    s = _top(steps)
-    while s >= 1:
-        for t in range(s, steps, 2 * s):
-            tests[1] += 1
-            if not _substep_ok(geo, w, lo, hi, a, b, t, steps, m0, dk, corners, hinges, cen, qcur, qa, qb):
+    _substep_moves(sp, a, b, steps, n)
+    t = 0
+    known = False  # whether the state at t is known valid
+    certify = True  # whether a span's ends are valid: its start is
+    while t < steps:
+        x, y = _point(a, b, t, steps, qa)
+        _span_setup(geo, w, sp, x, y, qa, m0, corners, hinges, cen)
+        if not known and (t == 0 or t % coarse != 0):
+            tests[0] += 1
+            if not state_clear(geo, corners, cen):
+                if t > 0:
+                    return False
+                certify = False
+        k = _largest_free_span(geo, w, sp, corners, steps - t)
+        if k > 0:
+            tests[1] += k
+            tests[2] += k
+            if not certify and not _ends_ok(geo, lo, hi, a, b, t, t + k, steps, m0, corners, hinges, cen, qb,
+                                            tests):
                 return False
-        s //= 2
+            t += k
+            known = certify
+            continue
+        xb, yb = _point(a, b, t + 1, steps, qb)
+        tests[1] += 1
+        if not _step_ok(geo, w, lo, hi, x, y, qa, xb, yb, qb, m0, dk, corners, hinges, cen, qcur, True):
+            return False
+        t += 1
+        known = False
     return True
 
 
 @kernel
-def _substep_ok(geo, w, lo, hi, a, b, t, steps, m0, dk, corners, hinges, cen, qcur, qa, qb):  # noqa: ANN001, ANN202
-    """The sub-step that ends at sub-step end ``t`` of the line a -> b."""
-    xa, ya = _point(a, b, t - 1, steps, qa)
-    xb, yb = _point(a, b, t, steps, qb)
-    if not (_joints_ok(lo, hi, qa) and _joints_ok(lo, hi, qb)):
-        return False
-    if _step_free_by_bounds(geo, w, xa, ya, qa, xb, yb, qb, m0, corners, hinges, cen):
-        return True
-    return _step_ok(geo, w, lo, hi, xa, ya, qa, xb, yb, qb, m0, dk, corners, hinges, cen, qcur, True)
+def _coarse(steps):  # noqa: ANN001, ANN202
+    """The stride of the sub-step ends tested before any sub-step: at most about 8 of them, all for 8 or fewer."""
+    s = 1
+    while 8 * s < steps:
+        s *= 2
+    return s
 
 
 @kernel
-def _step_free_by_bounds(geo, w, xa, ya, qa, xb, yb, qb, m0, corners, hinges, cen):  # noqa: ANN001, ANN202
-    """Whether the cheap bounds of :func:`step_clear` show the whole step a -> b free, all its phases at once.
+def _ends_ok(geo, lo, hi, a, b, first, last, steps, m0, corners, hinges, cen, q, tests):  # noqa: ANN001, ANN202
+    """The sub-step ends strictly between ``first`` and ``last`` pass the state test."""
+    for t in range(first + 1, last):
+        x, y = _point(a, b, t, steps, q)
+        tests[0] += 1
+        if not _state_ok(geo, lo, hi, x, y, q, m0, corners, hinges, cen):
+            return False
+    return True
 
-    :func:`_step_ok` runs the reference's phases (the linear move, then each
-    changed hinge in chain order) one :func:`step_clear` call each, and each
-    call starts with the forward kinematics, :func:`parent_bounds` and the
-    cheap bound of its own phase.  This is that bound for all the phases
-    together, from a's configuration: in phase ``j`` every point of module
-    ``i >= j`` (and every apex point of its sweep, within ``r tan(d/2) <= r
-    d`` of its corner) moves at most ``|d_j| * rad[i, j]``, where ``rad[i,
-    j]``, the largest distance from rotation centre ``j`` to a corner of
-    module ``i``, is the same at phase ``j``'s start as at a (the phases
-    before it move centre ``j`` and module ``i`` together); the linear move
-    shifts every point by its length.  So every point of module ``i`` stays
-    within ``rho_i`` (the move's length plus those arcs) of where it is at a
-    during the whole step, and the step is free when every module's clearance
-    at a exceeds its ``rho_i`` (obstacles and walls) and every pair that a
-    changed hinge moves apart keeps its centres ``2 r_circ + rho_a + rho_b``
-    apart (what :func:`step_clear`'s own bound asks of each phase, with each
-    phase's bound no larger than this one) or the two squares a gap wider than
-    ``rho_a + rho_b`` along one of their edge normals (the separating axes'
-    gap, a lower bound on their distance: every point of each stays within
-    its ``rho`` of its square at a).  False sends the step to the phase by
-    phase test.
+
+@kernel
+def _substep_moves(sp, a, b, steps, n):  # noqa: ANN001, ANN202
+    """One sub-step's move of the line a -> b: ``sp.turn[j]`` the turn of angle j (radians), ``sp.turn[n]`` the
+    length of the linear move (each a hair larger, against rounding: they bound what :func:`_point` makes)."""
+    grow = 1.0 + 1e-9
+    for j in range(n):
+        sp.turn[j] = math.radians(abs(b[2 + j] - a[2 + j]) / steps) * grow
+    dx = b[0] - a[0]
+    dy = b[1] - a[1]
+    sp.turn[n] = math.sqrt(dx * dx + dy * dy) / steps * grow
+
+
+@kernel
+def _span_setup(geo, w, sp, x, y, q, m0, corners, hinges, cen):  # noqa: ANN001, ANN202
+    """The bounds' data at the state (x, y, q), for :func:`_span_free` and for :func:`_step_ok` (``ready``).
+
+    Column 0 of the angle tables, the corners, hinges and centres, and
+    :func:`parent_bounds` (clearances ``w.lb``, ``w.wall``; ``w.rad[i, j]``,
+    the largest distance from rotation centre ``j`` to a corner of module
+    ``i``); ``sp.rb[i, j]`` (j >= 1), a distance from hinge ``j`` to module
+    ``i``'s corners that no configuration exceeds (the hinges' distances
+    along the chain, each fixed in one module, then ``rad[i, i]``);
+    ``sp.cgap[p, q]``, the centres' distance less two circumradii; and
+    ``sp.sgap`` emptied (NaN: the separating-axis gaps are computed when
+    asked).
     """
     n = geo.ip[I_N]
-    _load(geo, qa, 0)
-    fk(geo, xa, ya, m0, corners, hinges)
+    _load(geo, q, 0)
+    fk(geo, x, y, m0, corners, hinges)
     centres_of(corners, cen)
     parent_bounds(geo, w, corners, cen, hinges)
+    rc = geo.fp[F_RCIRC]
+    for i in range(1, n):
+        along = 0.0
+        for j in range(i, 0, -1):
+            if j < i:
+                ex = hinges[j + 1, 0] - hinges[j, 0]
+                ey = hinges[j + 1, 1] - hinges[j, 1]
+                along += math.sqrt(ex * ex + ey * ey)
+            sp.rb[i, j] = along + w.rad[i, i]
+    for p in range(n):
+        for r in range(p + 2, n):
+            ex = cen[p, 0] - cen[r, 0]
+            ey = cen[p, 1] - cen[r, 1]
+            sp.cgap[p, r] = math.sqrt(ex * ex + ey * ey) - 2.0 * rc
+            sp.sgap[p, r] = np.nan
+
+
+@kernel
+def _largest_free_span(geo, w, sp, corners, most):  # noqa: ANN001, ANN202
+    """The most sub-steps (at most ``most``) from the set-up state that :func:`_span_free` shows free: 0, 1, ..."""
+    if not _span_free(geo, w, sp, corners, 1):
+        return 0
+    if most == 1 or _span_free(geo, w, sp, corners, most):
+        return most
+    good, bad = 1, most
+    while bad - good > 1:
+        mid = (good + bad) // 2
+        if _span_free(geo, w, sp, corners, mid):
+            good = mid
+        else:
+            bad = mid
+    return good
+
+
+@kernel
+def _span_free(geo, w, sp, corners, k):  # noqa: ANN001, ANN202
+    """Whether the bounds show the next ``k`` sub-steps free in every phase, from the state :func:`_span_setup` set.
+
+    :func:`_step_ok` runs each sub-step as the reference's phases (the
+    linear move, then each changed hinge in chain order).  In phase ``j``
+    of a sub-step, every point of module ``i >= j`` (and every apex point
+    of its sweep, within ``r tan(d/2) <= r d`` of its corner) moves at most
+    ``turn_j * R``, where ``R`` is the largest distance from rotation centre
+    ``j`` to a corner of module ``i`` at the sub-step's start (the phases
+    before ``j`` move centre ``j`` and module ``i`` together); the linear
+    move shifts every point by its length.  ``R`` is ``rad[i, j]`` at the
+    span's start, and after ``m`` sub-steps at most ``rad[i, j] + m * sum
+    turn_h * rb[i, h]`` over the hinges ``j < h <= i`` (each turns module
+    ``i``'s corners about hinge ``h`` by ``m turn_h``; ``rb`` bounds their
+    distance).  Summed over the span's sub-steps, every point of module
+    ``i`` stays within ``rho_i`` of where it is at the start, and:
+
+    * a module whose clearance from obstacles and walls exceeds its
+      ``rho_i`` meets neither in any phase;
+    * a pair ``p < q`` (not neighbours) moves relative to each other only by
+      the hinges ``p < h <= q``, and in module p's frame every point of ``q``
+      stays within ``rel`` (those hinges' terms of ``rho_q``) of ``q``'s
+      square at the start: the pair cannot meet when its centres start more
+      than two circumradii and ``rel`` apart, or its squares a separating-axis
+      gap wider than ``rel`` (a lower bound on their distance).
+
+    (:func:`_span_rho` sums them.)  These are the tests the phases make (a moving module's sweep against
+    obstacles, walls and the fixed modules), so the phases pass every
+    sub-step this passes.  False sends the caller to a shorter span.
+    """
+    n = geo.ip[I_N]
     thr = geo.fp[F_OBS_THR]
     wthr = geo.fp[F_WALL_THR]
-    rc = geo.fp[F_RCIRC]
-    dx = xb - xa
-    dy = yb - ya
-    tr = math.sqrt(dx * dx + dy * dy)
-    rho = w.rho
+    _span_rho(w, sp, k, n)
     for i in range(n):
-        r = tr
-        for j in range(i + 1):
-            d = qb[j] - qa[j]
-            if j == 0:
-                d = (d + 180.0) % 360.0 - 180.0
-            r += math.radians(abs(d)) * w.rad[i, j]
-        rho[i] = r
-        if w.lb[i] - r < thr or w.wall[i] - r < wthr:
+        if w.lb[i] - w.rho[i] < thr or w.wall[i] - w.rho[i] < wthr:
             return False
-    for j in range(1, n):
-        if qb[j] == qa[j]:
-            continue
-        for p in range(j):
-            for q in range(max(j, p + 2), n):
-                ex = cen[p, 0] - cen[q, 0]
-                ey = cen[p, 1] - cen[q, 1]
-                lim = 2.0 * rc + rho[p] + rho[q]
-                if ex * ex + ey * ey < lim * lim and -sat_penetration(corners[p], corners[q]) <= rho[p] + rho[q]:
-                    return False
+    for u in range(2, n):
+        rel = 0.0
+        for p in range(u - 1, -1, -1):
+            rel += sp.term[u, p + 1]
+            if p > u - 2 or rel == 0.0 or sp.cgap[p, u] >= rel:
+                continue
+            g = sp.sgap[p, u]
+            if g != g:  # not computed yet at this state
+                g = -sat_penetration(corners[p], corners[u])
+                sp.sgap[p, u] = g
+            if g <= rel:
+                return False
     return True
+
+
+@kernel
+def _span_rho(w, sp, k, n):  # noqa: ANN001, ANN202
+    """``w.rho[i]``, how far any point of module ``i`` can travel in the next ``k`` sub-steps, and its terms per
+    rotation centre ``j`` in ``sp.term[i, j]`` (see :func:`_span_free`)."""
+    kk = 0.5 * k * (k - 1)
+    lift = sp.turn[n] * k
+    for i in range(n):
+        grow = 0.0
+        r = lift
+        for j in range(i, -1, -1):
+            term = sp.turn[j] * (k * w.rad[i, j] + kk * grow)
+            sp.term[i, j] = term
+            r += term
+            if j >= 1:
+                grow += sp.turn[j] * sp.rb[i, j]
+        w.rho[i] = r
