@@ -18,7 +18,6 @@ import importlib.util
 import subprocess
 import sys
 import tempfile
-import time
 from collections.abc import Callable
 from pathlib import Path
 from types import ModuleType
@@ -30,7 +29,7 @@ from drina.compiled import borrowed
 from drina.world import compiled_checker as new
 
 sys.path.insert(0, str(Path(__file__).parent))
-from motion_cost import record  # noqa: E402
+from motion_cost import _best, record  # noqa: E402
 
 #: Motions of each kind timed at most.
 MOST = 40_000
@@ -74,16 +73,6 @@ def _loops(old: ModuleType) -> tuple[Callable, Callable]:
         return out
 
     return loop_old, loop_new
-
-
-def _best(f: Callable[[], object], repeat: int) -> float:
-    f()
-    best = float("inf")
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        f()
-        best = min(best, time.perf_counter() - t0)
-    return best
 
 
 def main(argv: list[str]) -> int:
