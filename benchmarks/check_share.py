@@ -60,7 +60,7 @@ def _misses(paths: list[str]) -> list[str]:
             for row in csv.DictReader(fh):
                 rate = row.get("checks_per_s") or ""
                 if row["family"] == "ompl" and rate and float(rate) < TARGET:
-                    opts = dict(kv.split("=") for kv in (row["options"] or "").split(";") if "=" in kv)
+                    opts = dict(kv.split("=", 1) for kv in (row["options"] or "").split(";") if "=" in kv)
                     out.append(f"{row['scenario']}:{row['name']}:{opts.get('range', '')}")
     return out
 

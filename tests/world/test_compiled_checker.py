@@ -309,11 +309,12 @@ def _phase_samples(a: np.ndarray, b: np.ndarray, steps: int, fine: int = 6) -> n
 
 
 def _in_frame(corners: np.ndarray, p: int) -> np.ndarray:
-    """Every module's corners in module p's frame (origin its first corner, x along its first edge)."""
-    o = corners[..., p, 0:1, :]
-    e = corners[..., p, 1, :] - corners[..., p, 0, :]
-    c, s = (e / np.linalg.norm(e, axis=-1, keepdims=True))[..., None, None, :].transpose(-1, 0, 1, 2)[[0, 1]]
-    rel = corners - o[..., None, :, :]
+    """Every module's corners (samples, n, 4, 2) in module p's frame (origin its first corner, x along its first
+    edge)."""
+    e = corners[:, p, 1] - corners[:, p, 0]
+    u = e / np.linalg.norm(e, axis=1, keepdims=True)
+    c, s = u[:, 0, None, None], u[:, 1, None, None]
+    rel = corners - corners[:, p, 0][:, None, None, :]
     return np.stack([c * rel[..., 0] + s * rel[..., 1], -s * rel[..., 0] + c * rel[..., 1]], axis=-1)
 
 

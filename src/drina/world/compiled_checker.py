@@ -76,6 +76,10 @@ from drina.world.map import Map
 #: Largest angle sub-step of a motion, degrees (the reference's apex points need a turn below 180 degrees).
 MAX_ANGLE_STEP = 90.0
 
+#: How many sub-step ends (about) a motion check tests before its first sub-step: the coarse part of its
+#: coarse-to-fine order, where most invalid motions fail (chosen on recorded OMPL motions: docs/ompl-race.md).
+FIRST_ENDS = 8
+
 #: The span bounds' scratch (see :func:`_span_setup`, :func:`_span_free`): one sub-step's turns and move
 #: (``turn``, n + 1), and per module pair ``rb``, ``cgap``, ``sgap`` and the terms of ``rho`` (``term``).
 Span = namedtuple("Span", ["turn", "rb", "cgap", "sgap", "term"])
@@ -113,6 +117,7 @@ class CompiledChecker:
         self.motion_tests = np.zeros(3, dtype=np.int64)
         self._ctx = _new_ctx(self.geo, self.work, s.span, self.lo, self.hi, self.max_step, s.m0, s.dk, s.corners, s.hinges,
                              s.cen, s.qcur, s.qa, s.qb, self.state_in, self.motion_in, self.motion_tests)
+        _chain_reach(self.geo, self.work, s.span, s.m0, s.corners, s.hinges, s.cen, s.qa)
         self._state_entry = _entry(_ctx_state, self._ctx)
         self._motion_entry = _entry(_ctx_motion, self._ctx)
 
@@ -373,10 +378,12 @@ def _substep_count(a, b, max_step):  # noqa: ANN001, ANN202
 
 
 @kernel
-def _top(steps):  # noqa: ANN001, ANN202
-    """The largest power of two below ``steps`` (1 when ``steps <= 2``): the first stride of the bisection order."""
+def _stride(steps, ends):  # noqa: ANN001, ANN202
+    """The smallest power of two ``s`` with ``ends * s >= steps``: with ``ends = 2`` the largest power of two below
+    ``steps`` (1 when ``steps <= 2``), the first stride of the bisection order; with ``ends = FIRST_ENDS`` the
+    stride of the ends tested before any sub-step (at most about that many of them, all when ``steps <= ends``)."""
     s = 1
-    while 2 * s < steps:
+    while ends * s < steps:
         s *= 2
     return s
 
@@ -399,8 +406,8 @@ def _motion_ok(geo, w, sp, lo, hi, a, b, max_step, m0, dk, corners, hinges, cen,
     """Every sub-step of the line a -> b and every sub-step end is valid (a itself is not required to be).
 
     Coarse to fine, so that most invalid motions fail early: the end state,
-    then the sub-step ends at multiples of a coarse stride (see
-    :func:`_coarse`) in bisection order.  Then the sub-steps from a on, a
+    then the sub-step ends at multiples of a coarse stride (about
+    :data:`FIRST_ENDS` of them, see :func:`_stride`) in bisection order.  Then the sub-steps from a on, a
     span at a time: from each place the bounds of :func:`_span_free` show as
     many sub-steps free at once as they can (:func:`_largest_free_span`);
     where they show none, the next sub-step runs the phase by phase test.
@@ -420,8 +427,8 @@ def _motion_ok(geo, w, sp, lo, hi, a, b, max_step, m0, dk, corners, hinges, cen,
     tests[0] += 1
     if not _state_ok(geo, lo, hi, x, y, qb, m0, corners, hinges, cen):
         return False
-    coarse = _coarse(steps)
-    s = _top(steps)
+    coarse = _stride(steps, FIRST_ENDS)
+    s = _stride(steps, 2)
     while s >= coarse:
         for t in range(s, steps, 2 * s):
             x, y = _point(a, b, t, steps, qb)
@@ -429,7 +436,7 @@ def _motion_ok(geo, w, sp, lo, hi, a, b, max_step, m0, dk, corners, hinges, cen,
             if not _state_ok(geo, lo, hi, x, y, qb, m0, corners, hinges, cen):
                 return False
         s //= 2
-    x, y = _point(a, b, 0, steps, qa)
+    _point(a, b, 0, steps, qa)  # a's angles
     if not _joints_ok(lo, hi, qa):  # the sub-steps ask it of both their ends; a is the one not tested above
         return False
     _substep_moves(sp, a, b, steps, n)
@@ -465,15 +472,6 @@ def _motion_ok(geo, w, sp, lo, hi, a, b, max_step, m0, dk, corners, hinges, cen,
 
 
 @kernel
-def _coarse(steps):  # noqa: ANN001, ANN202
-    """The stride of the sub-step ends tested before any sub-step: at most about 8 of them, all for 8 or fewer."""
-    s = 1
-    while 8 * s < steps:
-        s *= 2
-    return s
-
-
-@kernel
 def _ends_ok(geo, lo, hi, a, b, first, last, steps, m0, corners, hinges, cen, q, tests):  # noqa: ANN001, ANN202
     """The sub-step ends strictly between ``first`` and ``last`` pass the state test."""
     for t in range(first + 1, last):
@@ -503,12 +501,9 @@ def _span_setup(geo, w, sp, x, y, q, m0, corners, hinges, cen):  # noqa: ANN001,
     Column 0 of the angle tables, the corners, hinges and centres, and
     :func:`parent_bounds` (clearances ``w.lb``, ``w.wall``; ``w.rad[i, j]``,
     the largest distance from rotation centre ``j`` to a corner of module
-    ``i``); ``sp.rb[i, j]`` (j >= 1), a distance from hinge ``j`` to module
-    ``i``'s corners that no configuration exceeds (the hinges' distances
-    along the chain, each fixed in one module, then ``rad[i, i]``);
-    ``sp.cgap[p, q]``, the centres' distance less two circumradii; and
-    ``sp.sgap`` emptied (NaN: the separating-axis gaps are computed when
-    asked).
+    ``i``); ``sp.cgap[p, q]``, the centres' distance less two circumradii;
+    and ``sp.sgap`` emptied (NaN: the separating-axis gaps are computed when
+    asked).  (``sp.rb`` is the robot's, set once: :func:`_chain_reach`.)
     """
     n = geo.ip[I_N]
     _load(geo, q, 0)
@@ -516,6 +511,21 @@ def _span_setup(geo, w, sp, x, y, q, m0, corners, hinges, cen):  # noqa: ANN001,
     centres_of(corners, cen)
     parent_bounds(geo, w, corners, cen, hinges)
     rc = geo.fp[F_RCIRC]
+    for p in range(n):
+        for r in range(p + 2, n):
+            ex = cen[p, 0] - cen[r, 0]
+            ey = cen[p, 1] - cen[r, 1]
+            sp.cgap[p, r] = math.sqrt(ex * ex + ey * ey) - 2.0 * rc
+            sp.sgap[p, r] = np.nan
+
+
+@kernel
+def _chain_reach(geo, w, sp, m0, corners, hinges, cen, q):  # noqa: ANN001, ANN202
+    """``sp.rb[i, j]`` (j >= 1): a distance from hinge ``j`` to module ``i``'s corners that no configuration
+    exceeds: the distances along the chain from hinge to hinge, each fixed in one module, then the largest from
+    hinge ``i`` to a corner of module ``i`` (``rad[i, i]``), all read at the angles ``q`` (any will do)."""
+    n = geo.ip[I_N]
+    _span_setup(geo, w, sp, 0.0, 0.0, q, m0, corners, hinges, cen)
     for i in range(1, n):
         along = 0.0
         for j in range(i, 0, -1):
@@ -524,12 +534,6 @@ def _span_setup(geo, w, sp, x, y, q, m0, corners, hinges, cen):  # noqa: ANN001,
                 ey = hinges[j + 1, 1] - hinges[j, 1]
                 along += math.sqrt(ex * ex + ey * ey)
             sp.rb[i, j] = along + w.rad[i, i]
-    for p in range(n):
-        for r in range(p + 2, n):
-            ex = cen[p, 0] - cen[r, 0]
-            ey = cen[p, 1] - cen[r, 1]
-            sp.cgap[p, r] = math.sqrt(ex * ex + ey * ey) - 2.0 * rc
-            sp.sgap[p, r] = np.nan
 
 
 @kernel
@@ -563,8 +567,8 @@ def _span_free(geo, w, sp, corners, k):  # noqa: ANN001, ANN202
     move shifts every point by its length.  ``R`` is ``rad[i, j]`` at the
     span's start, and after ``m`` sub-steps at most ``rad[i, j] + m * sum
     turn_h * rb[i, h]`` over the hinges ``j < h <= i`` (each turns module
-    ``i``'s corners about hinge ``h`` by ``m turn_h``; ``rb`` bounds their
-    distance).  Summed over the span's sub-steps, every point of module
+    ``i``'s corners about hinge ``h`` by ``m turn_h``; ``rb``, from
+    :func:`_chain_reach`, bounds their distance).  Summed over the span's sub-steps, every point of module
     ``i`` stays within ``rho_i`` of where it is at the start, and:
 
     * a module whose clearance from obstacles and walls exceeds its
